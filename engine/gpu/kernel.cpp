@@ -1,0 +1,153 @@
+#include "gpu/kernel.hpp"
+
+#include "gpu/embedded_spirv.hpp"
+#include "gpu/vk_check.hpp"
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+namespace semap::gpu {
+namespace {
+
+constexpr std::uint32_t kSpirvMagic = 0x07230203;
+constexpr std::uint32_t kOpDecorate = 71;
+constexpr std::uint32_t kOpVariable = 59;
+constexpr std::uint32_t kDecorationSpecId = 1;
+constexpr std::uint32_t kDecorationBinding = 33;
+constexpr std::uint32_t kDecorationDescriptorSet = 34;
+constexpr std::uint32_t kStorageClassPushConstant = 9;
+
+}  // namespace
+
+KernelInterface reflect(std::span<const std::uint32_t> spirv, std::string_view name) {
+  if (spirv.size() < 5 || spirv[0] != kSpirvMagic)
+    throw std::runtime_error("kernel '" + std::string(name) + "': not SPIR-V");
+  KernelInterface out;
+  std::map<std::uint32_t, std::uint32_t> binding_of;  // variable id -> binding
+  std::set<std::uint32_t> bindings;
+  for (std::size_t i = 5; i < spirv.size();) {
+    const std::uint32_t count = spirv[i] >> 16, op = spirv[i] & 0xFFFF;
+    if (count == 0 || i + count > spirv.size())
+      throw std::runtime_error("kernel '" + std::string(name) + "': malformed SPIR-V");
+    if (op == kOpDecorate && count >= 4) {
+      const std::uint32_t decoration = spirv[i + 2], value = spirv[i + 3];
+      if (decoration == kDecorationBinding) bindings.insert(value);
+      if (decoration == kDecorationSpecId) out.spec_ids.push_back(value);
+      if (decoration == kDecorationDescriptorSet && value != 0)
+        throw std::runtime_error("kernel '" + std::string(name) + "': only descriptor set 0 is used");
+    }
+    if (op == kOpVariable && count >= 4 && spirv[i + 3] == kStorageClassPushConstant)
+      out.has_push_constants = true;
+    i += count;
+  }
+  out.bindings = static_cast<std::uint32_t>(bindings.size());
+  if (!bindings.empty() && *bindings.rbegin() != out.bindings - 1)
+    throw std::runtime_error("kernel '" + std::string(name) + "': bindings must be 0..n-1");
+  return out;
+}
+
+Kernel::Kernel(Context& ctx, std::string_view name, std::uint32_t push_bytes, Workgroup workgroup,
+               const SpecConstants& constants)
+    : name_(name), push_bytes_(push_bytes), workgroup_(workgroup) {
+  const auto words = embedded::spirv(name);
+  interface_ = reflect(words, name);
+  if (interface_.has_push_constants != (push_bytes > 0))
+    throw std::invalid_argument("kernel '" + name_ + "': shader " +
+                                (interface_.has_push_constants ? "has" : "has no") +
+                                " push constants but the host passes " +
+                                std::to_string(push_bytes) + " bytes");
+  const auto& limits = ctx.limits();
+  if (push_bytes > limits.maxPushConstantsSize)
+    throw std::invalid_argument("kernel '" + name_ + "': " + std::to_string(push_bytes) +
+                                " bytes of push constants exceed the device's " +
+                                std::to_string(limits.maxPushConstantsSize));
+  if (workgroup.x > limits.maxComputeWorkGroupSize[0] || workgroup.y > limits.maxComputeWorkGroupSize[1] ||
+      workgroup.z > limits.maxComputeWorkGroupSize[2] ||
+      workgroup.invocations() > limits.maxComputeWorkGroupInvocations || workgroup.invocations() == 0)
+    throw std::invalid_argument("kernel '" + name_ + "': workgroup " + std::to_string(workgroup.x) +
+                                "x" + std::to_string(workgroup.y) + "x" + std::to_string(workgroup.z) +
+                                " exceeds the device's limits");
+  const VkDevice dev = ctx.device();
+
+  VkShaderModuleCreateInfo mi{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  mi.codeSize = words.size() * 4;
+  mi.pCode = words.data();
+  VkShaderModule module = VK_NULL_HANDLE;
+  SEMAP_VK(vkCreateShaderModule(dev, &mi, nullptr, &module));
+  module_ = Handle<VkShaderModule>(dev, module, vkDestroyShaderModule);
+
+  std::vector<VkDescriptorSetLayoutBinding> bindings(interface_.bindings);
+  for (std::uint32_t b = 0; b < interface_.bindings; ++b) {
+    bindings[b].binding = b;
+    bindings[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    bindings[b].descriptorCount = 1;
+    bindings[b].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+  }
+  VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  li.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
+  li.bindingCount = interface_.bindings;
+  li.pBindings = bindings.data();
+  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+  SEMAP_VK(vkCreateDescriptorSetLayout(dev, &li, nullptr, &set_layout));
+  set_layout_ = Handle<VkDescriptorSetLayout>(dev, set_layout, vkDestroyDescriptorSetLayout);
+
+  VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes};
+  VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  pli.setLayoutCount = 1;
+  pli.pSetLayouts = &set_layout;
+  pli.pushConstantRangeCount = push_bytes > 0 ? 1 : 0;
+  pli.pPushConstantRanges = &range;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  SEMAP_VK(vkCreatePipelineLayout(dev, &pli, nullptr, &layout));
+  layout_ = Handle<VkPipelineLayout>(dev, layout, vkDestroyPipelineLayout);
+
+  // Constants 0..2: workgroup size; 3..: the kernel's own. Entries the shader does not
+  // declare are ignored by Vulkan, so every kernel can take the workgroup triple.
+  std::vector<std::uint32_t> data = {workgroup.x, workgroup.y, workgroup.z};
+  data.insert(data.end(), constants.words().begin(), constants.words().end());
+  std::vector<VkSpecializationMapEntry> entries;
+  for (std::uint32_t id = 0; id < data.size(); ++id)
+    if (std::find(interface_.spec_ids.begin(), interface_.spec_ids.end(), id) != interface_.spec_ids.end())
+      entries.push_back({id, id * 4u, 4});
+  VkSpecializationInfo spec{};
+  spec.mapEntryCount = static_cast<std::uint32_t>(entries.size());
+  spec.pMapEntries = entries.data();
+  spec.dataSize = data.size() * 4;
+  spec.pData = data.data();
+
+  VkComputePipelineCreateInfo pi{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  pi.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  pi.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  pi.stage.module = module;
+  pi.stage.pName = "main";
+  pi.stage.pSpecializationInfo = &spec;
+  pi.layout = layout;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  SEMAP_VK(vkCreateComputePipelines(dev, ctx.pipeline_cache(), 1, &pi, nullptr, &pipeline));
+  pipeline_ = Handle<VkPipeline>(dev, pipeline, vkDestroyPipeline);
+}
+
+std::array<std::uint32_t, 3> Kernel::groups_for(std::uint32_t nx, std::uint32_t ny,
+                                                std::uint32_t nz) const {
+  return {(nx + workgroup_.x - 1) / workgroup_.x, (ny + workgroup_.y - 1) / workgroup_.y,
+          (nz + workgroup_.z - 1) / workgroup_.z};
+}
+
+}  // namespace semap::gpu
+
+namespace semap::gpu {
+
+Workgroup linear_workgroup(const Context& ctx) {
+  const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
+  return {std::max(64u, sub), 1, 1};
+}
+
+Workgroup image_workgroup(const Context& ctx) {
+  const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
+  if (sub >= 64) return {16, sub / 16, 1};
+  return {8, 8, 1};  // 64 invocations: a whole number of subgroups of 8, 16 or 32
+}
+
+}  // namespace semap::gpu

@@ -1,0 +1,95 @@
+// A compute pipeline built from an embedded kernel. The descriptor layout (storage buffers
+// at set 0, bindings 0..n-1) is read from the SPIR-V itself, so host and shader cannot
+// disagree on the binding count; push-constant sizes are checked at compile time through
+// TypedKernel. Workgroup sizes are specialization constants 0..2 (local_size_*_id), so they
+// come from the device, never hard-coded; further constants start at id 3.
+#pragma once
+
+#include "gpu/context.hpp"
+
+#include <array>
+#include <bit>
+#include <span>
+#include <type_traits>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace semap::gpu {
+
+// Specialization constants with ids 3, 4, ... in the order added (uint, int or float).
+class SpecConstants {
+public:
+  SpecConstants& add(std::uint32_t v) { words_.push_back(v); return *this; }
+  SpecConstants& add(int v) { words_.push_back(static_cast<std::uint32_t>(v)); return *this; }
+  SpecConstants& add(float v) { words_.push_back(std::bit_cast<std::uint32_t>(v)); return *this; }
+  const std::vector<std::uint32_t>& words() const { return words_; }
+
+private:
+  std::vector<std::uint32_t> words_;
+};
+
+struct Workgroup {
+  std::uint32_t x = 64, y = 1, z = 1;
+  std::uint32_t invocations() const { return x * y * z; }
+};
+
+// What the SPIR-V declares, read without a reflection library: a handful of decorations.
+struct KernelInterface {
+  std::uint32_t bindings = 0;
+  bool has_push_constants = false;
+  std::vector<std::uint32_t> spec_ids;
+};
+KernelInterface reflect(std::span<const std::uint32_t> spirv, std::string_view name);
+
+class Kernel {
+public:
+  Kernel(Context& ctx, std::string_view name, std::uint32_t push_bytes, Workgroup workgroup,
+         const SpecConstants& constants = {});
+
+  const std::string& name() const { return name_; }
+  std::uint32_t bindings() const { return interface_.bindings; }
+  std::uint32_t push_bytes() const { return push_bytes_; }
+  const Workgroup& workgroup() const { return workgroup_; }
+  VkPipeline pipeline() const { return pipeline_.get(); }
+  VkPipelineLayout layout() const { return layout_.get(); }
+
+  // Groups covering an nx × ny × nz grid of invocations.
+  std::array<std::uint32_t, 3> groups_for(std::uint32_t nx, std::uint32_t ny = 1,
+                                          std::uint32_t nz = 1) const;
+
+private:
+  std::string name_;
+  std::uint32_t push_bytes_;
+  Workgroup workgroup_;
+  KernelInterface interface_;
+  Handle<VkShaderModule> module_;
+  Handle<VkDescriptorSetLayout> set_layout_;
+  Handle<VkPipelineLayout> layout_;
+  Handle<VkPipeline> pipeline_;
+};
+
+// A kernel whose push constants are the struct Push (declared once in a shared header).
+template <typename Push>
+class TypedKernel : public Kernel {
+  static_assert(std::is_trivially_copyable_v<Push>, "push constants are plain data");
+  static_assert(sizeof(Push) % 4 == 0, "push constants are whole 32-bit words");
+  static_assert(sizeof(Push) <= 128, "Vulkan guarantees 128 bytes of push constants");
+
+public:
+  TypedKernel(Context& ctx, std::string_view name, Workgroup workgroup,
+              const SpecConstants& constants = {})
+      : Kernel(ctx, name, sizeof(Push), workgroup, constants) {}
+};
+
+struct NoPush {};  // for kernels without push constants; TypedKernel<NoPush> is not used
+
+}  // namespace semap::gpu
+
+namespace semap::gpu {
+// Default workgroups from the device: a multiple of the subgroup size (lavapipe: 8, NVIDIA: 32,
+// AMD: 64), 64 invocations where the subgroup allows, 2-D tiles for images.
+Workgroup linear_workgroup(const Context& ctx);
+Workgroup image_workgroup(const Context& ctx);
+}  // namespace semap::gpu

@@ -1,0 +1,43 @@
+#include "slam/depth_metric.hpp"
+
+#include "gpu/kernel.hpp"
+
+namespace semap::shader {
+#include "common/depth.glsl"
+}
+
+namespace semap::slam {
+
+DepthMetric::DepthMetric(gpu::Context& ctx) : kernel_(ctx, "slam/depth_metric", gpu::image_workgroup(ctx)) {}
+
+void DepthMetric::record_raw(gpu::CommandStream& s, const gpu::Buffer& depth_raw, gpu::Buffer& depth_m,
+                             ImageSize size, RawDepthFormat format, DepthRange range) const {
+  const shader::DepthMetricParams p{size.width, size.height, 1u, format.invalid_raw, format.scale,
+                                    range.min_m, range.max_m, 0u};
+  depth_raw.check_range(0, (size.pixels() + 1) / 2 * 4, "slam/depth_metric raw input");
+  depth_m.check_range(0, size.pixels() * 4, "slam/depth_metric output");
+  s.dispatch(kernel_, {gpu::reads(depth_raw), gpu::writes(depth_m)}, p, kernel_.groups_for(size.width, size.height));
+}
+
+void DepthMetric::record_float(gpu::CommandStream& s, const gpu::Buffer& depth_in, gpu::Buffer& depth_m,
+                               ImageSize size, DepthRange range) const {
+  const shader::DepthMetricParams p{size.width, size.height, 0u, 0u, 1.0f, range.min_m, range.max_m, 0u};
+  depth_in.check_range(0, size.pixels() * 4, "slam/depth_metric input");
+  depth_m.check_range(0, size.pixels() * 4, "slam/depth_metric output");
+  s.dispatch(kernel_, {gpu::reads(depth_in), gpu::writes(depth_m)}, p, kernel_.groups_for(size.width, size.height));
+}
+
+std::vector<float> depth_metric_cpu(std::span<const std::uint16_t> raw, RawDepthFormat format, DepthRange range) {
+  std::vector<float> out(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i)
+    out[i] = shader::depth_from_raw(raw[i], format.invalid_raw, format.scale, range.min_m, range.max_m);
+  return out;
+}
+
+std::vector<float> depth_metric_cpu(std::span<const float> depth, DepthRange range) {
+  std::vector<float> out(depth.size());
+  for (std::size_t i = 0; i < depth.size(); ++i) out[i] = shader::metric_depth(depth[i], range.min_m, range.max_m);
+  return out;
+}
+
+}  // namespace semap::slam

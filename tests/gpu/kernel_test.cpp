@@ -1,0 +1,86 @@
+#include "gpu/embedded_spirv.hpp"
+#include "gpu/kernel.hpp"
+#include "gpu/reduce.hpp"
+#include "support/gpu_fixture.hpp"
+
+#include <gmock/gmock.h>
+
+namespace semap::gpu {
+namespace {
+
+using ::testing::HasSubstr;
+using test::GpuTest;
+
+struct CopyPush {
+  std::uint32_t count;
+};
+
+TEST(EmbeddedSpirv, EveryShaderIsEmbeddedAndValidSpirv) {
+  ASSERT_FALSE(embedded::all_kernels().empty());
+  for (const auto& k : embedded::all_kernels()) {
+    ASSERT_GT(k.word_count, 5u) << k.name;
+    EXPECT_EQ(k.words[0], 0x07230203u) << k.name;
+  }
+  EXPECT_NO_THROW(embedded::spirv("slam/vertex_map"));
+}
+
+TEST(EmbeddedSpirv, UnknownKernelNamesItAndItsStage) {
+  try {
+    embedded::spirv("slam/no_such_kernel");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("slam/no_such_kernel"));
+    EXPECT_THAT(e.what(), HasSubstr("slam/vertex_map"));
+  }
+}
+
+TEST(Reflect, ReadsBindingsPushConstantsAndSpecIds) {
+  const auto copy = reflect(embedded::spirv("gpu/copy"), "gpu/copy");
+  EXPECT_EQ(copy.bindings, 2u);
+  EXPECT_TRUE(copy.has_push_constants);
+  const auto reduce = reflect(embedded::spirv("gpu/reduce"), "gpu/reduce");
+  EXPECT_THAT(reduce.spec_ids, ::testing::Contains(3u));
+  EXPECT_THROW(reflect(std::vector<std::uint32_t>{1, 2, 3, 4, 5, 6}, "junk"), std::runtime_error);
+}
+
+TEST_F(GpuTest, PushConstantMismatchIsAnError) {
+  EXPECT_THROW(Kernel(ctx(), "gpu/copy", 0, linear_workgroup(ctx())), std::invalid_argument);
+  EXPECT_NO_THROW(TypedKernel<CopyPush>(ctx(), "gpu/copy", linear_workgroup(ctx())));
+}
+
+TEST_F(GpuTest, WorkgroupOverTheDeviceLimitIsAnError) {
+  EXPECT_THROW(TypedKernel<CopyPush>(ctx(), "gpu/copy", {ctx().limits().maxComputeWorkGroupInvocations + 1, 1, 1}),
+               std::invalid_argument);
+}
+
+TEST_F(GpuTest, DispatchChecksBindingCountAndRange) {
+  TypedKernel<CopyPush> copy(ctx(), "gpu/copy", linear_workgroup(ctx()));
+  TypedBuffer<std::uint32_t> a(ctx(), 64, "a"), b(ctx(), 64, "b");
+  CommandStream s(ctx());
+  s.begin();
+  EXPECT_THROW(s.dispatch(copy, {reads(a)}, CopyPush{16}, {1, 1, 1}), std::invalid_argument);
+  EXPECT_THROW(s.dispatch(copy, {reads(a), writes(b, 0, 1024)}, CopyPush{16}, {1, 1, 1}), std::out_of_range);
+  s.dispatch(copy, {reads(a), writes(b)}, CopyPush{16}, {1, 1, 1});
+  s.submit();
+  s.wait();
+}
+
+TEST_F(GpuTest, SpecializedWorkgroupSizeIsUsed) {
+  // A copy over 1000 uvec4 with 1 group of 8: the grid-stride loop must still cover it all.
+  TypedKernel<CopyPush> copy(ctx(), "gpu/copy", {8, 1, 1});
+  const std::size_t n = 1000;
+  TypedBuffer<std::uint32_t> a(ctx(), 4 * n, "a"), b(ctx(), 4 * n, "b");
+  std::vector<std::uint32_t> in(4 * n);
+  for (std::size_t i = 0; i < in.size(); ++i) in[i] = static_cast<std::uint32_t>(i * 2654435761u);
+  a.upload(in);
+  b.poison();
+  CommandStream s(ctx());
+  s.begin();
+  s.dispatch(copy, {reads(a), writes(b)}, CopyPush{static_cast<std::uint32_t>(n)}, {1, 1, 1});
+  s.submit();
+  s.wait();
+  EXPECT_EQ(b.download(), in);
+}
+
+}  // namespace
+}  // namespace semap::gpu

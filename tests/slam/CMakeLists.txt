@@ -1,0 +1,2 @@
+semap_add_test(test_slam
+  preprocess_test.cpp)

@@ -1,0 +1,204 @@
+// The first preprocessing kernels against their CPU references (random odd-sized inputs,
+// poisoned outputs) and against analytic geometry (an independent reference).
+#include "slam/depth_metric.hpp"
+#include "slam/depth_pyramid.hpp"
+#include "slam/normal_map.hpp"
+#include "slam/vertex_map.hpp"
+#include "support/compare.hpp"
+#include "support/gpu_fixture.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace semap::slam {
+namespace {
+
+using gpu::TypedBuffer;
+using test::GpuTest;
+
+constexpr ImageSize kOdd{127, 61};
+const glm::vec4 kIntrinsics{262.5f, 262.5f, 63.2f, 30.1f};
+
+// Random depth with holes: ~10% invalid, the rest 0.3..6 m with piecewise-smooth structure.
+std::vector<float> random_depth(ImageSize size, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> d(size.pixels());
+  const float a = 0.3f + 3.0f * u(rng), gx = 0.01f * u(rng), gy = 0.02f * u(rng);
+  for (std::uint32_t y = 0; y < size.height; ++y)
+    for (std::uint32_t x = 0; x < size.width; ++x) {
+      float v = a + gx * x + gy * y + 0.002f * u(rng);
+      if (u(rng) < 0.1f) v = 0.0f;
+      if (u(rng) < 0.05f) v += 0.5f;  // depth edges
+      d[std::size_t{y} * size.width + x] = v;
+    }
+  return d;
+}
+
+template <typename Record>
+void run(gpu::Context& ctx, Record record) {
+  gpu::CommandStream s(ctx);
+  s.begin();
+  record(s);
+  s.submit();
+  s.wait();
+}
+
+TEST_F(GpuTest, DepthMetricFromRawMatchesReference) {
+  std::mt19937 rng(7);
+  std::vector<std::uint16_t> raw(kOdd.pixels());
+  for (auto& r : raw) r = static_cast<std::uint16_t>(rng() % 65536);
+  raw[0] = 0;
+  raw[1] = 65535;
+  raw[2] = 5000;
+  const RawDepthFormat format{5000.0f, 65535};
+  const DepthRange range{0.2f, 10.0f};
+  TypedBuffer<std::uint16_t> in(ctx(), raw.size() + 1, "raw");  // odd pixel count: pad the last word
+  in.upload(raw);
+  TypedBuffer<float> out(ctx(), raw.size(), "depth");
+  out.poison();
+  DepthMetric k(ctx());
+  run(ctx(), [&](auto& s) { k.record_raw(s, in, out, kOdd, format, range); });
+  const auto expected = depth_metric_cpu(raw, format, range);
+  EXPECT_TRUE(test::all_close(out.download(), expected, 0.0f, 1e-6f));
+  EXPECT_EQ(expected[0], 0.0f);
+  EXPECT_EQ(expected[1], 0.0f);
+  EXPECT_FLOAT_EQ(expected[2], 1.0f);
+}
+
+TEST_F(GpuTest, DepthMetricFromFloatMapsNanInfAndRangeToInvalid) {
+  auto d = test::random_floats(kOdd.pixels(), -1.0f, 12.0f, 3);
+  d[0] = std::numeric_limits<float>::quiet_NaN();
+  d[1] = std::numeric_limits<float>::infinity();
+  d[2] = -0.0f;
+  const DepthRange range{0.1f, 8.0f};
+  TypedBuffer<float> in(ctx(), d.size(), "in"), out(ctx(), d.size(), "out");
+  in.upload(d);
+  out.poison();
+  DepthMetric k(ctx());
+  run(ctx(), [&](auto& s) { k.record_float(s, in, out, kOdd, range); });
+  const auto gpu = out.download();
+  EXPECT_TRUE(test::all_close(gpu, depth_metric_cpu(d, range), 0.0f));
+  EXPECT_EQ(gpu[0], 0.0f);
+  EXPECT_EQ(gpu[1], 0.0f);
+  for (float v : gpu) EXPECT_TRUE(v == 0.0f || (v >= range.min_m && v <= range.max_m));
+}
+
+TEST_F(GpuTest, VertexAndNormalMapsMatchReference) {
+  const auto d = random_depth(kOdd, 11);
+  TypedBuffer<float> depth(ctx(), d.size(), "depth");
+  TypedBuffer<glm::vec4> vertices(ctx(), d.size(), "vertices"), normals(ctx(), d.size(), "normals");
+  depth.upload(d);
+  vertices.poison();
+  normals.poison();
+  VertexMap vm(ctx());
+  NormalMap nm(ctx());
+  run(ctx(), [&](auto& s) {
+    vm.record(s, depth, vertices, kOdd, kIntrinsics);
+    nm.record(s, vertices, normals, kOdd);
+  });
+  const auto v_cpu = vertex_map_cpu(d, kOdd, kIntrinsics);
+  EXPECT_TRUE(test::all_close(vertices.download(), v_cpu, 1e-6f, 1e-5f));
+  EXPECT_TRUE(test::all_close(normals.download(), normal_map_cpu(v_cpu, kOdd), 1e-4f, 1e-4f));
+}
+
+// Independent check: a tilted plane n·p = c seen by the camera has vertex map on the plane and
+// normals equal to ±n (facing the camera) everywhere inside.
+TEST_F(GpuTest, PlaneGivesItsAnalyticNormal) {
+  const glm::vec3 n = glm::normalize(glm::vec3(0.3f, -0.2f, -1.0f));
+  const float c = -2.0f;  // plane n·p = c, p = t·ray
+  std::vector<float> d(kOdd.pixels());
+  for (std::uint32_t y = 0; y < kOdd.height; ++y)
+    for (std::uint32_t x = 0; x < kOdd.width; ++x) {
+      const glm::vec3 ray((x - kIntrinsics.z) / kIntrinsics.x, (y - kIntrinsics.w) / kIntrinsics.y, 1.0f);
+      d[std::size_t{y} * kOdd.width + x] = c / glm::dot(n, ray);  // z of the hit point
+    }
+  TypedBuffer<float> depth(ctx(), d.size(), "depth");
+  TypedBuffer<glm::vec4> vertices(ctx(), d.size(), "vertices"), normals(ctx(), d.size(), "normals");
+  depth.upload(d);
+  normals.poison();
+  VertexMap vm(ctx());
+  NormalMap nm(ctx());
+  run(ctx(), [&](auto& s) {
+    vm.record(s, depth, vertices, kOdd, kIntrinsics);
+    nm.record(s, vertices, normals, kOdd);
+  });
+  const auto v = vertices.download();
+  const auto nn = normals.download();
+  for (std::uint32_t y = 1; y + 1 < kOdd.height; ++y)
+    for (std::uint32_t x = 1; x + 1 < kOdd.width; ++x) {
+      const std::size_t i = std::size_t{y} * kOdd.width + x;
+      ASSERT_NEAR(glm::dot(glm::vec3(v[i]), n), c, 1e-4f) << x << "," << y;
+      ASSERT_EQ(nn[i].w, 1.0f);
+      ASSERT_NEAR(glm::dot(glm::vec3(nn[i]), n), 1.0f, 1e-4f) << x << "," << y;  // n faces the camera (n_z < 0)
+    }
+  EXPECT_EQ(nn[0].w, 0.0f);  // border
+}
+
+TEST_F(GpuTest, DepthPyramidMatchesReferenceOnOddSizes) {
+  for (const ImageSize in : {kOdd, ImageSize{320, 240}, ImageSize{3, 5}}) {
+    const auto d = random_depth(in, in.width);
+    TypedBuffer<float> a(ctx(), d.size(), "level0"), b(ctx(), in.half().pixels(), "level1");
+    a.upload(d);
+    b.poison();
+    DepthPyramid k(ctx(), 0.03f);
+    run(ctx(), [&](auto& s) { k.record(s, a, b, in); });
+    EXPECT_TRUE(test::all_close(b.download(), depth_pyramid_cpu(d, in, 0.03f), 1e-6f, 1e-6f)) << in.width;
+  }
+}
+
+TEST(DepthPyramidRule, DoesNotBlendAcrossEdgesOrInvalid) {
+  const std::vector<float> d = {1.0f, 1.02f, 0.0f, 3.0f,  //
+                                1.0f, 2.0f, 3.0f, 3.0f};
+  const auto out = depth_pyramid_cpu(d, {4, 2}, 0.03f);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_NEAR(out[0], (1.0f + 1.02f + 1.0f) / 3.0f, 1e-6f);  // 2.0 is across an edge
+  EXPECT_EQ(out[1], 0.0f);                                    // reference pixel invalid
+}
+
+// A real Kinect frame through the GPU chain, compared with the CPU chain.
+TEST_F(GpuTest, RealTumFrameMatchesReference) {
+  const auto data = test::data_dir();
+  if (!data) GTEST_SKIP() << test::data_dir_hint();
+  const auto file = *data / "tum-pairs" / "pair1" / "dep_prev.png";
+  const cv::Mat raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(raw.empty()) << file;
+  ASSERT_EQ(raw.type(), CV_16UC1);
+  const ImageSize size{static_cast<std::uint32_t>(raw.cols), static_cast<std::uint32_t>(raw.rows)};
+  std::vector<std::uint16_t> r(raw.begin<std::uint16_t>(), raw.end<std::uint16_t>());
+  const RawDepthFormat format{5000.0f, 0};
+  const DepthRange range{0.1f, 8.0f};
+  const glm::vec4 k{525.0f, 525.0f, 319.5f, 239.5f};
+  TypedBuffer<std::uint16_t> in(ctx(), r.size(), "raw");
+  in.upload(r);
+  TypedBuffer<float> depth(ctx(), r.size(), "depth"), half(ctx(), size.half().pixels(), "half");
+  TypedBuffer<glm::vec4> vertices(ctx(), r.size(), "vertices"), normals(ctx(), r.size(), "normals");
+  depth.poison();
+  half.poison();
+  normals.poison();
+  DepthMetric dm(ctx());
+  VertexMap vm(ctx());
+  NormalMap nm(ctx());
+  DepthPyramid pyr(ctx());
+  run(ctx(), [&](auto& s) {
+    dm.record_raw(s, in, depth, size, format, range);
+    vm.record(s, depth, vertices, size, k);
+    nm.record(s, vertices, normals, size);
+    pyr.record(s, depth, half, size);
+  });
+  const auto d_cpu = depth_metric_cpu(r, format, range);
+  EXPECT_TRUE(test::all_close(depth.download(), d_cpu, 0.0f, 1e-6f));
+  const auto v_cpu = vertex_map_cpu(d_cpu, size, k);
+  EXPECT_TRUE(test::all_close(vertices.download(), v_cpu, 1e-6f, 1e-5f));
+  EXPECT_TRUE(test::all_close(normals.download(), normal_map_cpu(v_cpu, size), 1e-3f, 1e-3f));
+  EXPECT_TRUE(test::all_close(half.download(), depth_pyramid_cpu(d_cpu, size), 1e-6f, 1e-6f));
+  std::size_t valid = 0;
+  for (float v : d_cpu) valid += v > 0;
+  EXPECT_GT(valid, r.size() / 2);  // a real frame is mostly valid
+}
+
+}  // namespace
+}  // namespace semap::slam

@@ -1,0 +1,29 @@
+// GPU tests run on one shared Context per test program, created with the Khronos validation
+// layer and synchronization validation. Every test using GpuTest fails if the layer printed
+// anything while it ran.
+#pragma once
+
+#include "gpu/context.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <optional>
+
+namespace semap::test {
+
+gpu::Context& gpu_context();
+
+class GpuTest : public ::testing::Test {
+protected:
+  void SetUp() override;
+  void TearDown() override;
+  gpu::Context& ctx() { return gpu_context(); }
+};
+
+// The real RGB-D data: $SEMAP_DATA, else ../shared/data beside the project root. Empty when
+// absent (tests then GTEST_SKIP with a message naming where they looked).
+std::optional<std::filesystem::path> data_dir();
+std::string data_dir_hint();
+
+}  // namespace semap::test

@@ -1,0 +1,54 @@
+// Command-line options: `--name value`, `--name=value`, flags and positionals, with errors that
+// name the option. Every option a command reads is declared with its help text, so `--help`
+// and unknown-option errors come from the same table.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace semap::cli {
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Args {
+public:
+  Args(std::string command, std::string usage, std::span<const std::string> argv);
+
+  // Declare and read. A missing option gives the default; a malformed value throws UsageError.
+  std::string text(const std::string& name, const std::string& fallback, const std::string& help);
+  std::optional<std::string> optional_text(const std::string& name, const std::string& help);
+  long integer(const std::string& name, long fallback, const std::string& help, long min, long max);
+  double real(const std::string& name, double fallback, const std::string& help, double min, double max);
+  bool flag(const std::string& name, const std::string& help);
+  // Positionals in order; `required` ones must be present. Declare flags before positionals:
+  // "--flag word" is only known to be a flag and a positional once the flag is declared.
+  std::optional<std::string> positional(const std::string& name, const std::string& help, bool required = false);
+
+  // True when --help was given: print help() and exit 0.
+  bool help_requested() const { return help_; }
+  std::string help() const;
+  // Throws UsageError for options or positionals that no declaration consumed.
+  void finish() const;
+
+private:
+  struct Declared {
+    std::string name, help, fallback;
+    bool is_flag = false, is_positional = false;
+  };
+  std::optional<std::string> take(const std::string& name);
+
+  std::string command_, usage_;
+  std::vector<std::pair<std::string, std::optional<std::string>>> options_;  // name, value
+  std::vector<bool> used_;
+  std::vector<std::string> positionals_;
+  std::size_t positional_used_ = 0;
+  std::vector<Declared> declared_;
+  bool help_ = false;
+};
+
+}  // namespace semap::cli
