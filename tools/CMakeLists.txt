@@ -1,7 +1,6 @@
-add_executable(semap_cli
-  semap/args.cpp
-  semap/main.cpp
-  semap/devices.cpp)
+# The `semap` program: every tools/semap/*.cpp is part of it; each sub-command registers itself.
+file(GLOB semap_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/semap/*.cpp)
+add_executable(semap_cli ${semap_cli_sources})
 set_target_properties(semap_cli PROPERTIES OUTPUT_NAME semap RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(semap_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(semap_cli PRIVATE semap)
