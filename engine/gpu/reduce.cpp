@@ -1,6 +1,5 @@
 #include "gpu/reduce.hpp"
 
-#include <bit>
 #include <stdexcept>
 
 namespace semap::gpu {
@@ -9,9 +8,11 @@ namespace {
 // Checked before the pipeline is built: an invalid K would make invalid SPIR-V after specialisation.
 std::uint32_t checked_k(const Context& ctx, std::uint32_t k, std::uint32_t workgroup) {
   if (k == 0 || k > 64) throw std::invalid_argument("reduce: vector length " + std::to_string(k) + " not in 1..64");
-  if (!std::has_single_bit(workgroup)) throw std::invalid_argument("reduce: workgroup must be a power of two");
-  if (std::size_t{workgroup} * k * 4 > ctx.limits().maxComputeSharedMemorySize)
-    throw std::invalid_argument("reduce: workgroup × K floats exceed the device's shared memory");
+  if (workgroup < k)
+    throw std::invalid_argument("reduce: workgroup " + std::to_string(workgroup) + " smaller than the vector length " +
+                                std::to_string(k));
+  if (std::size_t{workgroup} * 4 > ctx.limits().maxComputeSharedMemorySize)
+    throw std::invalid_argument("reduce: workgroup exceeds the device's shared memory");
   return k;
 }
 
@@ -30,8 +31,8 @@ void Reduce::record(CommandStream& stream, const Buffer& input, std::uint32_t ro
   if (row_stride < k_) throw std::invalid_argument("reduce: row stride below the vector length");
   if (rows > 0)
     input.check_range(0, ((std::size_t{first_row} + rows - 1) * row_stride + k_) * sizeof(float), "reduce input");
-  const std::uint32_t wg = kernel_.workgroup().x;
-  const std::uint32_t groups = std::max(1u, std::min(max_groups_, (rows + wg - 1) / wg));
+  const std::uint32_t rows_per_step = kernel_.workgroup().x / k_;
+  const std::uint32_t groups = std::max(1u, std::min(max_groups_, (rows + rows_per_step - 1) / rows_per_step));
   const ReducePush first{rows, row_stride, first_row, 0};
   stream.dispatch(kernel_, {reads(input), writes(partials_, 0, std::size_t{groups} * k_ * 4)}, first,
                   {groups, 1, 1});

@@ -21,8 +21,8 @@ struct ReducePush {
 
 class Reduce {
 public:
-  // k: vector length (1..64); workgroup: a power of two; max_groups bounds the partials.
-  Reduce(Context& ctx, std::uint32_t k, std::uint32_t workgroup = 64, std::uint32_t max_groups = 128);
+  // k: vector length (1..64, at most the workgroup size); max_groups bounds the partials.
+  Reduce(Context& ctx, std::uint32_t k, std::uint32_t workgroup = 64, std::uint32_t max_groups = 256);
 
   std::uint32_t k() const { return k_; }
   // Records sums of rows [first_row, first_row + rows) of `input` (row_stride floats apart)

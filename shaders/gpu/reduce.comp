@@ -2,10 +2,12 @@
 // Sums of fixed-length float vectors: rows[M][K] -> sums[groups][K], one partial sum per
 // workgroup. Run twice (the second time over the partials with one group) for a total.
 // The building block of every reduction in semap (ICP normal equations, statistics).
-// Workgroup size must be a power of two (the host checks).
-
+//
+// Layout for SIMD devices (lavapipe runs 8 lanes per subgroup on the CPU): the workgroup
+// covers R = WG / K whole rows at a time, lane l summing component l % K of row l / K, so
+// neighbouring lanes read neighbouring floats. One barrier, then K lanes fold the R partials.
 layout(local_size_x_id = 0) in;
-layout(constant_id = 3) const uint K = 1;  // vector length
+layout(constant_id = 3) const uint K = 1;  // vector length, 1..WG
 
 layout(std430, binding = 0) readonly buffer Rows { float rows[]; };
 layout(std430, binding = 1) writeonly buffer Sums { float sums[]; };
@@ -16,26 +18,24 @@ layout(push_constant) uniform Push {
   uint pad0;
 } p;
 
-shared float partial[gl_WorkGroupSize.x * K];
+shared float partial[gl_WorkGroupSize.x];
 
 void main() {
   const uint lane = gl_LocalInvocationID.x;
-  const uint wg = gl_WorkGroupSize.x;
-  const uint stride = wg * gl_NumWorkGroups.x;
-  for (uint k = 0u; k < K; ++k) partial[lane * K + k] = 0.0f;
-  // Grid-stride accumulation: each invocation sums every stride-th row.
-  for (uint r = gl_GlobalInvocationID.x; r < p.row_count; r += stride) {
-    const uint base = (p.first_row + r) * p.row_stride;
-    for (uint k = 0u; k < K; ++k) partial[lane * K + k] += rows[base + k];
+  const uint R = gl_WorkGroupSize.x / K;  // rows per step of one workgroup
+  const uint component = lane % K;
+  const uint row_in_step = lane / K;
+  float acc = 0.0f;
+  if (row_in_step < R) {
+    const uint step = R * gl_NumWorkGroups.x;
+    for (uint r = gl_WorkGroupID.x * R + row_in_step; r < p.row_count; r += step)
+      acc += rows[(p.first_row + r) * p.row_stride + component];
   }
+  partial[lane] = acc;
   barrier();
-  // Tree over the workgroup: pairwise sums keep float rounding error at O(log n).
-  for (uint s = wg / 2u; s > 0u; s >>= 1u) {
-    if (lane < s)
-      for (uint k = 0u; k < K; ++k) partial[lane * K + k] += partial[(lane + s) * K + k];
-    barrier();
-  }
   if (lane < K) {
-    for (uint k = lane; k < K; k += wg) sums[gl_WorkGroupID.x * K + k] = partial[k];
+    float sum = 0.0f;
+    for (uint j = 0u; j < R; ++j) sum += partial[j * K + lane];
+    sums[gl_WorkGroupID.x * K + lane] = sum;
   }
 }

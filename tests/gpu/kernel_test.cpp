@@ -66,7 +66,8 @@ TEST_F(GpuTest, DispatchChecksBindingCountAndRange) {
 }
 
 TEST_F(GpuTest, SpecializedWorkgroupSizeIsUsed) {
-  // A copy over 1000 uvec4 with 1 group of 8: the grid-stride loop must still cover it all.
+  // 1000 uvec4 copied by exactly ceil(1000 / 8) groups of 8: a workgroup size other than 8
+  // would leave words uncopied (smaller) or is caught by the bounds check (larger).
   TypedKernel<CopyPush> copy(ctx(), "gpu/copy", {8, 1, 1});
   const std::size_t n = 1000;
   TypedBuffer<std::uint32_t> a(ctx(), 4 * n, "a"), b(ctx(), 4 * n, "b");
@@ -76,7 +77,8 @@ TEST_F(GpuTest, SpecializedWorkgroupSizeIsUsed) {
   b.poison();
   CommandStream s(ctx());
   s.begin();
-  s.dispatch(copy, {reads(a), writes(b)}, CopyPush{static_cast<std::uint32_t>(n)}, {1, 1, 1});
+  EXPECT_EQ(copy.groups_for(n)[0], 125u);
+  s.dispatch(copy, {reads(a), writes(b)}, CopyPush{static_cast<std::uint32_t>(n)}, copy.groups_for(n));
   s.submit();
   s.wait();
   EXPECT_EQ(b.download(), in);

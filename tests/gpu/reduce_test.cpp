@@ -42,12 +42,12 @@ TEST_P(ReduceTest, MatchesTheDoublePrecisionSums) {
 INSTANTIATE_TEST_SUITE_P(OddSizes, ReduceTest,
                          ::testing::Values(ReduceCase{1, 1, 0, 64}, ReduceCase{3, 7, 0, 64},
                                            ReduceCase{27, 1001, 0, 64}, ReduceCase{29, 76799, 32, 64},
-                                           ReduceCase{5, 123457, 0, 128}, ReduceCase{8, 333, 0, 8}));
+                                           ReduceCase{5, 123457, 0, 128}, ReduceCase{8, 333, 0, 8}, ReduceCase{29, 1000, 29, 48}, ReduceCase{64, 99, 64, 64}));
 
 TEST_F(GpuTest, ReduceRejectsBadShapes) {
   EXPECT_THROW(Reduce(ctx(), 0), std::invalid_argument);
   EXPECT_THROW(Reduce(ctx(), 65), std::invalid_argument);
-  EXPECT_THROW(Reduce(ctx(), 4, 48), std::invalid_argument);
+  EXPECT_THROW(Reduce(ctx(), 29, 16), std::invalid_argument);
   Reduce r(ctx(), 4);
   TypedBuffer<float> input(ctx(), 40, "rows"), out(ctx(), 4, "sums");
   CommandStream s(ctx());

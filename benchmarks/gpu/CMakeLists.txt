@@ -1,0 +1,1 @@
+semap_add_benchmark(bench_gpu gpu_bench.cpp)
