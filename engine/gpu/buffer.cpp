@@ -57,7 +57,8 @@ Buffer::Buffer(Context& ctx, std::size_t bytes, std::string name, MemoryUse use)
   SEMAP_VK(vkBindBufferMemory(ctx.device(), buffer_, memory_, 0));
 
   const auto flags = ctx.memory_properties().memoryTypes[type].propertyFlags;
-  if (flags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) {
+  const bool staged = use == MemoryUse::device && ctx.force_staging();
+  if ((flags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) && !staged) {
     coherent_ = flags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
     SEMAP_VK(vkMapMemory(ctx.device(), memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
   }

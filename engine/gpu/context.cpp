@@ -157,7 +157,16 @@ std::vector<DeviceInfo> enumerate_devices(VkInstance instance) {
   return infos;
 }
 
-Context::Context(const ContextConfig& config) : on_message_(config.on_validation_message) {
+std::filesystem::path default_pipeline_cache_path() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+    return std::filesystem::path(xdg) / "semap" / "pipeline-cache.bin";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::filesystem::path(home) / ".cache" / "semap" / "pipeline-cache.bin";
+  return {};
+}
+
+Context::Context(const ContextConfig& config)
+    : force_staging_(config.force_staging), on_message_(config.on_validation_message) {
   create_instance(config);
   try {
     choose_device(config);

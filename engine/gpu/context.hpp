@@ -29,7 +29,13 @@ struct ContextConfig {
   std::filesystem::path pipeline_cache;
   // Called for every validation message (warning or error) in addition to collecting it.
   std::function<void(std::string_view)> on_validation_message;
+  // Never map device buffers, so host access always goes through staging copies, as on a
+  // discrete GPU without host-visible device memory (tests use it to cover that path).
+  bool force_staging = false;
 };
+
+// $XDG_CACHE_HOME/semap/pipeline-cache.bin (or ~/.cache/...); empty if neither is set.
+std::filesystem::path default_pipeline_cache_path();
 
 struct QueueInfo {
   std::uint32_t family = 0;
@@ -101,6 +107,7 @@ public:
   std::vector<std::string> validation_messages() const;
   void clear_validation_messages();
   bool validation_enabled() const { return validation_; }
+  bool force_staging() const { return force_staging_; }
 
   // Bytes currently allocated from device memory by semap's buffers.
   std::uint64_t allocated_bytes() const { return static_cast<std::uint64_t>(allocated_bytes_.load()); }
@@ -132,6 +139,7 @@ private:
   Handle<VkPipelineCache> pipeline_cache_;
   std::filesystem::path pipeline_cache_path_;
   bool validation_ = false;
+  bool force_staging_ = false;
   std::function<void(std::string_view)> on_message_;
   mutable std::mutex messages_mutex_;
   std::vector<std::string> messages_;

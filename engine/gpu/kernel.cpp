@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 namespace semap::gpu {
@@ -65,10 +66,13 @@ Kernel::Kernel(Context& ctx, std::string_view name, std::uint32_t push_bytes, Wo
                                 std::to_string(limits.maxPushConstantsSize));
   if (workgroup.x > limits.maxComputeWorkGroupSize[0] || workgroup.y > limits.maxComputeWorkGroupSize[1] ||
       workgroup.z > limits.maxComputeWorkGroupSize[2] ||
-      workgroup.invocations() > limits.maxComputeWorkGroupInvocations || workgroup.invocations() == 0)
-    throw std::invalid_argument("kernel '" + name_ + "': workgroup " + std::to_string(workgroup.x) +
-                                "x" + std::to_string(workgroup.y) + "x" + std::to_string(workgroup.z) +
-                                " exceeds the device's limits");
+      workgroup.invocations() > limits.maxComputeWorkGroupInvocations || workgroup.invocations() == 0) {
+    // Built with a stream: GCC 12 warns falsely (-Wrestrict, PR105329) on the operator+ chain.
+    std::ostringstream msg;
+    msg << "kernel '" << name_ << "': workgroup " << workgroup.x << "x" << workgroup.y << "x" << workgroup.z
+        << " exceeds the device's limits";
+    throw std::invalid_argument(msg.str());
+  }
   const VkDevice dev = ctx.device();
 
   VkShaderModuleCreateInfo mi{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};

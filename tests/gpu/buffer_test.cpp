@@ -3,6 +3,7 @@
 
 #include <gmock/gmock.h>
 
+#include <cmath>
 #include <numeric>
 
 namespace semap::gpu {
@@ -54,6 +55,28 @@ TEST_F(GpuTest, AllocationsAreCounted) {
     EXPECT_GE(ctx().allocated_bytes(), before + (1 << 20));
   }
   EXPECT_EQ(ctx().allocated_bytes(), before);
+}
+
+// The staging path (discrete GPUs without host-visible device memory), forced on any device.
+TEST(BufferStaging, RoundTripsAndPoisonsThroughStagingCopies) {
+  ContextConfig config;
+  config.validation = config.synchronization_validation = true;
+  config.force_staging = true;
+  Context staged(config);
+  TypedBuffer<float> b(staged, 777, "staged");
+  EXPECT_FALSE(b.raw().host_mapped());
+  std::vector<float> in(777);
+  std::iota(in.begin(), in.end(), 0.5f);
+  b.upload(in);
+  EXPECT_EQ(b.download(), in);
+  std::vector<float> part(3, -1.0f), back(3);
+  b.upload(part, 500);
+  b.download(back, 499);
+  EXPECT_EQ(back[0], 499.5f);
+  EXPECT_EQ(back[1], -1.0f);
+  b.poison();
+  for (float v : b.download()) EXPECT_TRUE(std::isnan(v));
+  EXPECT_TRUE(staged.validation_messages().empty()) << staged.validation_messages().front();
 }
 
 }  // namespace

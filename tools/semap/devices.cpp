@@ -28,6 +28,7 @@ int devices(std::span<const std::string> argv) {
   semap::gpu::ContextConfig config;
   config.device = device;
   config.validation = config.synchronization_validation = validation;
+  config.pipeline_cache = semap::gpu::default_pipeline_cache_path();
   semap::gpu::Context ctx(config);
 
   std::cout << "Vulkan devices:\n";

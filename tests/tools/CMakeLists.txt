@@ -1,0 +1,17 @@
+# The `semap` program as a user runs it: exit codes and the messages they read.
+function(semap_cli_test name)
+  cmake_parse_arguments(T "" "EXPECT;ENV" "ARGS" ${ARGN})
+  add_test(NAME ${name} COMMAND semap_cli ${T_ARGS})
+  set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${T_EXPECT}")
+  if(T_ENV)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${T_ENV}")
+  endif()
+endfunction()
+
+semap_cli_test(cli_devices_lists_features ARGS devices --validation EXPECT "chosen: .*float atomics")
+semap_cli_test(cli_devices_unknown_name ARGS devices ENV SEMAP_DEVICE=nonexistent
+               EXPECT "SEMAP_DEVICE='nonexistent' matches no Vulkan device; devices:.*llvmpipe")
+semap_cli_test(cli_devices_llvmpipe ARGS devices ENV SEMAP_DEVICE=llvmpipe EXPECT "chosen: llvmpipe")
+semap_cli_test(cli_unknown_command ARGS frobnicate EXPECT "unknown command 'frobnicate'")
+semap_cli_test(cli_unknown_option ARGS devices --colour EXPECT "unknown option --colour")
+semap_cli_test(cli_devices_help ARGS devices --help EXPECT "usage: semap devices")
