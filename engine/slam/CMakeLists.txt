@@ -1,5 +1,13 @@
 target_sources(semap PRIVATE
+  bilateral.cpp
+  dense_slam.cpp
   depth_metric.cpp
   depth_pyramid.cpp
+  icp_reduce.cpp
+  intensity.cpp
+  intensity_gradient.cpp
   normal_map.cpp
+  preprocess.cpp
+  surfel_map.cpp
+  tracker.cpp
   vertex_map.cpp)

@@ -1,0 +1,33 @@
+// Kernel slam/bilateral: edge-preserving smoothing of metric depth ahead of the pyramid.
+#pragma once
+
+#include "gpu/command_stream.hpp"
+#include "slam/image_size.hpp"
+#include "slam/slam_params.hpp"
+
+#include <span>
+#include <vector>
+
+namespace semap::slam {
+
+struct BilateralConfig {
+  int radius = 2;             // 5×5 window
+  float sigma_space_px = 2.0f;
+  float sigma_depth_m = 0.02f;
+};
+
+class Bilateral {
+public:
+  explicit Bilateral(gpu::Context& ctx, BilateralConfig config = {});
+  void record(gpu::CommandStream& s, const gpu::Buffer& depth_in, gpu::Buffer& depth_out, ImageSize size) const;
+  const BilateralConfig& config() const { return config_; }
+
+private:
+  gpu::TypedKernel<shader::BilateralParams> kernel_;
+  BilateralConfig config_;
+};
+
+shader::BilateralParams bilateral_params(const BilateralConfig& c, ImageSize size);
+std::vector<float> bilateral_cpu(std::span<const float> depth, ImageSize size, BilateralConfig config = {});
+
+}  // namespace semap::slam

@@ -1,0 +1,90 @@
+#include "slam/dense_slam.hpp"
+
+namespace semap::slam {
+
+DenseSlam::DenseSlam(gpu::Context& ctx, ImageSize size, glm::vec4 intrinsics, SlamConfig config,
+                     const Eigen::Isometry3d& initial_pose)
+    : ctx_(ctx),
+      config_(config),
+      preprocess_(ctx, size, intrinsics, config.preprocess),
+      tracker_(ctx, config.tracker),
+      map_(ctx, size, intrinsics, config.map),
+      model_(ctx, size, intrinsics),
+      stream_(ctx),
+      stats_(config.warmup_frames),
+      last_good_(initial_pose),
+      initial_(initial_pose) {}
+
+void DenseSlam::collect(gpu::CommandStream& s) {
+  frame_times_.insert(frame_times_.end(), s.timings().begin(), s.timings().end());
+}
+
+FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const std::uint32_t> rgba) {
+  FrameResult r;
+  r.frame = frame_;
+  frame_times_.clear();
+  preprocess_.upload(depth_m, rgba);
+  std::size_t valid = 0;
+  for (float d : depth_m) valid += d >= config_.preprocess.range.min_m && d <= config_.preprocess.range.max_m;
+
+  stream_.begin();
+  stream_.begin_stage("preprocess");
+  preprocess_.record(stream_);
+  stream_.end_stage();
+  if (frame_ == 0) {
+    r.pose = initial_;
+    r.tracked = true;
+  } else {
+    const Eigen::Isometry3d guess = config_.constant_velocity ? last_good_ * velocity_ : last_good_;
+    r.tracking = tracker_.track(stream_, preprocess_, model_, last_good_, guess, valid,
+                                [this](gpu::CommandStream& s) { collect(s); });
+    r.tracked = r.tracking.ok;
+    if (r.tracked) {
+      velocity_ = last_good_.inverse() * r.tracking.pose;
+      r.pose = r.tracking.pose;
+    } else {
+      ++failures_;
+      velocity_ = Eigen::Isometry3d::Identity();
+      r.pose = last_good_;
+    }
+    if (r.tracked) stream_.begin();
+  }
+  if (r.tracked) {
+    const glm::mat4 c2w = to_glm(r.pose);
+    stream_.begin_stage("fusion");
+    if (config_.map.cleanup_interval > 0 && frame_ > 0 && frame_ % config_.map.cleanup_interval == 0)
+      map_.record_cleanup(stream_, frame_);
+    const auto& l0 = preprocess_.level(0);
+    map_.record_fuse(stream_, l0.vertices, l0.normals, preprocess_.color(), c2w, frame_);
+    stream_.end_stage();
+    stream_.begin_stage("rendering");
+    map_.record_render(stream_, model_, glm::inverse(c2w), 0.0f, config_.render_footprint_px);
+    stream_.end_stage();
+    stream_.submit();
+    stream_.wait();
+    collect(stream_);
+    map_.sync();
+    last_good_ = r.pose;
+    r.fused = true;
+  }
+  stats_.add_frame(frame_times_);
+  trajectory_.push_back(r.pose);
+  ++frame_;
+  return r;
+}
+
+std::vector<std::uint8_t> DenseSlam::render_view(const Eigen::Isometry3d& camera_to_world, RenderTarget& target,
+                                                 float min_conf) {
+  stream_.begin();
+  map_.record_render(stream_, target, glm::inverse(to_glm(camera_to_world)), min_conf, 3.0f);
+  stream_.submit();
+  stream_.wait();
+  const auto colors = target.colors.download();
+  std::vector<std::uint8_t> rgb(colors.size() * 3, 0);
+  for (std::size_t i = 0; i < colors.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      rgb[3 * i + c] = static_cast<std::uint8_t>(std::clamp(colors[i][c], 0.0f, 1.0f) * 255.0f + 0.5f);
+  return rgb;
+}
+
+}  // namespace semap::slam

@@ -1,0 +1,78 @@
+// The dense SLAM loop of one sequence: preprocess, track against the map rendered at the last
+// good pose (constant-velocity guess), fuse when tracking succeeded, render the model for the
+// next frame. Failed frames keep the last good pose, are not fused and are counted; tracking
+// resumes from the last good pose, so it recovers once the camera sees mapped space again.
+#pragma once
+
+#include "gpu/stage_statistics.hpp"
+#include "slam/preprocess.hpp"
+#include "slam/surfel_map.hpp"
+#include "slam/tracker.hpp"
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace semap::slam {
+
+struct SlamConfig {
+  PreprocessConfig preprocess{};
+  TrackerConfig tracker{};
+  SurfelMapConfig map{};
+  bool constant_velocity = true;
+  float render_footprint_px = 2.0f;  // model maps: splat disc radius cap
+  std::size_t warmup_frames = 5;     // left out of the stage medians
+};
+
+struct FrameResult {
+  std::uint32_t frame = 0;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // camera-to-world (last good pose on failure)
+  bool tracked = false;  // the first frame counts as tracked (it defines the map)
+  bool fused = false;
+  TrackResult tracking;
+};
+
+class DenseSlam {
+public:
+  DenseSlam(gpu::Context& ctx, ImageSize size, glm::vec4 intrinsics, SlamConfig config = {},
+            const Eigen::Isometry3d& initial_pose = Eigen::Isometry3d::Identity());
+
+  // One RGB-D frame: depth in metres (0 invalid), colour as RGBA8 words (slam::pack_rgba).
+  FrameResult process(std::span<const float> depth_m, std::span<const std::uint32_t> rgba);
+
+  std::uint32_t frames() const { return frame_; }
+  std::uint32_t failures() const { return failures_; }
+  const std::vector<Eigen::Isometry3d>& trajectory() const { return trajectory_; }
+  const gpu::StageStatistics& stage_statistics() const { return stats_; }
+  SurfelMap& map() { return map_; }
+  const SlamConfig& config() const { return config_; }
+  gpu::Context& context() { return ctx_; }
+
+  // A picture of the map (stable surfels) from `camera_to_world`: RGB bytes, size of `target`.
+  std::vector<std::uint8_t> render_view(const Eigen::Isometry3d& camera_to_world, RenderTarget& target,
+                                        float min_conf);
+
+private:
+  void collect(gpu::CommandStream& s);
+
+  gpu::Context& ctx_;
+  SlamConfig config_;
+  Preprocess preprocess_;
+  Tracker tracker_;
+  SurfelMap map_;
+  RenderTarget model_;
+  gpu::CommandStream stream_;
+  gpu::StageStatistics stats_;
+  std::vector<gpu::StageTime> frame_times_;
+  Eigen::Isometry3d last_good_;
+  Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d initial_;
+  std::uint32_t frame_ = 0;
+  std::uint32_t failures_ = 0;
+  std::vector<Eigen::Isometry3d> trajectory_;
+};
+
+}  // namespace semap::slam

@@ -1,0 +1,112 @@
+#include "slam/icp_reduce.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace semap::shader {
+#include "common/camera.glsl"
+#include "common/tracking.glsl"
+}
+
+namespace semap::slam {
+namespace {
+
+template <typename T>
+IcpSystem unpack(std::span<const T> s) {
+  IcpSystem sys;
+  int k = 0;
+  for (int a = 0; a < 6; ++a)
+    for (int b = a; b < 6; ++b) sys.H(a, b) = sys.H(b, a) = s[k++];
+  for (int a = 0; a < 6; ++a) sys.b(a) = s[21 + a];
+  sys.error = s[27];
+  sys.inliers = s[28];
+  return sys;
+}
+
+void add_row(std::array<double, kIcpRowFloats>& acc, const shader::JacobianRow& row, double w) {
+  const double j[6] = {row.jt.x, row.jt.y, row.jt.z, row.jr.x, row.jr.y, row.jr.z};
+  int k = 0;
+  for (int a = 0; a < 6; ++a)
+    for (int b = a; b < 6; ++b) acc[k++] += w * j[a] * j[b];
+  for (int a = 0; a < 6; ++a) acc[21 + a] += w * j[a] * row.r;
+}
+
+glm::vec4 sample_gradient(const IcpModelCpu& m, glm::vec2 uv) {
+  const int x0 = int(std::floor(uv.x)), y0 = int(std::floor(uv.y));
+  if (x0 < 0 || y0 < 0 || x0 + 1 >= int(m.size.width) || y0 + 1 >= int(m.size.height)) return glm::vec4(0.0f);
+  const glm::vec2 f = uv - glm::vec2(x0, y0);
+  const std::size_t base = std::size_t(y0) * m.size.width + x0;
+  const glm::vec4 g00 = m.gradient[base], g10 = m.gradient[base + 1];
+  const glm::vec4 g01 = m.gradient[base + m.size.width], g11 = m.gradient[base + m.size.width + 1];
+  if (g00.w == 0.0f || g10.w == 0.0f || g01.w == 0.0f || g11.w == 0.0f) return glm::vec4(0.0f);
+  return glm::mix(glm::mix(g00, g10, f.x), glm::mix(g01, g11, f.x), f.y);
+}
+
+}  // namespace
+
+IcpSystem unpack_icp_system(std::span<const float> sums) { return unpack(sums); }
+IcpSystem unpack_icp_system(std::span<const double> sums) { return unpack(sums); }
+
+IcpReduce::IcpReduce(gpu::Context& ctx, float photometric_huber, std::uint32_t max_groups)
+    : kernel_(ctx, "slam/icp_reduce", gpu::linear_workgroup(ctx), gpu::SpecConstants().add(photometric_huber)),
+      reduce_(ctx, kIcpRowFloats),
+      partials_(ctx, std::size_t{max_groups} * kIcpRowFloats * sizeof(float), "icp partials"),
+      max_groups_(max_groups),
+      photometric_huber_(photometric_huber) {
+  const auto wg = kernel_.workgroup().x;
+  if (wg & (wg - 1)) throw std::invalid_argument("slam/icp_reduce: workgroup size must be a power of two");
+}
+
+void IcpReduce::record(gpu::CommandStream& s, const IcpFrame& frame, const IcpModel& model,
+                       const shader::IcpParams& params, gpu::Buffer& out, std::size_t out_offset_floats) {
+  frame.vertices.check_range(0, frame.size.pixels() * 16, "slam/icp_reduce frame vertices");
+  frame.normals.check_range(0, frame.size.pixels() * 16, "slam/icp_reduce frame normals");
+  frame.intensity.check_range(0, frame.size.pixels() * 4, "slam/icp_reduce frame intensity");
+  model.vertices.check_range(0, model.size.pixels() * 16, "slam/icp_reduce model vertices");
+  model.normals.check_range(0, model.size.pixels() * 16, "slam/icp_reduce model normals");
+  model.gradient.check_range(0, model.size.pixels() * 16, "slam/icp_reduce model gradient");
+  const std::uint32_t wg = kernel_.workgroup().x;
+  const auto pixels = static_cast<std::uint32_t>(frame.size.pixels());
+  const std::uint32_t groups = std::max(1u, std::min(max_groups_, (pixels + wg - 1) / wg));
+  s.dispatch(kernel_,
+             {gpu::reads(frame.vertices), gpu::reads(frame.normals), gpu::reads(frame.intensity),
+              gpu::reads(model.vertices), gpu::reads(model.normals), gpu::reads(model.gradient),
+              gpu::writes(partials_, 0, std::size_t{groups} * kIcpRowFloats * 4)},
+             params, {groups, 1, 1});
+  reduce_.record_final(s, partials_, groups, out, out_offset_floats);
+}
+
+std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const IcpModelCpu& model,
+                                                 const shader::IcpParams& p, float photometric_huber) {
+  std::array<double, kIcpRowFloats> acc{};
+  const glm::mat3 rot(p.frame_to_model);
+  for (std::size_t i = 0; i < frame.size.pixels(); ++i) {
+    const glm::vec4 v = frame.vertices[i], n = frame.normals[i];
+    if (v.w == 0.0f || n.w == 0.0f) continue;
+    const glm::vec3 q = glm::vec3(p.frame_to_model * glm::vec4(glm::vec3(v), 1.0f));
+    if (q.z <= 0.0f) continue;
+    const glm::vec3 nq = rot * glm::vec3(n);
+    const glm::vec2 uv = shader::project(p.model_intrinsics, q);
+    const int px = int(std::floor(uv.x + 0.5f)), py = int(std::floor(uv.y + 0.5f));
+    if (px < 0 || py < 0 || px >= int(model.size.width) || py >= int(model.size.height)) continue;
+    const std::size_t j = std::size_t(py) * model.size.width + px;
+    const glm::vec4 vm = model.vertices[j], nm = model.normals[j];
+    if (vm.w == 0.0f || nm.w == 0.0f) continue;
+    if (!shader::icp_compatible(q, nq, glm::vec3(vm), glm::vec3(nm), p.max_dist, p.min_normal_cos)) continue;
+    const auto row = shader::icp_row(q, glm::vec3(vm), glm::vec3(nm));
+    const double w = shader::huber_weight(row.r, p.huber);
+    add_row(acc, row, w);
+    acc[27] += w * row.r * row.r;
+    acc[28] += 1.0;
+    if (p.rgb_weight > 0.0f) {
+      const glm::vec4 g = sample_gradient(model, uv);
+      if (g.w > 0.999f) {
+        const auto pr = shader::photometric_row(q, p.model_intrinsics, frame.intensity[i], glm::vec3(g));
+        add_row(acc, pr, p.rgb_weight * shader::huber_weight(pr.r, photometric_huber));
+      }
+    }
+  }
+  return acc;
+}
+
+}  // namespace semap::slam

@@ -1,0 +1,73 @@
+// Kernel slam/icp_reduce: the normal equations of one Gauss-Newton iteration of frame-to-model
+// tracking (point-to-plane ICP + photometric term), reduced on the GPU to 29 floats.
+#pragma once
+
+#include "gpu/command_stream.hpp"
+#include "gpu/reduce.hpp"
+#include "slam/image_size.hpp"
+#include "slam/slam_params.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <span>
+
+namespace semap::slam {
+
+inline constexpr std::uint32_t kIcpRowFloats = 29;  // 21 (JᵀWJ upper) + 6 (JᵀWr) + error + count
+
+// The frame at one pyramid level (camera-space vertices/normals, intensity) and the model maps
+// rendered at the reference pose (model camera space; gradient = (I, dI/dx, dI/dy, valid)).
+struct IcpFrame {
+  const gpu::Buffer& vertices;
+  const gpu::Buffer& normals;
+  const gpu::Buffer& intensity;
+  ImageSize size;
+};
+struct IcpModel {
+  const gpu::Buffer& vertices;
+  const gpu::Buffer& normals;
+  const gpu::Buffer& gradient;
+  ImageSize size;
+};
+
+// The 6×6 system in the twist ξ = (t, ω) (common/tracking.glsl).
+struct IcpSystem {
+  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+  double error = 0;   // Σ w r² of the ICP term
+  double inliers = 0; // associated pixels
+};
+IcpSystem unpack_icp_system(std::span<const float> sums);
+IcpSystem unpack_icp_system(std::span<const double> sums);
+
+class IcpReduce {
+public:
+  explicit IcpReduce(gpu::Context& ctx, float photometric_huber = 0.1f, std::uint32_t max_groups = 256);
+  // Records both reduction passes; the 29 sums land in out[out_offset_floats ...].
+  void record(gpu::CommandStream& s, const IcpFrame& frame, const IcpModel& model, const shader::IcpParams& params,
+              gpu::Buffer& out, std::size_t out_offset_floats = 0);
+  float photometric_huber() const { return photometric_huber_; }
+
+private:
+  gpu::TypedKernel<shader::IcpParams> kernel_;
+  gpu::Reduce reduce_;
+  gpu::Buffer partials_;
+  std::uint32_t max_groups_;
+  float photometric_huber_;
+};
+
+// CPU reference (the same per-pixel functions, summed in double).
+struct IcpFrameCpu {
+  std::span<const glm::vec4> vertices, normals;
+  std::span<const float> intensity;
+  ImageSize size;
+};
+struct IcpModelCpu {
+  std::span<const glm::vec4> vertices, normals, gradient;
+  ImageSize size;
+};
+std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const IcpModelCpu& model,
+                                                 const shader::IcpParams& params, float photometric_huber = 0.1f);
+
+}  // namespace semap::slam

@@ -1,0 +1,37 @@
+#include "slam/intensity.hpp"
+
+#include <stdexcept>
+
+namespace semap::shader {
+#include "common/filter.glsl"
+}
+
+namespace semap::slam {
+
+Intensity::Intensity(gpu::Context& ctx) : kernel_(ctx, "slam/intensity", gpu::image_workgroup(ctx)) {}
+
+void Intensity::record(gpu::CommandStream& s, const gpu::Buffer& color, gpu::Buffer& intensity, ImageSize in,
+                       std::uint32_t stride) const {
+  if (stride == 0) throw std::invalid_argument("slam/intensity: stride 0");
+  const ImageSize out{in.width / stride, in.height / stride};
+  color.check_range(0, in.pixels() * 4, "slam/intensity colour");
+  intensity.check_range(0, out.pixels() * 4, "slam/intensity output");
+  const shader::IntensityParams p{in.width, in.height, out.width, out.height, stride, 0u, 0u, 0u};
+  s.dispatch(kernel_, {gpu::reads(color), gpu::writes(intensity)}, p, kernel_.groups_for(out.width, out.height));
+}
+
+std::vector<float> intensity_cpu(std::span<const std::uint32_t> color, ImageSize in, std::uint32_t stride) {
+  const ImageSize out{in.width / stride, in.height / stride};
+  std::vector<float> result(out.pixels());
+  for (std::uint32_t y = 0; y < out.height; ++y)
+    for (std::uint32_t x = 0; x < out.width; ++x) {
+      float sum = 0.0f;
+      for (std::uint32_t dy = 0; dy < stride; ++dy)
+        for (std::uint32_t dx = 0; dx < stride; ++dx)
+          sum += shader::intensity_of(color[std::size_t(y * stride + dy) * in.width + x * stride + dx]);
+      result[std::size_t(y) * out.width + x] = sum / float(stride * stride);
+    }
+  return result;
+}
+
+}  // namespace semap::slam

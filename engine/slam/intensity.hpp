@@ -1,0 +1,27 @@
+// Kernel slam/intensity: RGBA8 colour -> intensity in [0, 1] at any pyramid level (block mean).
+#pragma once
+
+#include "gpu/command_stream.hpp"
+#include "slam/image_size.hpp"
+#include "slam/slam_params.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace semap::slam {
+
+class Intensity {
+public:
+  explicit Intensity(gpu::Context& ctx);
+  // color: one RGBA8 word per pixel of `in` (r in the low byte); output in.width/stride × in.height/stride.
+  void record(gpu::CommandStream& s, const gpu::Buffer& color, gpu::Buffer& intensity, ImageSize in,
+              std::uint32_t stride) const;
+
+private:
+  gpu::TypedKernel<shader::IntensityParams> kernel_;
+};
+
+std::vector<float> intensity_cpu(std::span<const std::uint32_t> color, ImageSize in, std::uint32_t stride);
+
+}  // namespace semap::slam

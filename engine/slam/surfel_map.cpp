@@ -1,0 +1,176 @@
+#include "slam/surfel_map.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <stdexcept>
+
+namespace semap::shader {
+#include "common/camera.glsl"
+}
+
+namespace semap::slam {
+namespace {
+
+constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+constexpr std::uint32_t kRefused = 2, kRemoved = 3;
+
+}  // namespace
+
+RenderTarget::RenderTarget(gpu::Context& ctx, ImageSize s, glm::vec4 k)
+    : size(s),
+      intrinsics(k),
+      depth(ctx, s.pixels(), "render depth"),
+      index(ctx, s.pixels(), "render index", gpu::MemoryUse::readback),
+      vertices(ctx, s.pixels(), "render vertices", gpu::MemoryUse::readback),
+      normals(ctx, s.pixels(), "render normals", gpu::MemoryUse::readback),
+      colors(ctx, s.pixels(), "render colours", gpu::MemoryUse::readback),
+      intensity(ctx, s.pixels(), "render intensity"),
+      gradient(ctx, s.pixels(), "render gradient") {}
+
+SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsics, SurfelMapConfig config)
+    : ctx_(ctx),
+      config_(config),
+      frame_size_(frame_size),
+      intrinsics_(intrinsics),
+      splat_(ctx, "slam/surfel_splat", gpu::linear_workgroup(ctx)),
+      resolve_(ctx, "slam/surfel_resolve", gpu::image_workgroup(ctx)),
+      fuse_(ctx, "slam/surfel_fuse", gpu::image_workgroup(ctx)),
+      cleanup_(ctx, "slam/surfel_cleanup", gpu::linear_workgroup(ctx)),
+      gradient_(ctx),
+      surfels_{gpu::TypedBuffer<Surfel>(ctx, std::max(1u, config.capacity), "surfels A"),
+               gpu::TypedBuffer<Surfel>(ctx, std::max(1u, config.capacity), "surfels B")},
+      counters_(ctx, 4, "surfel counters", gpu::MemoryUse::readback),
+      claims_(ctx, std::max(1u, config.capacity), "surfel claims"),
+      association_(ctx, frame_size.pixels(), "surfel association"),
+      index_depth_(ctx, frame_size.pixels() * config.index_scale * config.index_scale, "index map depth"),
+      index_map_(ctx, frame_size.pixels() * config.index_scale * config.index_scale, "index map") {
+  if (std::size_t{config.capacity} * sizeof(Surfel) > ctx.limits().maxStorageBufferRange)
+    throw std::invalid_argument("slam::SurfelMap: capacity exceeds the device's storage buffer range");
+  if (config.index_scale == 0) throw std::invalid_argument("slam::SurfelMap: index scale 0");
+  const std::uint32_t zeros[4] = {0, 0, 0, 0};
+  counters_.upload(zeros);
+  claims_.raw().fill_bytes(0xFF);  // every claim released; winners release theirs after merging
+}
+
+void SurfelMap::record_render(gpu::CommandStream& s, RenderTarget& t, const glm::mat4& world_to_camera,
+                              float min_conf, float max_footprint_px) {
+  shader::SurfelRenderParams p{world_to_camera, t.intrinsics, t.size.width, t.size.height, config_.capacity,
+                               current_, min_conf, config_.near_m, config_.far_m, 0u, max_footprint_px, 0u, 0u, 0u};
+  s.fill(t.depth, kNone);
+  s.fill(t.index, kNone);
+  const auto groups = splat_.groups_for(std::max(1u, upper_bound_));
+  s.dispatch(splat_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(t.depth), gpu::reads_writes(t.index)},
+             p, groups);
+  p.mode = 1u;
+  s.dispatch(splat_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(t.depth), gpu::reads_writes(t.index)},
+             p, groups);
+  s.dispatch(resolve_,
+             {gpu::reads(current()), gpu::reads(t.index), gpu::writes(t.vertices), gpu::writes(t.normals),
+              gpu::writes(t.colors), gpu::writes(t.intensity)},
+             p, resolve_.groups_for(t.size.width, t.size.height));
+  gradient_.record(s, t.intensity, t.gradient, t.size);
+}
+
+void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, const gpu::Buffer& normals,
+                            const gpu::Buffer& rgba, const glm::mat4& camera_to_world, std::uint32_t frame) {
+  const std::size_t pixels = frame_size_.pixels();
+  vertices.check_range(0, pixels * 16, "slam/surfel_fuse vertices");
+  normals.check_range(0, pixels * 16, "slam/surfel_fuse normals");
+  rgba.check_range(0, pixels * 4, "slam/surfel_fuse colour");
+  // The 4× index map of the current map at this pose (one pixel per surfel, every confidence).
+  const std::uint32_t scale = config_.index_scale;
+  const ImageSize index_size{frame_size_.width * scale, frame_size_.height * scale};
+  const glm::vec4 k = intrinsics_;
+  const glm::vec4 index_k{k.x * scale, k.y * scale, (k.z + 0.5f) * scale - 0.5f, (k.w + 0.5f) * scale - 0.5f};
+  shader::SurfelRenderParams rp{glm::inverse(camera_to_world), index_k, index_size.width, index_size.height,
+                                config_.capacity, current_, 0.0f, config_.near_m, config_.far_m, 0u, 0.0f, 0u, 0u, 0u};
+  s.fill(index_depth_, kNone);
+  s.fill(index_map_, kNone);
+  const auto groups = splat_.groups_for(std::max(1u, upper_bound_));
+  s.dispatch(splat_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(index_depth_), gpu::reads_writes(index_map_)},
+             rp, groups);
+  rp.mode = 1u;
+  s.dispatch(splat_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(index_depth_), gpu::reads_writes(index_map_)},
+             rp, groups);
+
+  shader::SurfelFuseParams fp{camera_to_world, k, frame_size_.width, frame_size_.height, config_.capacity, current_,
+                              float(frame), config_.max_depth_diff_m, config_.depth_diff_rel, config_.min_normal_cos,
+                              0u, scale, config_.sigma, config_.coarsen_ratio};
+  const auto fgroups = fuse_.groups_for(frame_size_.width, frame_size_.height);
+  for (std::uint32_t mode = 0; mode < 2; ++mode) {
+    fp.mode = mode;
+    s.dispatch(fuse_,
+               {gpu::reads(vertices), gpu::reads(normals), gpu::reads(rgba), gpu::reads(index_map_),
+                gpu::reads_writes(current()), gpu::reads_writes(counters_), gpu::reads_writes(claims_),
+                gpu::reads_writes(association_)},
+               fp, fgroups);
+  }
+  upper_bound_ = static_cast<std::uint32_t>(std::min<std::size_t>(config_.capacity, upper_bound_ + pixels));
+}
+
+void SurfelMap::record_cleanup(gpu::CommandStream& s, std::uint32_t frame) {
+  const std::uint32_t src = current_, dst = 1 - current_;
+  s.fill(counters_, 0u, dst * 4, 4);
+  const shader::SurfelCleanupParams p{config_.capacity, src, dst, frame, config_.stable_conf, config_.max_unseen, 0u, 0u};
+  s.dispatch(cleanup_, {gpu::reads(surfels_[src]), gpu::writes(surfels_[dst]), gpu::reads_writes(counters_)}, p,
+             cleanup_.groups_for(std::max(1u, upper_bound_)));
+  current_ = dst;
+}
+
+SurfelCounts SurfelMap::sync() {
+  const auto c = counters_.download();
+  counts_.surfels = std::min(c[current_], config_.capacity);
+  counts_.refused = c[kRefused];
+  counts_.removed = c[kRemoved];
+  upper_bound_ = counts_.surfels;
+  return counts_;
+}
+
+std::vector<Surfel> SurfelMap::download() {
+  std::vector<Surfel> out(counts_.surfels);
+  if (!out.empty()) current().download(out);
+  return out;
+}
+
+void SurfelMap::upload(std::span<const Surfel> surfels) {
+  if (surfels.size() > config_.capacity) throw std::invalid_argument("slam::SurfelMap::upload: over capacity");
+  current().upload(surfels);
+  auto c = counters_.download();
+  c[current_] = static_cast<std::uint32_t>(surfels.size());
+  counters_.upload(c);
+  counts_.surfels = upper_bound_ = static_cast<std::uint32_t>(surfels.size());
+}
+
+std::vector<std::uint32_t> surfel_splat_cpu(std::span<const Surfel> surfels, ImageSize size, glm::vec4 k,
+                                            const glm::mat4& w2c, float min_conf, float max_footprint,
+                                            float near_m, float far_m) {
+  std::vector<float> depth(size.pixels(), INFINITY);
+  std::vector<std::uint32_t> index(size.pixels(), kNone);
+  for (std::uint32_t id = 0; id < surfels.size(); ++id) {
+    const Surfel& s = surfels[id];
+    if (s.pos_conf.w < min_conf) continue;
+    const glm::vec3 pc = glm::vec3(w2c * glm::vec4(glm::vec3(s.pos_conf), 1.0f));
+    if (pc.z < near_m || pc.z > far_m) continue;
+    const glm::vec3 nc = glm::mat3(w2c) * glm::vec3(s.normal_radius);
+    if (glm::dot(nc, pc) > 0.0f) continue;
+    const glm::vec2 uv = shader::project(k, pc);
+    const int cx = int(std::floor(uv.x + 0.5f)), cy = int(std::floor(uv.y + 0.5f));
+    const float r_px = std::min(max_footprint, s.normal_radius.w * k.x / pc.z);
+    const int reach = max_footprint > 0.0f ? int(std::ceil(r_px)) : 0;
+    for (int dy = -reach; dy <= reach; ++dy)
+      for (int dx = -reach; dx <= reach; ++dx) {
+        const int x = cx + dx, y = cy + dy;
+        if (x < 0 || y < 0 || x >= int(size.width) || y >= int(size.height)) continue;
+        if (reach > 0 && float(dx * dx + dy * dy) > r_px * r_px + 0.25f) continue;
+        const std::size_t j = std::size_t(y) * size.width + x;
+        if (pc.z < depth[j] || (pc.z == depth[j] && id < index[j])) {
+          depth[j] = pc.z;
+          index[j] = id;
+        }
+      }
+  }
+  return index;
+}
+
+}  // namespace semap::slam

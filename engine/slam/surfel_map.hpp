@@ -1,0 +1,109 @@
+// The surfel map (DESIGN.md "Surfel fusion", Keller et al. 2013): preallocated ping-pong surfel
+// arrays with device-side counters, fusion of a preprocessed frame through a 4× index map,
+// removal of stale unstable surfels by compaction, and rendering at any pose into model maps
+// (vertex, normal, colour, intensity and its gradient) for tracking and pictures. Kernels:
+// slam/surfel_splat, slam/surfel_resolve, slam/surfel_fuse, slam/surfel_cleanup.
+#pragma once
+
+#include "gpu/buffer.hpp"
+#include "gpu/command_stream.hpp"
+#include "slam/image_size.hpp"
+#include "slam/intensity_gradient.hpp"
+#include "slam/slam_params.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace semap::slam {
+
+using Surfel = shader::Surfel;
+
+struct SurfelMapConfig {
+  std::uint32_t capacity = 2'000'000;  // 64 bytes each: 2M = 128 MB, within lavapipe's 128 MiB binding limit
+  std::uint32_t index_scale = 4;       // index map resolution factor
+  float max_depth_diff_m = 0.01f;      // association: along-ray distance ≤ this + depth_diff_rel · depth
+  float depth_diff_rel = 0.01f;
+  float min_normal_cos = 0.9397f;      // cos 20°
+  float sigma = 0.6f;                  // confidence α = exp(-γ²/2σ²)
+  float coarsen_ratio = 1.5f;
+  float stable_conf = 10.0f;           // c_stable
+  std::uint32_t max_unseen = 30;       // t_max
+  std::uint32_t cleanup_interval = 1;  // frames between removals of stale surfels
+  float near_m = 0.1f;
+  float far_m = 10.0f;
+};
+
+// Model maps rendered from the map at one pose (all in that camera's frame).
+struct RenderTarget {
+  RenderTarget(gpu::Context& ctx, ImageSize size, glm::vec4 intrinsics);
+  ImageSize size;
+  glm::vec4 intrinsics;
+  gpu::TypedBuffer<std::uint32_t> depth;  // float bits of the winning depth
+  gpu::TypedBuffer<std::uint32_t> index;  // winning surfel id, 0xFFFFFFFF empty
+  gpu::TypedBuffer<glm::vec4> vertices;
+  gpu::TypedBuffer<glm::vec4> normals;
+  gpu::TypedBuffer<glm::vec4> colors;     // rgb, w = confidence (0 empty)
+  gpu::TypedBuffer<float> intensity;      // -1 empty
+  gpu::TypedBuffer<glm::vec4> gradient;   // (I, dI/dx, dI/dy, valid)
+};
+
+struct SurfelCounts {
+  std::uint32_t surfels = 0;
+  std::uint64_t refused = 0;  // new surfels refused because the map was full (total)
+  std::uint64_t removed = 0;  // stale unstable surfels removed (total)
+};
+
+class SurfelMap {
+public:
+  SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsics, SurfelMapConfig config = {});
+
+  // Fuses the frame (level-0 camera-space vertices and normals, RGBA8 colour) seen from
+  // camera_to_world at time `frame`: index map at the map's current state, association, merge, append.
+  void record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, const gpu::Buffer& normals,
+                   const gpu::Buffer& rgba, const glm::mat4& camera_to_world, std::uint32_t frame);
+  // Removes stale unstable surfels (compaction into the other array).
+  void record_cleanup(gpu::CommandStream& s, std::uint32_t frame);
+  // Renders surfels with confidence ≥ min_conf at world_to_camera into the target.
+  void record_render(gpu::CommandStream& s, RenderTarget& target, const glm::mat4& world_to_camera,
+                     float min_conf = 0.0f, float max_footprint_px = 2.0f);
+
+  // After the stream that recorded the last fusion has been waited for: reads the counters.
+  SurfelCounts sync();
+  const SurfelCounts& counts() const { return counts_; }
+  std::vector<Surfel> download();  // the live surfels (after sync)
+  void upload(std::span<const Surfel> surfels);  // replaces the map (tests); device must be idle
+  const SurfelMapConfig& config() const { return config_; }
+  ImageSize frame_size() const { return frame_size_; }
+
+private:
+  gpu::TypedBuffer<Surfel>& current() { return surfels_[current_]; }
+
+  gpu::Context& ctx_;
+  SurfelMapConfig config_;
+  ImageSize frame_size_;
+  glm::vec4 intrinsics_;
+  gpu::TypedKernel<shader::SurfelRenderParams> splat_;
+  gpu::TypedKernel<shader::SurfelRenderParams> resolve_;
+  gpu::TypedKernel<shader::SurfelFuseParams> fuse_;
+  gpu::TypedKernel<shader::SurfelCleanupParams> cleanup_;
+  IntensityGradient gradient_;
+  gpu::TypedBuffer<Surfel> surfels_[2];
+  std::uint32_t current_ = 0;
+  gpu::TypedBuffer<std::uint32_t> counters_;  // count[0], count[1], refused, removed
+  gpu::TypedBuffer<std::uint32_t> claims_;
+  gpu::TypedBuffer<std::uint32_t> association_;
+  gpu::TypedBuffer<std::uint32_t> index_depth_;
+  gpu::TypedBuffer<std::uint32_t> index_map_;
+  std::uint32_t upper_bound_ = 0;  // host bound on the live count while recorded work is pending
+  SurfelCounts counts_;
+};
+
+// CPU reference of record_render's splatting (closest depth wins, lowest id on ties) for tests:
+// the index image of `surfels` at world_to_camera.
+std::vector<std::uint32_t> surfel_splat_cpu(std::span<const Surfel> surfels, ImageSize size, glm::vec4 intrinsics,
+                                            const glm::mat4& world_to_camera, float min_conf, float max_footprint_px,
+                                            float near_m, float far_m);
+
+}  // namespace semap::slam

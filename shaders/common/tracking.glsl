@@ -1,0 +1,45 @@
+// Per-pixel terms of the frame-to-model tracker (DESIGN.md "Tracking"): projective data
+// association, the point-to-plane ICP row, the photometric row and the robust weight. The
+// twist ξ = (t, ω) acts on the left in the model camera frame: p' = p + t + ω × p.
+#ifndef SEMAP_COMMON_TRACKING_GLSL
+#define SEMAP_COMMON_TRACKING_GLSL
+#include "common/shared.glsl"
+
+// One linearised residual: r + J·ξ with J = (jt, jr); valid = 0 when the pixel contributes nothing.
+struct JacobianRow {
+  vec3 jt;
+  vec3 jr;
+  float r;
+  float valid;
+};
+
+// Projective association: p (frame point in the model camera) and its normal np against the
+// model point vm and normal nm found at p's projection (Newcombe et al. 2011, eq. 16-17).
+SEMAP_FN bool icp_compatible(vec3 p, vec3 np, vec3 vm, vec3 nm, float max_dist, float min_normal_cos) {
+  const vec3 d = p - vm;
+  return dot(d, d) <= max_dist * max_dist && dot(np, nm) >= min_normal_cos;
+}
+
+// Point-to-plane residual r = n_m · (p - v_m) and its derivative with respect to ξ
+// (Low 2004: ∂r/∂t = n_m, ∂r/∂ω = p × n_m).
+SEMAP_FN JacobianRow icp_row(vec3 p, vec3 vm, vec3 nm) {
+  return JacobianRow(nm, cross(p, nm), dot(nm, p - vm), 1.0f);
+}
+
+// Photometric residual r = I_frame(u) - I_model(π(p)) with the model's intensity and gradient
+// g = (I, dI/dx, dI/dy) at π(p); ∂r/∂p = -∇_p I_model = -(gx fx / z, gy fy / z, -(gx fx x + gy fy y) / z²).
+SEMAP_FN JacobianRow photometric_row(vec3 p, vec4 k, float i_frame, vec3 g) {
+  const float iz = 1.0f / p.z;
+  const float ax = g.y * k.x * iz;
+  const float ay = g.z * k.y * iz;
+  const vec3 grad = vec3(ax, ay, -(ax * p.x + ay * p.y) * iz);
+  return JacobianRow(-grad, -cross(p, grad), i_frame - g.x, 1.0f);
+}
+
+// Huber weight for iteratively reweighted least squares: 1 inside ±k, k/|r| outside.
+SEMAP_FN float huber_weight(float r, float k) {
+  const float a = abs(r);
+  return a <= k ? 1.0f : k / a;
+}
+
+#endif

@@ -1,0 +1,95 @@
+#version 450
+// One Gauss-Newton iteration of frame-to-model tracking at one pyramid level: per frame pixel,
+// projective association with the rendered model, the point-to-plane row and (with λ > 0) the
+// photometric row (common/tracking.glsl), Huber-weighted; summed per workgroup into 29 floats:
+// the upper triangle of JᵀWJ (21), JᵀWr (6), Σ w r² of the ICP term and the inlier count.
+// gpu::Reduce then sums the partials of all workgroups.
+#include "common/camera.glsl"
+#include "common/slam_params.glsl"
+#include "common/tracking.glsl"
+
+#define ROW 29
+
+layout(local_size_x_id = 0) in;
+layout(constant_id = 3) const float PHOTO_HUBER = 0.1f;  // Huber threshold of intensity residuals
+
+layout(std430, binding = 0) readonly buffer FrameVertices { vec4 frame_vertices[]; };
+layout(std430, binding = 1) readonly buffer FrameNormals { vec4 frame_normals[]; };
+layout(std430, binding = 2) readonly buffer FrameIntensity { float frame_intensity[]; };
+layout(std430, binding = 3) readonly buffer ModelVertices { vec4 model_vertices[]; };
+layout(std430, binding = 4) readonly buffer ModelNormals { vec4 model_normals[]; };
+layout(std430, binding = 5) readonly buffer ModelGradient { vec4 model_gradient[]; };
+layout(std430, binding = 6) writeonly buffer Partials { float partials[]; };
+layout(push_constant) uniform Push { IcpParams p; };
+
+shared float tile[gl_WorkGroupSize.x * ROW];
+
+float acc[ROW];
+
+void add_row(JacobianRow row, float w) {
+  const float j[6] = float[6](row.jt.x, row.jt.y, row.jt.z, row.jr.x, row.jr.y, row.jr.z);
+  uint k = 0u;
+  for (uint a = 0u; a < 6u; ++a)
+    for (uint b = a; b < 6u; ++b) acc[k++] += w * j[a] * j[b];
+  for (uint a = 0u; a < 6u; ++a) acc[21u + a] += w * j[a] * row.r;
+}
+
+// Bilinear sample of the model gradient map; valid only where all four texels are.
+vec4 sample_gradient(vec2 uv) {
+  const ivec2 i0 = ivec2(floor(uv));
+  if (i0.x < 0 || i0.y < 0 || i0.x + 1 >= int(p.model_width) || i0.y + 1 >= int(p.model_height)) return vec4(0.0f);
+  const vec2 f = uv - vec2(i0);
+  const uint base = uint(i0.y) * p.model_width + uint(i0.x);
+  const vec4 g00 = model_gradient[base];
+  const vec4 g10 = model_gradient[base + 1u];
+  const vec4 g01 = model_gradient[base + p.model_width];
+  const vec4 g11 = model_gradient[base + p.model_width + 1u];
+  if (g00.w == 0.0f || g10.w == 0.0f || g01.w == 0.0f || g11.w == 0.0f) return vec4(0.0f);
+  return mix(mix(g00, g10, f.x), mix(g01, g11, f.x), f.y);
+}
+
+void accumulate(uint i) {
+  const vec4 v = frame_vertices[i];
+  const vec4 n = frame_normals[i];
+  if (v.w == 0.0f || n.w == 0.0f) return;
+  const vec3 q = vec3(p.frame_to_model * vec4(v.xyz, 1.0f));
+  if (q.z <= 0.0f) return;
+  const vec3 nq = mat3(p.frame_to_model) * n.xyz;
+  const vec2 uv = project(p.model_intrinsics, q);
+  const ivec2 px = ivec2(floor(uv + 0.5f));
+  if (px.x < 0 || px.y < 0 || px.x >= int(p.model_width) || px.y >= int(p.model_height)) return;
+  const uint j = uint(px.y) * p.model_width + uint(px.x);
+  const vec4 vm = model_vertices[j];
+  const vec4 nm = model_normals[j];
+  if (vm.w == 0.0f || nm.w == 0.0f) return;
+  if (!icp_compatible(q, nq, vm.xyz, nm.xyz, p.max_dist, p.min_normal_cos)) return;
+  const JacobianRow row = icp_row(q, vm.xyz, nm.xyz);
+  const float w = huber_weight(row.r, p.huber);
+  add_row(row, w);
+  acc[27] += w * row.r * row.r;
+  acc[28] += 1.0f;
+  if (p.rgb_weight > 0.0f) {
+    const vec4 g = sample_gradient(uv);
+    if (g.w > 0.999f) {
+      const JacobianRow pr = photometric_row(q, p.model_intrinsics, frame_intensity[i], g.xyz);
+      add_row(pr, p.rgb_weight * huber_weight(pr.r, PHOTO_HUBER));
+    }
+  }
+}
+
+void main() {
+  const uint lane = gl_LocalInvocationID.x;
+  const uint wg = gl_WorkGroupSize.x;
+  for (uint k = 0u; k < ROW; ++k) acc[k] = 0.0f;
+  const uint pixels = p.width * p.height;
+  for (uint i = gl_GlobalInvocationID.x; i < pixels; i += wg * gl_NumWorkGroups.x) accumulate(i);
+  for (uint k = 0u; k < ROW; ++k) tile[lane * ROW + k] = acc[k];
+  barrier();
+  // Pairwise tree over the workgroup (power-of-two size, checked on the host).
+  for (uint s = wg / 2u; s > 0u; s >>= 1u) {
+    if (lane < s)
+      for (uint k = 0u; k < ROW; ++k) tile[lane * ROW + k] += tile[(lane + s) * ROW + k];
+    barrier();
+  }
+  for (uint k = lane; k < ROW; k += wg) partials[gl_WorkGroupID.x * ROW + k] = tile[k];
+}

@@ -1,0 +1,80 @@
+#version 450
+// Surfel fusion of one frame (DESIGN.md "Surfel fusion"), two passes over the frame's pixels.
+// Mode 0: search the pixel's index_scale² block of the index map for the compatible surfel
+// with the highest confidence (nearest the ray on ties), record it and claim it (atomic min of
+// the pixel id, so each surfel takes exactly one measurement per frame). Mode 1: the claim's
+// winner merges (common/surfel.glsl surfel_merge) and releases the claim; a pixel without a
+// surfel appends one through the atomic counter, refused and counted once the capacity is full.
+#include "common/filter.glsl"
+#include "common/slam_params.glsl"
+#include "common/surfel.glsl"
+
+#define NONE 0xFFFFFFFFu
+#define REFUSED 2u
+
+layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(std430, binding = 0) readonly buffer FrameVertices { vec4 frame_vertices[]; };
+layout(std430, binding = 1) readonly buffer FrameNormals { vec4 frame_normals[]; };
+layout(std430, binding = 2) readonly buffer FrameColor { uint frame_color[]; };
+layout(std430, binding = 3) readonly buffer Index { uint index_in[]; };
+layout(std430, binding = 4) buffer Surfels { Surfel surfels[]; };
+layout(std430, binding = 5) buffer Counters { uint counters[]; };
+layout(std430, binding = 6) buffer Claims { uint claims[]; };
+layout(std430, binding = 7) buffer Association { uint association[]; };
+layout(push_constant) uniform Push { SurfelFuseParams p; };
+
+void main() {
+  const uvec2 xy = gl_GlobalInvocationID.xy;
+  if (xy.x >= p.width || xy.y >= p.height) return;
+  const uint i = xy.y * p.width + xy.x;
+  const vec4 v = frame_vertices[i];
+  const vec4 n = frame_normals[i];
+  const bool valid = v.w != 0.0f && n.w != 0.0f;
+  const vec3 pw = vec3(p.camera_to_world * vec4(v.xyz, 1.0f));
+  const vec3 nw = mat3(p.camera_to_world) * n.xyz;
+  const vec3 cam = p.camera_to_world[3].xyz;
+  if (p.mode == 0u) {
+    uint best = NONE;
+    if (valid) {
+      const float max_diff = p.max_depth_diff + p.depth_diff_rel * v.z;
+      float best_conf = -1.0f;
+      float best_d2 = 0.0f;
+      const uint iw = p.width * p.index_scale;
+      for (uint dy = 0u; dy < p.index_scale; ++dy)
+        for (uint dx = 0u; dx < p.index_scale; ++dx) {
+          const uint id = index_in[(xy.y * p.index_scale + dy) * iw + xy.x * p.index_scale + dx];
+          if (id == NONE) continue;
+          const Surfel s = surfels[id];
+          if (!surfel_compatible(s, pw, nw, cam, max_diff, p.min_normal_cos)) continue;
+          const float d2 = surfel_ray_distance2(s, pw, cam);
+          if (s.pos_conf.w > best_conf || (s.pos_conf.w == best_conf && d2 < best_d2)) {
+            best = id;
+            best_conf = s.pos_conf.w;
+            best_d2 = d2;
+          }
+        }
+      if (best != NONE) atomicMin(claims[best], i);
+    }
+    association[i] = best;
+    return;
+  }
+  if (!valid) return;
+  const uint best = association[i];
+  const uint rgba = frame_color[i];
+  const vec3 rgb = vec3(float(rgba & 0xFFu), float((rgba >> 8u) & 0xFFu), float((rgba >> 16u) & 0xFFu)) / 255.0f;
+  const float alpha = surfel_alpha(float(xy.x), float(xy.y), float(p.width), float(p.height), p.sigma);
+  const float radius = surfel_radius(v.z, p.intrinsics.x, n.z);
+  if (best != NONE) {
+    if (claims[best] != i) return;  // another pixel of this frame updates that surfel
+    surfels[best] = surfel_merge(surfels[best], pw, nw, rgb, radius, alpha, p.frame, p.coarsen_ratio);
+    claims[best] = NONE;  // released for the next frame (losers compare with their own id, never NONE)
+    return;
+  }
+  const uint slot = atomicAdd(counters[p.count_slot], 1u);
+  if (slot >= p.capacity) {
+    atomicAdd(counters[p.count_slot], NONE);  // undo: the count stays at the capacity
+    atomicAdd(counters[REFUSED], 1u);
+    return;
+  }
+  surfels[slot] = surfel_new(pw, nw, rgb, radius, alpha, p.frame);
+}

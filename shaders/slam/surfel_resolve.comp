@@ -1,0 +1,36 @@
+#version 450
+// The rendered index buffer -> model maps in the rendering camera's frame: vertex and normal
+// (w = 1 where a surfel was drawn), colour (rgb, w = confidence) and intensity (-1 where empty,
+// so slam/intensity_gradient leaves holes out).
+#include "common/filter.glsl"
+#include "common/slam_params.glsl"
+#include "common/surfel.glsl"
+
+layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(std430, binding = 0) readonly buffer Surfels { Surfel surfels[]; };
+layout(std430, binding = 1) readonly buffer Index { uint index_in[]; };
+layout(std430, binding = 2) writeonly buffer VertexOut { vec4 vertex_out[]; };
+layout(std430, binding = 3) writeonly buffer NormalOut { vec4 normal_out[]; };
+layout(std430, binding = 4) writeonly buffer ColorOut { vec4 color_out[]; };
+layout(std430, binding = 5) writeonly buffer IntensityOut { float intensity_out[]; };
+layout(push_constant) uniform Push { SurfelRenderParams p; };
+
+void main() {
+  const uvec2 xy = gl_GlobalInvocationID.xy;
+  if (xy.x >= p.width || xy.y >= p.height) return;
+  const uint j = xy.y * p.width + xy.x;
+  const uint id = index_in[j];
+  if (id == 0xFFFFFFFFu) {
+    vertex_out[j] = vec4(0.0f);
+    normal_out[j] = vec4(0.0f);
+    color_out[j] = vec4(0.0f);
+    intensity_out[j] = -1.0f;
+    return;
+  }
+  const Surfel s = surfels[id];
+  vertex_out[j] = vec4(vec3(p.world_to_camera * vec4(s.pos_conf.xyz, 1.0f)), 1.0f);
+  normal_out[j] = vec4(mat3(p.world_to_camera) * s.normal_radius.xyz, 1.0f);
+  color_out[j] = vec4(s.color_time.rgb, s.pos_conf.w);
+  const vec3 c = s.color_time.rgb;
+  intensity_out[j] = 0.299f * c.r + 0.587f * c.g + 0.114f * c.b;
+}

@@ -1,0 +1,159 @@
+// Tracking: the ICP reduction against its CPU reference, recovery of a known rigid motion
+// between two analytic frames, and the real TUM pair against its ground-truth relative pose.
+#include "slam/dense_slam.hpp"
+#include "slam/icp_reduce.hpp"
+#include "slam/intensity.hpp"
+#include "slam/intensity_gradient.hpp"
+#include "slam/normal_map.hpp"
+#include "slam/preprocess.hpp"
+#include "slam/tracker.hpp"
+#include "slam/vertex_map.hpp"
+#include "support/compare.hpp"
+#include "support/gpu_fixture.hpp"
+#include "synthetic_scene.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <fstream>
+
+namespace semap::slam {
+namespace {
+
+using test::GpuTest;
+
+double angle_deg(const Eigen::Isometry3d& t) { return Eigen::AngleAxisd(t.linear()).angle() * 180.0 / M_PI; }
+
+std::size_t count_valid(const std::vector<float>& d) {
+  std::size_t n = 0;
+  for (float v : d) n += v > 0.1f && v < 8.0f;
+  return n;
+}
+
+// Model maps of an exact frame in its own camera (what rendering the map at that pose gives).
+void fill_model(RenderTarget& model, const test::SyntheticFrame& f) {
+  const auto v = vertex_map_cpu(f.depth, model.size, model.intrinsics);
+  model.vertices.upload(v);
+  model.normals.upload(normal_map_cpu(v, model.size));
+  model.gradient.upload(intensity_gradient_cpu(intensity_cpu(f.rgba, model.size, 1), model.size));
+}
+
+TEST_F(GpuTest, IcpReduceMatchesReference) {
+  const ImageSize size{127, 61};
+  const glm::vec4 k{110.0f, 110.0f, 63.0f, 30.0f};
+  const auto a = test::render_synthetic(size.width, size.height, k, test::synthetic_pose(0, 0, 0, 0, 0));
+  const auto b = test::render_synthetic(size.width, size.height, k, test::synthetic_pose(0.03, -0.01, 0.02, 2, -1));
+  Preprocess pre(ctx(), size, k);
+  RenderTarget model(ctx(), size, k);
+  fill_model(model, a);
+  pre.upload(b.depth, b.rgba);
+  IcpReduce reduce(ctx(), 0.1f);
+  gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums");
+  for (std::uint32_t level = 0; level < 2; ++level) {
+    const FrameLevel& fl = pre.level(level);
+    shader::IcpParams p{to_glm(test::synthetic_pose(0.02, 0, 0.01, 1, 0)), fl.intrinsics, k, fl.size.width,
+                        fl.size.height, size.width, size.height, 0.2f, 0.7f, 0.01f, 0.5f};
+    sums.poison();
+    gpu::CommandStream s(ctx());
+    s.begin();
+    pre.record(s);
+    reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size}, {model.vertices, model.normals, model.gradient, size},
+                  p, sums);
+    s.submit();
+    s.wait();
+    const auto fv = fl.vertices.download(), fn = fl.normals.download();
+    const auto fi = fl.intensity.download();
+    const auto mv = model.vertices.download(), mn = model.normals.download(), mg = model.gradient.download();
+    const auto expected = icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, size}, p, 0.1f);
+    const auto got = sums.download();
+    const std::vector<double> actual(got.begin(), got.end());
+    EXPECT_GT(expected[28], fl.size.pixels() / 4.0) << "too few associations to be a meaningful test";
+    EXPECT_EQ(actual[28], expected[28]) << "inlier counts are exact";
+    EXPECT_TRUE(test::nmse_below(actual, std::vector<double>(expected.begin(), expected.end()), 1e-9)) << level;
+  }
+}
+
+// Independent reference: the motion that made frame B from the same analytic scene.
+TEST_F(GpuTest, TrackerRecoversKnownRigidMotion) {
+  const ImageSize size{320, 240};
+  const glm::vec4 k{262.5f, 262.5f, 159.5f, 119.5f};
+  const Eigen::Isometry3d pose_a = test::synthetic_pose(0.1, -0.1, 0.2, 5, -3);
+  const Eigen::Isometry3d motion = test::synthetic_pose(0.025, -0.012, 0.018, 1.5, -0.8);
+  const Eigen::Isometry3d pose_b = pose_a * motion;
+  const auto a = test::render_synthetic(size.width, size.height, k, pose_a);
+  const auto b = test::render_synthetic(size.width, size.height, k, pose_b);
+  for (const float rgb_weight : {0.0f, 0.05f}) {
+    PreprocessConfig pc;
+    pc.bilateral = false;  // exact depth: the filter would only blur it
+    Preprocess pre(ctx(), size, k, pc);
+    RenderTarget model(ctx(), size, k);
+    fill_model(model, a);
+    TrackerConfig tc;
+    tc.rgb_weight = rgb_weight;
+    Tracker tracker(ctx(), tc);
+    pre.upload(b.depth, b.rgba);
+    gpu::CommandStream s(ctx());
+    s.begin();
+    pre.record(s);
+    const auto r = tracker.track(s, pre, model, pose_a, pose_a, count_valid(b.depth));
+    EXPECT_TRUE(r.ok) << r.failure;
+    const Eigen::Isometry3d err = pose_b.inverse() * r.pose;
+    EXPECT_LT(err.translation().norm(), 1e-3) << "rgb weight " << rgb_weight;
+    EXPECT_LT(angle_deg(err), 0.1) << "rgb weight " << rgb_weight;
+  }
+}
+
+Eigen::Isometry3d read_tum_pose(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  double tx, ty, tz, qx, qy, qz, qw;
+  in >> tx >> ty >> tz >> qx >> qy >> qz >> qw;
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+  p.translation() = Eigen::Vector3d(tx, ty, tz);
+  return p;
+}
+
+struct RgbdImage {
+  std::vector<float> depth;
+  std::vector<std::uint32_t> rgba;
+};
+
+RgbdImage read_tum_frame(const std::filesystem::path& dir, const std::string& which) {
+  const cv::Mat d = cv::imread((dir / ("dep_" + which + ".png")).string(), cv::IMREAD_UNCHANGED);
+  cv::Mat bgr = cv::imread((dir / ("img_" + which + ".png")).string(), cv::IMREAD_COLOR);
+  RgbdImage f;
+  if (d.empty() || bgr.empty()) return f;
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  f.depth.resize(d.total());
+  for (std::size_t i = 0; i < d.total(); ++i) f.depth[i] = d.at<std::uint16_t>(int(i)) / 5000.0f;
+  f.rgba = pack_rgba({rgb.data, rgb.total() * 3});
+  return f;
+}
+
+// The real pair: track the second frame against the map of the first (started at its true pose).
+TEST_F(GpuTest, RealTumPairMatchesGroundTruth) {
+  const auto data = test::data_dir();
+  if (!data) GTEST_SKIP() << test::data_dir_hint();
+  const auto dir = *data / "tum-pairs" / "pair1";
+  const auto prev = read_tum_frame(dir, "prev"), curr = read_tum_frame(dir, "curr");
+  ASSERT_EQ(prev.depth.size(), 640u * 480u);
+  ASSERT_EQ(curr.depth.size(), 640u * 480u);
+  const Eigen::Isometry3d gt_prev = read_tum_pose(dir / "pose_prev.txt"), gt_curr = read_tum_pose(dir / "pose_curr.txt");
+  SlamConfig config;
+  config.map.capacity = 400'000;
+  DenseSlam slam(ctx(), {640, 480}, {525.0f, 525.0f, 319.5f, 239.5f}, config, gt_prev);
+  slam.process(prev.depth, prev.rgba);
+  const auto r = slam.process(curr.depth, curr.rgba);
+  ASSERT_TRUE(r.tracked) << r.tracking.failure;
+  const Eigen::Isometry3d est_rel = gt_prev.inverse() * r.pose, gt_rel = gt_prev.inverse() * gt_curr;
+  const Eigen::Isometry3d err = gt_rel.inverse() * est_rel;
+  RecordProperty("translation_error_m", std::to_string(err.translation().norm()));
+  EXPECT_LT(err.translation().norm(), 0.01) << "relative motion " << gt_rel.translation().norm() << " m";
+  EXPECT_LT(angle_deg(err), 1.0) << "relative rotation " << angle_deg(gt_rel) << " deg";
+  std::cerr << "[tum pair] error " << err.translation().norm() * 1000 << " mm, " << angle_deg(err)
+            << " deg; inliers " << r.tracking.inlier_ratio << "\n";
+}
+
+}  // namespace
+}  // namespace semap::slam
