@@ -1,0 +1,275 @@
+#include "cnn/layers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace semap::cnn {
+namespace {
+
+std::uint32_t div_up(std::size_t a, std::size_t b) { return static_cast<std::uint32_t>((a + b - 1) / b); }
+
+void check(const TensorView& v, std::size_t floats, const char* what) {
+  if (!v.buffer) throw std::invalid_argument(std::string("cnn: ") + what + " has no buffer");
+  v.buffer->check_range(v.offset, floats * 4, what);
+  if (v.bytes && v.bytes < floats * 4) throw std::invalid_argument(std::string("cnn: ") + what + " view too small");
+}
+
+
+gpu::TypedBuffer<float> upload(gpu::Context& ctx, const std::vector<float>& values, std::string name) {
+  gpu::TypedBuffer<float> b(ctx, values.size(), std::move(name));
+  b.upload(values);
+  return b;
+}
+
+}  // namespace
+
+TensorView whole(gpu::Buffer& b) { return {&b, 0, b.bytes()}; }
+
+std::vector<float> pack_weights(std::span<const float> w, std::uint32_t oc, std::uint32_t ic, std::uint32_t k,
+                                std::uint32_t block, bool transposed) {
+  const std::uint32_t blocks = div_up(oc, block);
+  const std::size_t kk = std::size_t{k} * k;
+  if (w.size() != std::size_t{oc} * ic * kk) throw std::invalid_argument("cnn: weight count does not match the shape");
+  std::vector<float> packed(std::size_t{blocks} * ic * kk * block, 0.0f);
+  for (std::uint32_t o = 0; o < oc; ++o)
+    for (std::uint32_t i = 0; i < ic; ++i)
+      for (std::size_t t = 0; t < kk; ++t) {
+        const std::size_t src = transposed ? (std::size_t{i} * oc + o) * kk + t : (std::size_t{o} * ic + i) * kk + t;
+        const std::size_t dst = ((std::size_t{o / block} * ic + i) * kk + t) * block + o % block;
+        packed[dst] = w[src];
+      }
+  return packed;
+}
+
+std::vector<float> pack_bias(std::span<const float> b, std::uint32_t block) {
+  std::vector<float> packed(std::size_t{div_up(b.size(), block)} * block, 0.0f);
+  std::copy(b.begin(), b.end(), packed.begin());
+  return packed;
+}
+
+ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out) {
+  ConvBlocking b;
+  b.workgroup = gpu::linear_workgroup(ctx).x;
+  // Register blocks measured on lavapipe (benchmarks/cnn): 4 pixels × 8 channels for the
+  // 3×3 layers; the 7×7 stem's long input span keeps fewer pixels per invocation.
+  b.pixels = kernel >= 7 ? 2 : 4;
+  b.channel_vecs = out.c <= 4 ? 1 : 2;
+  (void)stride;
+  return b;
+}
+
+Conv2d::Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking)
+    : blocking_(blocking),
+      residual_(layer.inputs.size() == 2),
+      kernel_(ctx, "cnn/conv2d", {blocking.workgroup, 1, 1},
+              gpu::SpecConstants()
+                  .add(layer.kernel)
+                  .add(layer.stride)
+                  .add(blocking.pixels)
+                  .add(blocking.channel_vecs)
+                  .add(layer.relu ? 1u : 0u)
+                  .add(residual_ ? 1u : 0u)),
+      weights_(upload(ctx, pack_weights(layer.weights, out.c, in.c, layer.kernel, 4 * blocking.channel_vecs, false),
+                      layer.name + " weights")),
+      bias_(upload(ctx, pack_bias(layer.bias, 4 * blocking.channel_vecs), layer.name + " bias")) {
+  if (layer.op != LayerOp::conv) throw std::invalid_argument("cnn/conv2d: layer '" + layer.name + "' is not a conv");
+  params_ = {in.c, in.h, in.w, layer.pad, out.c, out.h, out.w, div_up(out.c, 4 * blocking.channel_vecs)};
+}
+
+void Conv2d::record(gpu::CommandStream& s, TensorView in, TensorView out, TensorView residual) const {
+  const std::size_t in_count = std::size_t{params_.in_c} * params_.in_h * params_.in_w;
+  const std::size_t out_count = std::size_t{params_.out_c} * params_.out_h * params_.out_w;
+  check(in, in_count, "conv2d input");
+  check(out, out_count, "conv2d output");
+  if (residual_) check(residual, out_count, "conv2d residual");
+  const TensorView res = residual_ ? residual : in;  // bound but unread without a residual
+  const std::uint32_t blocks = div_up(params_.out_w, blocking_.pixels) * params_.out_h;
+  s.dispatch(kernel_, {in.read(), gpu::reads(weights_), gpu::reads(bias_), res.read(), out.write()}, params_,
+             {div_up(blocks, blocking_.workgroup), params_.oc_blocks, 1});
+}
+
+ConvTranspose::ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out)
+    : kernel_(ctx, "cnn/conv_transpose", {gpu::linear_workgroup(ctx).x, 1, 1},
+              gpu::SpecConstants().add(layer.kernel).add(layer.stride).add(2u).add(layer.relu ? 1u : 0u)),
+      weights_(upload(ctx, pack_weights(layer.weights, out.c, in.c, layer.kernel, 8, true), layer.name + " weights")),
+      bias_(upload(ctx, pack_bias(layer.bias, 8), layer.name + " bias")) {
+  if (layer.op != LayerOp::conv_transpose)
+    throw std::invalid_argument("cnn/conv_transpose: layer '" + layer.name + "' is not a transposed conv");
+  params_ = {in.c, in.h, in.w, layer.pad, out.c, out.h, out.w, div_up(out.c, 8)};
+}
+
+void ConvTranspose::record(gpu::CommandStream& s, TensorView in, TensorView out) const {
+  check(in, std::size_t{params_.in_c} * params_.in_h * params_.in_w, "conv_transpose input");
+  check(out, std::size_t{params_.out_c} * params_.out_h * params_.out_w, "conv_transpose output");
+  s.dispatch(kernel_, {in.read(), gpu::reads(weights_), gpu::reads(bias_), out.write()}, params_,
+             {div_up(std::size_t{params_.out_w} * params_.out_h, kernel_.workgroup().x), params_.oc_blocks, 1});
+}
+
+MaxPool::MaxPool(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out)
+    : params_{in.c, in.h, in.w, layer.pad, out.h, out.w, layer.kernel, layer.stride},
+      kernel_(ctx, "cnn/max_pool", gpu::image_workgroup(ctx)) {}
+
+void MaxPool::record(gpu::CommandStream& s, TensorView in, TensorView out) const {
+  check(in, std::size_t{params_.c} * params_.in_h * params_.in_w, "max_pool input");
+  check(out, std::size_t{params_.c} * params_.out_h * params_.out_w, "max_pool output");
+  s.dispatch(kernel_, {in.read(), out.write()}, params_, kernel_.groups_for(params_.out_w, params_.out_h, params_.c));
+}
+
+Eltwise::Eltwise(gpu::Context& ctx, std::size_t count, bool add, bool relu)
+    : params_{static_cast<std::uint32_t>(count), add ? 1u : 0u, relu ? 1u : 0u, 0u},
+      kernel_(ctx, "cnn/eltwise", gpu::linear_workgroup(ctx)) {}
+
+void Eltwise::record(gpu::CommandStream& s, TensorView a, TensorView b, TensorView out) const {
+  check(a, params_.count, "eltwise a");
+  check(out, params_.count, "eltwise output");
+  if (params_.add) check(b, params_.count, "eltwise b");
+  const TensorView bb = params_.add ? b : a;
+  s.dispatch(kernel_, {a.read(), bb.read(), out.write()}, params_,
+             {std::min(div_up(params_.count, kernel_.workgroup().x), 4096u), 1, 1});
+}
+
+Softmax::Softmax(gpu::Context& ctx, TensorShape shape)
+    : params_{{}, {}, shape.c, shape.h, shape.w, 0u}, kernel_(ctx, "cnn/softmax", gpu::image_workgroup(ctx)) {}
+
+void Softmax::record(gpu::CommandStream& s, TensorView in, TensorView out) const {
+  const std::size_t n = std::size_t{params_.c} * params_.h * params_.w;
+  check(in, n, "softmax input");
+  check(out, n, "softmax output");
+  s.dispatch(kernel_, {in.read(), out.write()}, params_, kernel_.groups_for(params_.w, params_.h));
+}
+
+Argmax::Argmax(gpu::Context& ctx, TensorShape shape)
+    : params_{{}, {}, shape.c, shape.h, shape.w, 0u}, kernel_(ctx, "cnn/argmax", gpu::image_workgroup(ctx)) {}
+
+void Argmax::record(gpu::CommandStream& s, TensorView scores, TensorView labels) const {
+  check(scores, std::size_t{params_.c} * params_.h * params_.w, "argmax scores");
+  check(labels, std::size_t{params_.h} * params_.w, "argmax labels");
+  s.dispatch(kernel_, {scores.read(), labels.write()}, params_, kernel_.groups_for(params_.w, params_.h));
+}
+
+Preprocess::Preprocess(gpu::Context& ctx, std::uint32_t width, std::uint32_t height)
+    : kernel_(ctx, "cnn/preprocess", gpu::image_workgroup(ctx)) {
+  const glm::vec3 mean = shader::imagenet_mean(), sd = shader::imagenet_std();
+  params_ = {glm::vec4(mean, 0.0f), glm::vec4(1.0f / sd, 0.0f), 3u, height, width, 0u};
+}
+
+void Preprocess::record(gpu::CommandStream& s, TensorView rgb8, TensorView out) const {
+  const std::size_t pixels = std::size_t{params_.w} * params_.h;
+  check(rgb8, div_up(pixels * 3, 4), "preprocess rgb8");
+  check(out, 3 * pixels, "preprocess output");
+  s.dispatch(kernel_, {rgb8.read(), out.write()}, params_, kernel_.groups_for(params_.w, params_.h));
+}
+
+// ---- CPU references ----
+
+std::vector<float> conv2d_cpu(std::span<const float> in, TensorShape is, const Layer& l, TensorShape os,
+                              std::span<const float> residual) {
+  std::vector<float> out(os.count());
+  const int k = int(l.kernel);
+  for (std::uint32_t o = 0; o < os.c; ++o)
+    for (std::uint32_t y = 0; y < os.h; ++y)
+      for (std::uint32_t x = 0; x < os.w; ++x) {
+        double acc = l.bias[o];
+        for (std::uint32_t i = 0; i < is.c; ++i)
+          for (int ky = 0; ky < k; ++ky) {
+            const int iy = int(y * l.stride) - int(l.pad) + ky;
+            if (iy < 0 || iy >= int(is.h)) continue;
+            for (int kx = 0; kx < k; ++kx) {
+              const int ix = int(x * l.stride) - int(l.pad) + kx;
+              if (ix < 0 || ix >= int(is.w)) continue;
+              acc += double(in[(std::size_t{i} * is.h + iy) * is.w + ix]) *
+                     l.weights[((std::size_t{o} * is.c + i) * k + ky) * k + kx];
+            }
+          }
+        const std::size_t oi = (std::size_t{o} * os.h + y) * os.w + x;
+        if (!residual.empty()) acc += residual[oi];
+        out[oi] = float(l.relu ? std::max(acc, 0.0) : acc);
+      }
+  return out;
+}
+
+std::vector<float> conv_transpose_cpu(std::span<const float> in, TensorShape is, const Layer& l, TensorShape os) {
+  // Scatter form (the definition), independent of the kernel's gather.
+  std::vector<double> acc(os.count());
+  for (std::uint32_t o = 0; o < os.c; ++o)
+    for (std::size_t p = 0; p < std::size_t{os.h} * os.w; ++p) acc[o * std::size_t{os.h} * os.w + p] = l.bias[o];
+  const int k = int(l.kernel);
+  for (std::uint32_t i = 0; i < is.c; ++i)
+    for (std::uint32_t y = 0; y < is.h; ++y)
+      for (std::uint32_t x = 0; x < is.w; ++x) {
+        const double v = in[(std::size_t{i} * is.h + y) * is.w + x];
+        for (std::uint32_t o = 0; o < os.c; ++o)
+          for (int ky = 0; ky < k; ++ky) {
+            const int oy = int(y * l.stride) - int(l.pad) + ky;
+            if (oy < 0 || oy >= int(os.h)) continue;
+            for (int kx = 0; kx < k; ++kx) {
+              const int ox = int(x * l.stride) - int(l.pad) + kx;
+              if (ox < 0 || ox >= int(os.w)) continue;
+              acc[(std::size_t{o} * os.h + oy) * os.w + ox] +=
+                  v * l.weights[((std::size_t{i} * os.c + o) * k + ky) * k + kx];
+            }
+          }
+      }
+  std::vector<float> out(acc.size());
+  for (std::size_t j = 0; j < acc.size(); ++j) out[j] = float(l.relu ? std::max(acc[j], 0.0) : acc[j]);
+  return out;
+}
+
+std::vector<float> max_pool_cpu(std::span<const float> in, TensorShape is, const Layer& l, TensorShape os) {
+  std::vector<float> out(os.count());
+  for (std::uint32_t c = 0; c < os.c; ++c)
+    for (std::uint32_t y = 0; y < os.h; ++y)
+      for (std::uint32_t x = 0; x < os.w; ++x) {
+        float m = -std::numeric_limits<float>::infinity();
+        for (std::uint32_t dy = 0; dy < l.kernel; ++dy)
+          for (std::uint32_t dx = 0; dx < l.kernel; ++dx) {
+            const int iy = int(y * l.stride + dy) - int(l.pad), ix = int(x * l.stride + dx) - int(l.pad);
+            if (iy >= 0 && iy < int(is.h) && ix >= 0 && ix < int(is.w))
+              m = std::max(m, in[(std::size_t{c} * is.h + iy) * is.w + ix]);
+          }
+        out[(std::size_t{c} * os.h + y) * os.w + x] = m;
+      }
+  return out;
+}
+
+std::vector<float> eltwise_cpu(std::span<const float> a, std::span<const float> b, bool add, bool relu) {
+  std::vector<float> out(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    float v = add ? a[i] + b[i] : a[i];
+    out[i] = relu ? std::max(v, 0.0f) : v;
+  }
+  return out;
+}
+
+std::vector<float> softmax_cpu(std::span<const float> in, TensorShape s) {
+  std::vector<float> out(in.size());
+  const std::size_t plane = std::size_t{s.h} * s.w;
+  for (std::size_t p = 0; p < plane; ++p) {
+    double m = -1e300, sum = 0;
+    for (std::uint32_t c = 0; c < s.c; ++c) m = std::max(m, double(in[c * plane + p]));
+    for (std::uint32_t c = 0; c < s.c; ++c) sum += std::exp(double(in[c * plane + p]) - m);
+    for (std::uint32_t c = 0; c < s.c; ++c) out[c * plane + p] = float(std::exp(double(in[c * plane + p]) - m) / sum);
+  }
+  return out;
+}
+
+std::vector<std::uint32_t> argmax_cpu(std::span<const float> scores, TensorShape s) {
+  const std::size_t plane = std::size_t{s.h} * s.w;
+  std::vector<std::uint32_t> labels(plane, 0);
+  for (std::size_t p = 0; p < plane; ++p)
+    for (std::uint32_t c = 1; c < s.c; ++c)
+      if (scores[c * plane + p] > scores[labels[p] * plane + p]) labels[p] = c;
+  return labels;
+}
+
+std::vector<float> preprocess_cpu(std::span<const std::uint8_t> rgb8, std::uint32_t width, std::uint32_t height) {
+  const std::size_t plane = std::size_t{width} * height;
+  const glm::vec3 mean = shader::imagenet_mean(), sd = shader::imagenet_std();
+  std::vector<float> out(3 * plane);
+  for (std::size_t p = 0; p < plane; ++p)
+    for (int c = 0; c < 3; ++c) out[c * plane + p] = shader::normalize_channel(rgb8[3 * p + c], mean[c], 1.0f / sd[c]);
+  return out;
+}
+
+}  // namespace semap::cnn

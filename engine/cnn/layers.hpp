@@ -1,0 +1,136 @@
+// The layer kernels of shaders/cnn/ and their CPU references, one driver class per kernel
+// (same name as the shader). A driver builds its pipeline and uploads its weights up front and
+// only records into a stream it does not own. Tensors are NCHW float32 views into buffers.
+#pragma once
+
+#include "cnn/cnn_params.hpp"
+#include "cnn/model.hpp"
+#include "gpu/command_stream.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace semap::cnn {
+
+// A tensor's bytes inside a buffer (the network's arena, or a whole buffer in tests).
+struct TensorView {
+  gpu::Buffer* buffer = nullptr;
+  std::size_t offset = 0;
+  std::size_t bytes = 0;
+  gpu::BufferUse read() const { return gpu::reads(*buffer, offset, bytes); }
+  gpu::BufferUse write() const { return gpu::writes(*buffer, offset, bytes); }
+};
+TensorView whole(gpu::Buffer& b);
+
+// Register block of the convolution kernel: each invocation computes `pixels` outputs along x
+// for 4·`channel_vecs` output channels; `workgroup` invocations per group (a multiple of the
+// subgroup). Chosen per device and per layer shape (choose_blocking).
+struct ConvBlocking {
+  std::uint32_t pixels = 4;
+  std::uint32_t channel_vecs = 2;
+  std::uint32_t workgroup = 64;
+};
+ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out);
+
+// cnn/conv2d: conv (+bias) (+residual) (+ReLU); layer.inputs.size() == 2 means a residual input.
+class Conv2d {
+public:
+  Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking);
+  void record(gpu::CommandStream& s, TensorView in, TensorView out, TensorView residual = {}) const;
+  const ConvBlocking& blocking() const { return blocking_; }
+
+private:
+  shader::ConvParams params_{};
+  ConvBlocking blocking_;
+  bool residual_;
+  gpu::TypedKernel<shader::ConvParams> kernel_;
+  gpu::TypedBuffer<float> weights_, bias_;
+};
+
+// cnn/conv_transpose
+class ConvTranspose {
+public:
+  ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out);
+  void record(gpu::CommandStream& s, TensorView in, TensorView out) const;
+
+private:
+  shader::ConvParams params_{};
+  gpu::TypedKernel<shader::ConvParams> kernel_;
+  gpu::TypedBuffer<float> weights_, bias_;
+};
+
+// cnn/max_pool
+class MaxPool {
+public:
+  MaxPool(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out);
+  void record(gpu::CommandStream& s, TensorView in, TensorView out) const;
+
+private:
+  shader::PoolParams params_{};
+  gpu::TypedKernel<shader::PoolParams> kernel_;
+};
+
+// cnn/eltwise: a + b or a alone, optionally followed by ReLU.
+class Eltwise {
+public:
+  Eltwise(gpu::Context& ctx, std::size_t count, bool add, bool relu);
+  void record(gpu::CommandStream& s, TensorView a, TensorView b, TensorView out) const;
+
+private:
+  shader::EltwiseParams params_{};
+  gpu::TypedKernel<shader::EltwiseParams> kernel_;
+};
+
+// cnn/softmax over channels; cnn/argmax (class map, uint per pixel); cnn/preprocess (RGB8 ->
+// normalised planar input).
+class Softmax {
+public:
+  Softmax(gpu::Context& ctx, TensorShape shape);
+  void record(gpu::CommandStream& s, TensorView in, TensorView out) const;
+
+private:
+  shader::PlaneParams params_{};
+  gpu::TypedKernel<shader::PlaneParams> kernel_;
+};
+
+class Argmax {
+public:
+  Argmax(gpu::Context& ctx, TensorShape shape);
+  void record(gpu::CommandStream& s, TensorView scores, TensorView labels) const;
+
+private:
+  shader::PlaneParams params_{};
+  gpu::TypedKernel<shader::PlaneParams> kernel_;
+};
+
+class Preprocess {
+public:
+  Preprocess(gpu::Context& ctx, std::uint32_t width, std::uint32_t height);
+  // rgb8: width·height·3 bytes, interleaved R, G, B (buffer rounded up to whole words).
+  void record(gpu::CommandStream& s, TensorView rgb8, TensorView out) const;
+
+private:
+  shader::PlaneParams params_{};
+  gpu::TypedKernel<shader::PlaneParams> kernel_;
+};
+
+// CPU references (plain loops, double accumulation for the convolutions).
+std::vector<float> conv2d_cpu(std::span<const float> in, TensorShape in_shape, const Layer& layer,
+                              TensorShape out_shape, std::span<const float> residual = {});
+std::vector<float> conv_transpose_cpu(std::span<const float> in, TensorShape in_shape, const Layer& layer,
+                                      TensorShape out_shape);
+std::vector<float> max_pool_cpu(std::span<const float> in, TensorShape in_shape, const Layer& layer,
+                                TensorShape out_shape);
+std::vector<float> eltwise_cpu(std::span<const float> a, std::span<const float> b, bool add, bool relu);
+std::vector<float> softmax_cpu(std::span<const float> in, TensorShape shape);
+std::vector<std::uint32_t> argmax_cpu(std::span<const float> scores, TensorShape shape);
+std::vector<float> preprocess_cpu(std::span<const std::uint8_t> rgb8, std::uint32_t width, std::uint32_t height);
+
+// Packs k×k weights [oc][ic][k][k] (or, transposed, [ic][oc][k][k]) into the kernels'
+// [oc_block][ic][k][k][block] layout, zero-padded to whole blocks of `block` channels.
+std::vector<float> pack_weights(std::span<const float> w, std::uint32_t oc, std::uint32_t ic, std::uint32_t k,
+                                std::uint32_t block, bool transposed);
+std::vector<float> pack_bias(std::span<const float> b, std::uint32_t block);
+
+}  // namespace semap::cnn

@@ -1,0 +1,69 @@
+// The Low-Res Net on Vulkan: one driver per layer, every activation in one arena buffer with
+// offsets planned by tensor lifetime (a tensor's bytes are reused once its last reader has
+// run), weights in persistent buffers, and the whole forward pass recorded into one stream
+// (one submission), each layer a timed stage when asked.
+#pragma once
+
+#include "cnn/layers.hpp"
+#include "cnn/model.hpp"
+
+#include <memory>
+#include <optional>
+#include <variant>
+
+namespace semap::cnn {
+
+struct NetworkOptions {
+  bool reuse_memory = true;  // false: every tensor keeps its own bytes (tests read them all)
+  bool timed_layers = false;  // a GPU timestamp stage per layer ("cnn/<layer name>")
+  // Convolution register blocking; default: choose_blocking per layer and device.
+  std::optional<ConvBlocking> blocking;
+};
+
+class Network {
+public:
+  Network(gpu::Context& ctx, Model model, NetworkOptions options = {});
+  Network(const Network&) = delete;
+  Network& operator=(const Network&) = delete;
+
+  const Model& model() const { return model_; }
+  std::size_t arena_bytes() const { return arena_.bytes(); }
+  // Sum of every tensor's bytes: what the arena would need without reuse.
+  std::size_t unplanned_bytes() const { return unplanned_bytes_; }
+
+  TensorView tensor(int id);
+  TensorView input() { return tensor(model_.input); }
+  TensorView output() { return tensor(model_.output); }
+  gpu::TypedBuffer<std::uint32_t>& labels() { return labels_; }  // argmax of the output per cell
+  gpu::Buffer& rgb8() { return rgb8_; }  // 8-bit RGB input for record_from_rgb8
+
+  // Records the forward pass from input() to output() and labels().
+  void record(gpu::CommandStream& s);
+  // Records the normalisation of rgb8() into input() first (the network's input convention).
+  void record_from_rgb8(gpu::CommandStream& s);
+
+  // Convenience for tools and tests: upload, run with one submission, download.
+  std::vector<float> run(std::span<const float> input_nchw);
+  std::vector<float> download(int tensor);
+
+private:
+  using Driver = std::variant<Conv2d, ConvTranspose, MaxPool, Eltwise, Softmax>;
+  void plan();
+
+  gpu::Context& ctx_;
+  Model model_;
+  NetworkOptions options_;
+  std::vector<std::size_t> offsets_;
+  std::size_t unplanned_bytes_ = 0;
+  gpu::Buffer arena_;
+  std::vector<std::unique_ptr<Driver>> drivers_;
+  Preprocess preprocess_;
+  Argmax argmax_;
+  gpu::Buffer rgb8_;
+  gpu::TypedBuffer<std::uint32_t> labels_;
+};
+
+// CPU reference of the whole forward pass: every tensor of the model, indexed by tensor id.
+std::vector<std::vector<float>> network_cpu(const Model& model, std::span<const float> input_nchw);
+
+}  // namespace semap::cnn

@@ -1,0 +1,170 @@
+// The whole network: a small FCN-shaped ResNet built in ONNX (every supported op, batch norm
+// to fold, odd sizes) against the CPU reference layer by layer and against OpenCV's dnn on the
+// same ONNX bytes; the memory plan; and the shipped model against OpenCV dnn when it exists.
+#include "cnn/embedded_model.hpp"
+#include "cnn/network.hpp"
+#include "cnn/onnx_model.hpp"
+#include "onnx_builder.hpp"
+#include "support/compare.hpp"
+#include "support/gpu_fixture.hpp"
+
+#include <opencv2/dnn.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+namespace semap::cnn {
+namespace {
+
+using test::GpuTest;
+using test::OnnxBuilder;
+
+// Stem, pool, a residual block, a down-sampling block with a 1×1 shortcut, two score layers
+// joined by an FCN skip, two stride-2 transposed convolutions and a channel softmax.
+std::string small_fcn(std::uint32_t h, std::uint32_t w) {
+  OnnxBuilder b(3, h, w, 42);
+  auto x = b.relu(b.batch_norm(b.conv("rgb", 3, 8, 7, 2, 3, false), 8));
+  x = b.max_pool(x, 3, 2, 1);
+  auto y = b.relu(b.batch_norm(b.conv(x, 8, 8, 3, 1, 1, false), 8));
+  y = b.batch_norm(b.conv(y, 8, 8, 3, 1, 1, false), 8);
+  const auto block1 = b.relu(b.add(y, x));
+  auto z = b.relu(b.batch_norm(b.conv(block1, 8, 12, 3, 2, 1, false), 12));
+  z = b.batch_norm(b.conv(z, 12, 12, 3, 1, 1, false), 12);
+  const auto shortcut = b.batch_norm(b.conv(block1, 8, 12, 1, 2, 0, false), 12);
+  const auto block2 = b.relu(b.add(z, shortcut));
+  const auto up = b.conv_transpose(b.conv(block2, 12, 5, 1, 1, 0), 5, 5, 4, 2, 1);
+  const auto skip = b.add(up, b.conv(block1, 8, 5, 1, 1, 0));
+  b.output(b.softmax(b.conv_transpose(skip, 5, 5, 2, 2, 0), 1));
+  return b.bytes();
+}
+
+std::vector<float> random_input(const TensorShape& s, std::uint32_t seed) {
+  // A normalised image: random 8-bit RGB through the network's own input convention.
+  std::mt19937 rng(seed);
+  std::vector<std::uint8_t> rgb(s.count());
+  for (auto& v : rgb) v = static_cast<std::uint8_t>(rng());
+  return preprocess_cpu(rgb, s.w, s.h);
+}
+
+std::vector<float> opencv_forward(const std::string& onnx, const std::string& input_name,
+                                  const std::vector<float>& input, const TensorShape& s) {
+  cv::dnn::Net net = cv::dnn::readNetFromONNX(onnx.data(), onnx.size());
+  net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+  net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  const int dims[4] = {1, int(s.c), int(s.h), int(s.w)};
+  cv::Mat blob(4, dims, CV_32F, const_cast<float*>(input.data()));
+  net.setInput(blob, input_name);
+  cv::Mat out = net.forward();
+  return std::vector<float>(out.ptr<float>(), out.ptr<float>() + out.total());
+}
+
+// Largest |a - b| over the largest |b|: the error relative to the output's range.
+double max_relative_error(std::span<const float> a, std::span<const float> b) {
+  double err = 0, scale = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    err = std::max(err, std::abs(double(a[i]) - b[i]));
+    scale = std::max(scale, std::abs(double(b[i])));
+  }
+  return err / std::max(scale, 1e-30);
+}
+
+double argmax_agreement(std::span<const std::uint32_t> a, std::span<const std::uint32_t> b) {
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) same += a[i] == b[i];
+  return double(same) / double(a.size());
+}
+
+TEST_F(GpuTest, SmallFcnMatchesCpuReferenceLayerByLayer) {
+  const std::string onnx = small_fcn(47, 63);
+  const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));
+  ASSERT_EQ(model.layers.size(), 12u);  // batch norms folded, ReLUs and two adds fused
+  const auto x = random_input(model.input_shape(), 1);
+  Network net(ctx(), model, {.reuse_memory = false});
+  const auto prob = net.run(x);
+  const auto expected = network_cpu(model, x);
+  for (const auto& l : model.layers) {
+    SCOPED_TRACE(l.name + " (" + op_name(l.op) + ")");
+    const auto& want = expected[static_cast<std::size_t>(l.output)];
+    EXPECT_TRUE(test::all_close(net.download(l.output), want, 1e-4f, 1e-4f));
+  }
+  EXPECT_EQ(model.output_shape(), (TensorShape{5, 24, 32}));
+  EXPECT_TRUE(test::all_close(prob, expected[static_cast<std::size_t>(model.output)], 1e-5f, 1e-4f));
+}
+
+TEST_F(GpuTest, SmallFcnMatchesOpenCvDnnWithPlannedMemory) {
+  const std::string onnx = small_fcn(47, 63);
+  const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));
+  const auto x = random_input(model.input_shape(), 2);
+  Network net(ctx(), model);
+  EXPECT_LT(net.arena_bytes(), net.unplanned_bytes() / 2) << "lifetime planning should reuse memory";
+  const auto prob = net.run(x);
+  const auto labels = net.labels().download();
+  const auto ref = opencv_forward(onnx, "rgb", x, model.input_shape());
+  ASSERT_EQ(ref.size(), prob.size());
+  EXPECT_LE(max_relative_error(prob, ref), 1e-4);
+  EXPECT_TRUE(test::all_close(prob, ref, 1e-5f, 1e-4f));
+  const auto ref_labels = argmax_cpu(ref, model.output_shape());
+  EXPECT_GE(argmax_agreement(labels, ref_labels), 0.999);
+}
+
+TEST_F(GpuTest, PlannedAndUnplannedMemoryGiveTheSameResult) {
+  const std::string onnx = small_fcn(31, 45);
+  const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));
+  const auto x = random_input(model.input_shape(), 3);
+  Network planned(ctx(), model), separate(ctx(), model, {.reuse_memory = false});
+  EXPECT_TRUE(test::all_equal<float>(planned.run(x), separate.run(x)));
+}
+
+TEST_F(GpuTest, Rgb8InputGoesThroughTheNormalisationKernel) {
+  const std::string onnx = small_fcn(31, 37);
+  const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));
+  const auto& s = model.input_shape();
+  std::vector<std::uint8_t> rgb(std::size_t{s.w} * s.h * 3);
+  std::mt19937 rng(4);
+  for (auto& v : rgb) v = static_cast<std::uint8_t>(rng());
+  Network net(ctx(), model, {.timed_layers = true});
+  net.rgb8().write(std::as_bytes(std::span(rgb)));
+  gpu::CommandStream stream(ctx(), 0, 32);
+  stream.begin();
+  net.record_from_rgb8(stream);
+  stream.submit();
+  stream.wait();
+  const auto expected = network_cpu(model, preprocess_cpu(rgb, s.w, s.h));
+  EXPECT_TRUE(test::all_close(net.download(model.output), expected[static_cast<std::size_t>(model.output)], 1e-5f,
+                              1e-4f));
+  if (!stream.timings().empty()) EXPECT_EQ(stream.timings().size(), model.layers.size() + 2);
+}
+
+std::filesystem::path shipped_model_path() {
+  const char* root = std::getenv("SEMAP_SOURCE_DIR");
+  return std::filesystem::path(root ? root : SEMAP_TEST_SOURCE_DIR) / "engine/cnn/models/lowres_net.onnx";
+}
+
+TEST_F(GpuTest, ShippedModelMatchesOpenCvDnn) {
+  const auto path = shipped_model_path();
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shipped model at " << path << " (tools/train exports it)";
+  std::ifstream f(path, std::ios::binary);
+  const std::string onnx((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));
+  EXPECT_EQ(model.input_shape(), (TensorShape{3, 240, 320}));
+  EXPECT_EQ(model.output_shape(), (TensorShape{14, 30, 40}));
+  const auto x = random_input(model.input_shape(), 5);
+  Network net(ctx(), model);
+  const auto prob = net.run(x);
+  const auto ref = opencv_forward(onnx, model.tensor_names[static_cast<std::size_t>(model.input)], x,
+                                  model.input_shape());
+  ASSERT_EQ(ref.size(), prob.size());
+  const double err = max_relative_error(prob, ref);
+  const double agree = argmax_agreement(net.labels().download(), argmax_cpu(ref, model.output_shape()));
+  RecordProperty("max_relative_error", std::to_string(err));
+  RecordProperty("argmax_agreement", std::to_string(agree));
+  EXPECT_LE(err, 1e-4);
+  EXPECT_GE(agree, 0.999);
+  if (!embedded_model_bytes().empty()) EXPECT_EQ(embedded_model_bytes().size(), onnx.size());
+}
+
+}  // namespace
+}  // namespace semap::cnn
