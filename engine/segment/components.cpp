@@ -1,0 +1,53 @@
+#include "segment/components.hpp"
+
+#include <numeric>
+
+namespace semap::segment {
+
+Components::Components(gpu::Context& ctx)
+    : init_(ctx, "segment/components_init", gpu::image_workgroup(ctx)),
+      merge_(ctx, "segment/components_merge", gpu::image_workgroup(ctx)),
+      compress_(ctx, "segment/components_compress", gpu::image_workgroup(ctx)),
+      area_(ctx, "segment/components_area", gpu::image_workgroup(ctx)) {}
+
+void Components::record(gpu::CommandStream& s, const gpu::Buffer& edges, gpu::Buffer& labels, gpu::Buffer& area,
+                        ImageSize size) const {
+  edges.check_range(0, size.pixels() * 4, "segment/components edges");
+  labels.check_range(0, size.pixels() * 4, "segment/components labels");
+  area.check_range(0, size.pixels() * 4, "segment/components area");
+  const shader::ComponentParams p{size.width, size.height, 0u, 0u};
+  const auto groups = init_.groups_for(size.width, size.height);
+  s.dispatch(init_, {gpu::reads(edges), gpu::writes(labels)}, p, groups);
+  s.dispatch(merge_, {gpu::reads(edges), gpu::reads_writes(labels)}, p, groups);
+  s.dispatch(compress_, {gpu::reads_writes(labels)}, p, groups);
+  s.fill(area, 0, 0, size.pixels() * 4);
+  s.dispatch(area_, {gpu::reads(labels), gpu::reads_writes(area)}, p, groups);
+}
+
+std::vector<std::uint32_t> components_cpu(std::span<const std::uint32_t> edges, ImageSize size) {
+  std::vector<std::uint32_t> parent(size.pixels());
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](std::uint32_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  auto unite = [&](std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a < b) parent[b] = a;
+    else if (b < a) parent[a] = b;
+  };
+  const std::uint32_t w = size.width;
+  for (std::uint32_t y = 0; y < size.height; ++y)
+    for (std::uint32_t x = 0; x < w; ++x) {
+      const std::uint32_t i = y * w + x;
+      if (edges[i]) continue;
+      if (x > 0 && !edges[i - 1]) unite(i, i - 1);
+      if (y > 0 && !edges[i - w]) unite(i, i - w);
+    }
+  std::vector<std::uint32_t> labels(size.pixels());
+  for (std::uint32_t i = 0; i < labels.size(); ++i) labels[i] = edges[i] ? kNoLabel : find(i);
+  return labels;
+}
+
+}  // namespace semap::segment

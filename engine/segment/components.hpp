@@ -1,0 +1,33 @@
+// Kernels segment/components_{init,merge,compress,area}: connected components of the non-edge
+// pixels of B (4-connectivity) by union-find on the device (Playne & Hawick 2018), in a fixed
+// number of dispatches with no host round trip. Each pixel ends with its component's root,
+// the smallest pixel index in the component (deterministic), or kNoLabel on edges; area[root]
+// counts the component's pixels.
+#pragma once
+
+#include "gpu/command_stream.hpp"
+#include "segment/segment_params.hpp"
+#include "slam/image_size.hpp"
+
+#include <span>
+#include <vector>
+
+namespace semap::segment {
+
+inline constexpr std::uint32_t kNoLabel = 0xFFFFFFFFu;
+
+class Components {
+public:
+  explicit Components(gpu::Context& ctx);
+  // labels and area: size.pixels() uint each.
+  void record(gpu::CommandStream& s, const gpu::Buffer& edges, gpu::Buffer& labels, gpu::Buffer& area,
+              ImageSize size) const;
+
+private:
+  gpu::TypedKernel<shader::ComponentParams> init_, merge_, compress_, area_;
+};
+
+// CPU reference: sequential union-find with the same rule (root = smallest index).
+std::vector<std::uint32_t> components_cpu(std::span<const std::uint32_t> edges, ImageSize size);
+
+}  // namespace semap::segment

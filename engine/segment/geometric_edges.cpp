@@ -1,0 +1,43 @@
+#include "segment/geometric_edges.hpp"
+
+namespace semap::shader {
+#include "common/edges.glsl"
+}
+
+namespace semap::segment {
+
+GeometricEdges::GeometricEdges(gpu::Context& ctx)
+    : kernel_(ctx, "segment/geometric_edges", gpu::image_workgroup(ctx)) {}
+
+void GeometricEdges::record(gpu::CommandStream& s, const gpu::Buffer& vertices, const gpu::Buffer& normals,
+                            gpu::Buffer& edges, ImageSize size, const GeometricEdgeConfig& c) const {
+  vertices.check_range(0, size.pixels() * 16, "segment/geometric_edges vertices");
+  normals.check_range(0, size.pixels() * 16, "segment/geometric_edges normals");
+  edges.check_range(0, size.pixels() * 4, "segment/geometric_edges output");
+  const shader::GeometricEdgeParams p{size.width, size.height, c.tau_concavity, c.tau_dist_base, c.tau_dist_quad,
+                                      0u, 0u, 0u};
+  s.dispatch(kernel_, {gpu::reads(vertices), gpu::reads(normals), gpu::writes(edges)}, p,
+             kernel_.groups_for(size.width, size.height));
+}
+
+std::vector<std::uint32_t> geometric_edges_cpu(std::span<const glm::vec4> v, std::span<const glm::vec4> n,
+                                               ImageSize size, const GeometricEdgeConfig& c) {
+  std::vector<std::uint32_t> out(size.pixels());
+  const int w = static_cast<int>(size.width), h = static_cast<int>(size.height);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = std::size_t(y) * w + x;
+      glm::vec2 terms(0.0f);
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int qx = x + dx, qy = y + dy;
+          if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+          const std::size_t j = std::size_t(qy) * w + qx;
+          terms = glm::max(terms, shader::edge_terms(v[i], n[i], v[j], n[j]));
+        }
+      out[i] = shader::geometric_edge(v[i], n[i], terms, c.tau_concavity, c.tau_dist_base, c.tau_dist_quad);
+    }
+  return out;
+}
+
+}  // namespace semap::segment

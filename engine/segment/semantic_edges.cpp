@@ -1,0 +1,68 @@
+#include "segment/semantic_edges.hpp"
+
+#include <algorithm>
+
+namespace semap::shader {
+#include "common/edges.glsl"
+}
+
+namespace semap::segment {
+namespace {
+
+shader::SemanticEdgeParams params(ImageSize size, ImageSize cells, bool use_semantic) {
+  if (cells.width == 0 || cells.height == 0 || size.width % cells.width || size.height % cells.height ||
+      size.width / cells.width != size.height / cells.height)
+    throw std::invalid_argument("segment/semantic_edges: class map " + std::to_string(cells.width) + "x" +
+                                std::to_string(cells.height) + " is not a whole downscale of " +
+                                std::to_string(size.width) + "x" + std::to_string(size.height));
+  return {size.width, size.height, cells.width, cells.height, size.width / cells.width, use_semantic ? 1u : 0u, 0u, 0u};
+}
+
+}  // namespace
+
+SemanticEdges::SemanticEdges(gpu::Context& ctx)
+    : median_(ctx, "segment/class_median", gpu::image_workgroup(ctx)),
+      edges_(ctx, "segment/semantic_edges", gpu::image_workgroup(ctx)) {}
+
+void SemanticEdges::record(gpu::CommandStream& s, const gpu::Buffer& geometric, const gpu::Buffer& classes,
+                           gpu::Buffer& filtered, gpu::Buffer& edges, ImageSize size, ImageSize cells,
+                           bool use_semantic) const {
+  const auto p = params(size, cells, use_semantic);
+  geometric.check_range(0, size.pixels() * 4, "segment/semantic_edges geometric edges");
+  classes.check_range(0, cells.pixels() * 4, "segment/class_median classes");
+  filtered.check_range(0, cells.pixels() * 4, "segment/class_median output");
+  edges.check_range(0, size.pixels() * 4, "segment/semantic_edges output");
+  s.dispatch(median_, {gpu::reads(classes), gpu::writes(filtered)}, p, median_.groups_for(cells.width, cells.height));
+  s.dispatch(edges_, {gpu::reads(geometric), gpu::reads(filtered), gpu::writes(edges)}, p,
+             edges_.groups_for(size.width, size.height));
+}
+
+std::vector<std::uint32_t> class_median_cpu(std::span<const std::uint32_t> c, ImageSize cells) {
+  std::vector<std::uint32_t> out(cells.pixels());
+  const int w = static_cast<int>(cells.width), h = static_cast<int>(cells.height);
+  auto at = [&](int x, int y) { return c[std::size_t(std::clamp(y, 0, h - 1)) * w + std::clamp(x, 0, w - 1)]; };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      out[std::size_t(y) * w + x] = shader::median9(at(x - 1, y - 1), at(x, y - 1), at(x + 1, y - 1), at(x - 1, y),
+                                                    at(x, y), at(x + 1, y), at(x - 1, y + 1), at(x, y + 1),
+                                                    at(x + 1, y + 1));
+  return out;
+}
+
+std::vector<std::uint32_t> semantic_edges_cpu(std::span<const std::uint32_t> geometric,
+                                              std::span<const std::uint32_t> filtered, ImageSize size, ImageSize cells,
+                                              bool use_semantic) {
+  const auto p = params(size, cells, use_semantic);
+  std::vector<std::uint32_t> out(geometric.begin(), geometric.end());
+  if (!use_semantic) return out;
+  auto cls = [&](std::uint32_t x, std::uint32_t y) { return filtered[(y / p.cell) * cells.width + x / p.cell]; };
+  for (std::uint32_t y = 0; y < size.height; ++y)
+    for (std::uint32_t x = 0; x < size.width; ++x) {
+      const std::uint32_t x1 = std::min(x + 1, size.width - 1), y1 = std::min(y + 1, size.height - 1);
+      out[std::size_t{y} * size.width + x] |=
+          shader::semantic_edge(cls(x, y), cls(x1, y), cls(x, y1), cls(x1, y1), x + 1 < size.width, y + 1 < size.height);
+    }
+  return out;
+}
+
+}  // namespace semap::segment

@@ -1,0 +1,2 @@
+target_sources(semap PRIVATE
+  segment_fusion.cpp)

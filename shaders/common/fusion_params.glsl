@@ -1,0 +1,29 @@
+// Push constants of the segment-wise probability fusion (semantic/*), declared once for GLSL
+// and C++ (engine/semantic/fusion_params.hpp checks the layout).
+#ifndef SEMAP_COMMON_FUSION_PARAMS_GLSL
+#define SEMAP_COMMON_FUSION_PARAMS_GLSL
+#include "common/shared.glsl"
+
+// Block sums are accumulated in fixed point with integer atomics (deterministic and
+// portable, unlike float atomics): value · FUSION_SCALE, rounded.
+#define FUSION_SCALE 65536.0f
+
+struct BlockFusionParams {  // semantic/block_fusion
+  uint width;        // rendered label map L (W × H)
+  uint height;
+  uint cells_x;      // CNN output S̃ (W/8 × H/8), one workgroup per cell
+  uint cells_y;
+  uint classes;      // N
+  uint label_capacity;
+  uint pad0;
+  uint pad1;
+};
+
+struct LabelUpdateParams {  // semantic/label_update
+  uint label_count;  // labels 0..label_count-1 are updated
+  uint classes;
+  uint pad0;
+  uint pad1;
+};
+
+#endif

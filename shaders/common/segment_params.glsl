@@ -1,0 +1,36 @@
+// Push constants of the segmentation kernels, declared once for GLSL and C++ (std430; the
+// host static_asserts sizes in engine/segment/segment_params.hpp).
+#ifndef SEMAP_COMMON_SEGMENT_PARAMS_GLSL
+#define SEMAP_COMMON_SEGMENT_PARAMS_GLSL
+#include "common/shared.glsl"
+
+struct GeometricEdgeParams {  // segment/geometric_edges
+  uint width;
+  uint height;
+  float tau_concavity;  // τ_c: edge where max_i (1 − n·n_i) over concave neighbours exceeds it
+  float tau_dist_base;  // τ_d(z) = tau_dist_base + tau_dist_quad · z² (metres), Kinect noise ∝ z²
+  float tau_dist_quad;
+  uint pad0;
+  uint pad1;
+  uint pad2;
+};
+
+struct SemanticEdgeParams {  // segment/class_median, segment/semantic_edges
+  uint width;          // full resolution (W × H)
+  uint height;
+  uint cells_x;        // class map resolution (W/8 × H/8)
+  uint cells_y;
+  uint cell;           // upsampling factor (8)
+  uint use_semantic;   // 0: B = B^g only (the paper's "geometric-only" mode)
+  uint pad0;
+  uint pad1;
+};
+
+struct ComponentParams {  // segment/components_*
+  uint width;
+  uint height;
+  uint pad0;
+  uint pad1;
+};
+
+#endif

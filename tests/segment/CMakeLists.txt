@@ -1,0 +1,3 @@
+semap_add_test(test_segment
+  components_test.cpp
+  edges_test.cpp)

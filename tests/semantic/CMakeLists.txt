@@ -1,0 +1,2 @@
+semap_add_test(test_semantic
+  segment_fusion_test.cpp)
