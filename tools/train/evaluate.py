@@ -10,8 +10,12 @@ metrics.py), with ground-truth unknown (0) ignored:
   at_320x240: argmax upsampled nearest x8 vs the full-resolution labels
 """
 import argparse
-import json
 import os
+
+# On a shared, busy CPU, spinning OpenMP workers cost 4x in speed (measured: 5.3 s vs
+# 1.2 s per 8-frame training step with another build on the 2 cores); sleep instead.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+import json
 import sys
 import time
 

@@ -7,9 +7,13 @@ RUN_DIR/training_log.txt. CPU training; deterministic for a given seed, data and
 thread count. Export with export_onnx.py, measure with evaluate.py.
 """
 import argparse
+import os
+
+# On a shared, busy CPU, spinning OpenMP workers cost 4x in speed (measured: 5.3 s vs
+# 1.2 s per 8-frame training step with another build on the 2 cores); sleep instead.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 import json
 import math
-import os
 import random
 import sys
 import time
