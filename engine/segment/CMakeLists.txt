@@ -1,4 +1,6 @@
 target_sources(semap PRIVATE
   components.cpp
   geometric_edges.cpp
+  label_propagation.cpp
+  label_table.cpp
   semantic_edges.cpp)

@@ -1,3 +1,4 @@
 semap_add_test(test_segment
   components_test.cpp
-  edges_test.cpp)
+  edges_test.cpp
+  labels_test.cpp)
