@@ -1,4 +1,6 @@
 semap_add_test(test_slam
+  filters_test.cpp
   preprocess_test.cpp
+  surfel_test.cpp
   synthetic_scene.cpp
   tracking_test.cpp)

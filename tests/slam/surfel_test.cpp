@@ -1,0 +1,187 @@
+// The surfel map: rendering against its CPU reference, the merge rule when the same frame is
+// fused twice, capacity exhaustion, and removal of stale unstable surfels with compaction.
+#include "slam/preprocess.hpp"
+#include "slam/surfel_map.hpp"
+#include "slam/tracker.hpp"
+#include "support/compare.hpp"
+#include "support/gpu_fixture.hpp"
+#include "synthetic_scene.hpp"
+
+#include <algorithm>
+#include <random>
+
+namespace semap::shader {
+#include "common/surfel.glsl"
+}
+
+namespace semap::slam {
+namespace {
+
+using test::GpuTest;
+
+const ImageSize kSize{161, 121};
+const glm::vec4 kK{140.0f, 140.0f, 80.0f, 60.0f};
+
+// Preprocesses an analytic frame at `pose` (exact depth, no filter) and counts pixels that can make surfels.
+std::size_t preprocess(gpu::Context& ctx, Preprocess& pre, const Eigen::Isometry3d& pose) {
+  const auto f = test::render_synthetic(kSize.width, kSize.height, kK, pose);
+  pre.upload(f.depth, f.rgba);
+  gpu::CommandStream s(ctx);
+  s.begin();
+  pre.record(s);
+  s.submit();
+  s.wait();
+  const auto v = pre.level(0).vertices.download(), n = pre.level(0).normals.download();
+  std::size_t valid = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) valid += v[i].w != 0.0f && n[i].w != 0.0f;
+  return valid;
+}
+
+void fuse(gpu::Context& ctx, SurfelMap& map, const Preprocess& pre, const Eigen::Isometry3d& pose, std::uint32_t t) {
+  gpu::CommandStream s(ctx);
+  s.begin();
+  map.record_fuse(s, pre.level(0).vertices, pre.level(0).normals, pre.color(), to_glm(pose), t);
+  s.submit();
+  s.wait();
+  map.sync();
+}
+
+PreprocessConfig exact() {
+  PreprocessConfig c;
+  c.bilateral = false;
+  return c;
+}
+
+TEST_F(GpuTest, SurfelRenderMatchesReference) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<Surfel> surfels(3001);
+  for (auto& s : surfels) {
+    const glm::vec3 p(1.5f * u(rng), 1.0f * u(rng), 2.5f + 1.5f * u(rng));
+    const glm::vec3 n = glm::normalize(glm::vec3(0.3f * u(rng), 0.3f * u(rng), -1.0f));
+    s = shader::surfel_new(p, u(rng) > 0.9f ? -n : n, glm::vec3(0.5f), 0.004f + 0.01f * (u(rng) + 1.0f), 5.0f + 5.0f * u(rng), 0.0f);
+  }
+  const ImageSize size{127, 61};
+  const glm::vec4 k{90.0f, 90.0f, 63.0f, 30.0f};
+  SurfelMapConfig config;
+  config.capacity = 4000;
+  SurfelMap map(ctx(), size, k, config);
+  map.upload(surfels);
+  const glm::mat4 w2c = to_glm(test::synthetic_pose(0.05, -0.02, 0.1, 3, 2).inverse());
+  for (const float footprint : {0.0f, 2.0f}) {
+    RenderTarget target(ctx(), size, k);
+    target.index.poison();
+    target.vertices.poison();
+    gpu::CommandStream s(ctx());
+    s.begin();
+    map.record_render(s, target, w2c, 3.0f, footprint);
+    s.submit();
+    s.wait();
+    const auto expected = surfel_splat_cpu(surfels, size, k, w2c, 3.0f, footprint, config.near_m, config.far_m);
+    const auto got = target.index.download();
+    EXPECT_TRUE(test::all_equal<std::uint32_t>(got, expected)) << "footprint " << footprint;
+    const auto v = target.vertices.download();
+    std::size_t drawn = 0;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      if (got[i] == 0xFFFFFFFFu) {
+        ASSERT_EQ(v[i].w, 0.0f);
+        continue;
+      }
+      ++drawn;
+      const glm::vec3 pc = glm::vec3(w2c * glm::vec4(glm::vec3(surfels[got[i]].pos_conf), 1.0f));
+      ASSERT_NEAR(glm::distance(glm::vec3(v[i]), pc), 0.0f, 1e-5f);
+    }
+    EXPECT_GT(drawn, 500u);
+  }
+}
+
+TEST_F(GpuTest, FusingTheSameFrameTwiceFollowsTheMergeRule) {
+  Preprocess pre(ctx(), kSize, kK, exact());
+  const Eigen::Isometry3d pose = test::synthetic_pose(0.1, 0.0, 0.3, -4, 2);
+  const std::size_t valid = preprocess(ctx(), pre, pose);
+  SurfelMapConfig config;
+  config.capacity = 40'000;
+  SurfelMap map(ctx(), kSize, kK, config);
+  fuse(ctx(), map, pre, pose, 0);
+  const auto first = map.download();
+  ASSERT_EQ(first.size(), valid) << "one new surfel per valid pixel";
+  EXPECT_EQ(map.counts().refused, 0u);
+  // Each surfel: the pixel it came from gives its confidence α and radius (independent of the kernel).
+  const Eigen::Isometry3d w2c = pose.inverse();
+  for (const Surfel& s : first) {
+    const Eigen::Vector3d pc = w2c * Eigen::Vector3d(s.pos_conf.x, s.pos_conf.y, s.pos_conf.z);
+    const double x = kK.x * pc.x() / pc.z() + kK.z, y = kK.y * pc.y() / pc.z() + kK.w;
+    const double cx = (kSize.width - 1) / 2.0, cy = (kSize.height - 1) / 2.0;
+    const double gamma2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / (cx * cx + cy * cy);
+    ASSERT_NEAR(s.pos_conf.w, std::exp(-gamma2 / (2 * 0.6 * 0.6)), 1e-3);
+    ASSERT_EQ(s.color_time.w, 0.0f);
+  }
+  fuse(ctx(), map, pre, pose, 1);
+  const auto second = map.download();
+  ASSERT_EQ(second.size(), first.size()) << "the same frame again adds no surfels";
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    ASSERT_NEAR(second[i].pos_conf.w, 2.0f * first[i].pos_conf.w, 1e-5f) << "confidence += α";
+    ASSERT_LT(glm::distance(glm::vec3(second[i].pos_conf), glm::vec3(first[i].pos_conf)), 1e-5f);
+    ASSERT_NEAR(second[i].normal_radius.w, first[i].normal_radius.w, 1e-7f);
+    ASSERT_EQ(second[i].color_time.w, 1.0f) << "marked seen";
+    ASSERT_EQ(second[i].label_created.y, 0u) << "creation time kept";
+  }
+  // The merge rule itself: a measurement halfway between, at equal confidence, lands halfway.
+  const Surfel s = shader::surfel_new(glm::vec3(0, 0, 1), glm::vec3(0, 0, -1), glm::vec3(1, 0, 0), 0.01f, 1.0f, 0);
+  const Surfel m = shader::surfel_merge(s, glm::vec3(0, 0, 1.02f), glm::vec3(0, 0, -1), glm::vec3(0, 1, 0), 0.012f, 1.0f, 3, 1.5f);
+  EXPECT_NEAR(m.pos_conf.z, 1.01f, 1e-6f);
+  EXPECT_NEAR(m.pos_conf.w, 2.0f, 1e-6f);
+  EXPECT_NEAR(m.normal_radius.w, 0.011f, 1e-6f);
+  EXPECT_NEAR(m.color_time.g, 0.5f, 1e-6f);
+  const Surfel coarse = shader::surfel_merge(s, glm::vec3(0, 0, 1.02f), glm::vec3(0, 0, -1), glm::vec3(0, 1, 0), 0.05f, 1.0f, 3, 1.5f);
+  EXPECT_EQ(coarse.pos_conf.z, 1.0f) << "a coarser measurement only adds confidence";
+  EXPECT_NEAR(coarse.pos_conf.w, 2.0f, 1e-6f);
+}
+
+TEST_F(GpuTest, CapacityExhaustionIsRefusedAndCounted) {
+  Preprocess pre(ctx(), kSize, kK, exact());
+  const Eigen::Isometry3d pose = test::synthetic_pose(0, 0, 0, 0, 0);
+  const std::size_t valid = preprocess(ctx(), pre, pose);
+  SurfelMapConfig config;
+  config.capacity = 1009;
+  SurfelMap map(ctx(), kSize, kK, config);
+  fuse(ctx(), map, pre, pose, 0);
+  EXPECT_EQ(map.counts().surfels, config.capacity);
+  EXPECT_EQ(map.counts().refused, valid - config.capacity);
+  const auto surfels = map.download();
+  for (const auto& s : surfels) ASSERT_GT(s.pos_conf.w, 0.0f) << "every slot written";
+  fuse(ctx(), map, pre, pose, 1);
+  EXPECT_EQ(map.counts().surfels, config.capacity) << "still full, never beyond";
+  EXPECT_GE(map.counts().refused, valid - config.capacity);
+}
+
+TEST_F(GpuTest, CleanupRemovesStaleUnstableSurfelsAndCompacts) {
+  std::vector<Surfel> surfels;
+  std::vector<bool> keep;
+  for (int i = 0; i < 1000; ++i) {
+    const float conf = (i % 3 == 0) ? 12.0f : 2.0f;           // stable or not
+    const float seen = (i % 5 == 0) ? 10.0f : 95.0f;          // stale or recent at frame 100
+    surfels.push_back(shader::surfel_new(glm::vec3(i, 0, 1), glm::vec3(0, 0, -1), glm::vec3(0), 0.01f, conf, seen));
+    keep.push_back(conf >= 10.0f || 100.0f - seen <= 30.0f);
+  }
+  SurfelMapConfig config;
+  config.capacity = 1200;
+  SurfelMap map(ctx(), kSize, kK, config);
+  map.upload(surfels);
+  gpu::CommandStream s(ctx());
+  s.begin();
+  map.record_cleanup(s, 100);
+  s.submit();
+  s.wait();
+  map.sync();
+  std::vector<float> expected, got;
+  for (std::size_t i = 0; i < surfels.size(); ++i)
+    if (keep[i]) expected.push_back(surfels[i].pos_conf.x);
+  for (const auto& k : map.download()) got.push_back(k.pos_conf.x);
+  std::sort(got.begin(), got.end());
+  EXPECT_TRUE(test::all_equal<float>(got, expected));
+  EXPECT_EQ(map.counts().removed, surfels.size() - expected.size());
+}
+
+}  // namespace
+}  // namespace semap::slam
