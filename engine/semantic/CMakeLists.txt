@@ -1,2 +1,4 @@
 target_sources(semap PRIVATE
-  segment_fusion.cpp)
+  segment_fusion.cpp
+  semantic_render.cpp
+  surfel_fusion.cpp)

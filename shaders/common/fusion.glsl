@@ -23,4 +23,11 @@ SEMAP_FN float merge_probability(float gamma_a, float p_a, float gamma_b, float 
   return g > 0.0f ? (gamma_a * p_a + gamma_b * p_b) / g : 0.5f * (p_a + p_b);
 }
 
+// SemanticFusion's recursive Bayesian update of one surfel class (the per-surfel baseline):
+// P(c) ← P(c) · P_t(c), renormalised by the caller. A surfel never observed (all zero) starts
+// from the uniform prior, so its first update gives P_t itself.
+SEMAP_FN float bayes_probability(float p, float observed, float prior_sum) {
+  return (prior_sum > 0.0f ? p : 1.0f) * observed;
+}
+
 #endif

@@ -26,4 +26,24 @@ struct LabelUpdateParams {  // semantic/label_update
   uint pad1;
 };
 
+struct LabelRenderParams {  // semantic/label_map, semantic/class_map
+  uint width;
+  uint height;
+  uint classes;
+  uint label_capacity;
+};
+
+struct SurfelFusionParams {  // semantic/surfel_fusion (the per-surfel baseline)
+  mat4 world_to_camera;
+  vec4 intrinsics;     // of the index image and the label map (W × H)
+  uint width;
+  uint height;
+  uint cells_x;        // CNN output resolution
+  uint cells_y;
+  uint classes;
+  uint surfel_count;
+  uint cell;           // W / cells_x
+  uint pad0;
+};
+
 #endif

@@ -15,4 +15,9 @@ SEMAP_FN uvec2 label_observe(uint label, uint confidence, uint seen, uint max_co
   return uvec2(label, confidence - 1u);
 }
 
+// Surfels store label + 1 in label_created.x so that 0 (zeroed memory, a new surfel) means
+// "no label"; these convert between that field and label ids.
+SEMAP_FN uint surfel_label_decode(uint stored) { return stored == 0u ? SEMAP_NO_LABEL : stored - 1u; }
+SEMAP_FN uint surfel_label_encode(uint label) { return label == SEMAP_NO_LABEL ? 0u : label + 1u; }
+
 #endif

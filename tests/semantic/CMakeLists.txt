@@ -1,2 +1,3 @@
 semap_add_test(test_semantic
+  render_test.cpp
   segment_fusion_test.cpp)

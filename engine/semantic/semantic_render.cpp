@@ -1,0 +1,62 @@
+#include "semantic/semantic_render.hpp"
+
+namespace semap::shader {
+#include "common/label.glsl"
+}
+
+namespace semap::semantic {
+
+SemanticRender::SemanticRender(gpu::Context& ctx)
+    : label_map_(ctx, "semantic/label_map", gpu::image_workgroup(ctx)),
+      class_map_(ctx, "semantic/class_map", gpu::image_workgroup(ctx)) {}
+
+void SemanticRender::record_label_map(gpu::CommandStream& s, const gpu::Buffer& index, const gpu::Buffer& surfels,
+                                      const gpu::Buffer& resolve, gpu::Buffer& label_map, ImageSize size,
+                                      std::uint32_t label_capacity) const {
+  index.check_range(0, size.pixels() * 4, "semantic/label_map index");
+  resolve.check_range(0, std::size_t{label_capacity} * 4, "semantic/label_map resolve");
+  label_map.check_range(0, size.pixels() * 4, "semantic/label_map output");
+  const shader::LabelRenderParams p{size.width, size.height, 0u, label_capacity};
+  s.dispatch(label_map_, {gpu::reads(index), gpu::reads(surfels), gpu::reads(resolve), gpu::writes(label_map)}, p,
+             label_map_.groups_for(size.width, size.height));
+}
+
+void SemanticRender::record_class_map(gpu::CommandStream& s, const gpu::Buffer& label_map, LabelProbabilities& t,
+                                      gpu::Buffer& classes, gpu::Buffer& class_prob, ImageSize size) const {
+  label_map.check_range(0, size.pixels() * 4, "semantic/class_map labels");
+  classes.check_range(0, size.pixels() * 4, "semantic/class_map classes");
+  class_prob.check_range(0, size.pixels() * 4, "semantic/class_map probabilities");
+  const shader::LabelRenderParams p{size.width, size.height, t.classes(), t.capacity()};
+  s.dispatch(class_map_,
+             {gpu::reads(label_map), gpu::reads(t.probabilities()), gpu::reads(t.confidence()), gpu::writes(classes),
+              gpu::writes(class_prob)},
+             p, class_map_.groups_for(size.width, size.height));
+}
+
+std::vector<std::uint32_t> label_map_cpu(std::span<const std::uint32_t> index, std::span<const shader::Surfel> surfels,
+                                         std::span<const std::uint32_t> resolve) {
+  std::vector<std::uint32_t> out(index.size(), kNoLabel);
+  for (std::size_t i = 0; i < index.size(); ++i) {
+    if (index[i] == 0xFFFFFFFFu) continue;
+    const std::uint32_t l = shader::surfel_label_decode(surfels[index[i]].label_created.x);
+    if (l < resolve.size()) out[i] = resolve[l];
+  }
+  return out;
+}
+
+std::pair<std::vector<std::uint32_t>, std::vector<float>> class_map_cpu(std::span<const std::uint32_t> L,
+                                                                       std::span<const float> P,
+                                                                       std::span<const float> gamma,
+                                                                       std::uint32_t classes) {
+  std::vector<std::uint32_t> cls(L.size(), 0);
+  std::vector<float> prob(L.size(), 0.0f);
+  for (std::size_t i = 0; i < L.size(); ++i) {
+    const std::uint32_t l = L[i];
+    if (l >= gamma.size() || !(gamma[l] > 0.0f)) continue;
+    for (std::uint32_t c = 0; c < classes; ++c)
+      if (P[l * classes + c] > prob[i]) prob[i] = P[l * classes + c], cls[i] = c;
+  }
+  return {cls, prob};
+}
+
+}  // namespace semap::semantic

@@ -1,0 +1,40 @@
+// Kernels semantic/label_map and semantic/class_map: from a map rendering's index image (the
+// winning surfel per pixel) to the segmentation map L and to the class map with its
+// probability — what the fusion reads every frame and what the evaluation and pictures show.
+#pragma once
+
+#include "gpu/command_stream.hpp"
+#include "semantic/fusion_params.hpp"
+#include "semantic/segment_fusion.hpp"
+#include "slam/image_size.hpp"
+#include "slam/slam_params.hpp"
+
+#include <span>
+#include <vector>
+
+namespace semap::semantic {
+
+class SemanticRender {
+public:
+  explicit SemanticRender(gpu::Context& ctx);
+  // index: surfel id per pixel (0xFFFFFFFF empty); resolve: label_capacity entries mapping
+  // each label to the label it now stands for (merges); out: L per pixel.
+  void record_label_map(gpu::CommandStream& s, const gpu::Buffer& index, const gpu::Buffer& surfels,
+                        const gpu::Buffer& resolve, gpu::Buffer& label_map, ImageSize size,
+                        std::uint32_t label_capacity) const;
+  void record_class_map(gpu::CommandStream& s, const gpu::Buffer& label_map, LabelProbabilities& table,
+                        gpu::Buffer& classes, gpu::Buffer& class_prob, ImageSize size) const;
+
+private:
+  gpu::TypedKernel<shader::LabelRenderParams> label_map_, class_map_;
+};
+
+std::vector<std::uint32_t> label_map_cpu(std::span<const std::uint32_t> index, std::span<const shader::Surfel> surfels,
+                                         std::span<const std::uint32_t> resolve);
+// Returns (class, probability) per pixel.
+std::pair<std::vector<std::uint32_t>, std::vector<float>> class_map_cpu(std::span<const std::uint32_t> label_map,
+                                                                       std::span<const float> P,
+                                                                       std::span<const float> gamma,
+                                                                       std::uint32_t classes);
+
+}  // namespace semap::semantic

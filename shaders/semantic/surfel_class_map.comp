@@ -1,0 +1,30 @@
+#version 450
+// The per-surfel baseline's class map: each pixel's winning surfel's argmax (0 = unknown where
+// no surfel or no observation).
+#include "common/fusion_params.glsl"
+
+layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(std430, binding = 0) readonly buffer IndexIn { uint index_in[]; };
+layout(std430, binding = 1) readonly buffer SurfelProb { float surfel_prob[]; };
+layout(std430, binding = 2) writeonly buffer ClassOut { uint class_out[]; };
+layout(std430, binding = 3) writeonly buffer ProbOut { float prob_out[]; };
+layout(push_constant) uniform Push { LabelRenderParams p; };  // label_capacity: surfel capacity
+
+void main() {
+  const uvec2 xy = gl_GlobalInvocationID.xy;
+  if (xy.x >= p.width || xy.y >= p.height) return;
+  const uint i = xy.y * p.width + xy.x;
+  const uint s = index_in[i];
+  uint best = 0u;
+  float best_p = 0.0f;
+  if (s < p.label_capacity)
+    for (uint c = 0u; c < p.classes; ++c) {
+      const float q = surfel_prob[s * p.classes + c];
+      if (q > best_p) {
+        best_p = q;
+        best = c;
+      }
+    }
+  class_out[i] = best;
+  prob_out[i] = best_p;
+}
