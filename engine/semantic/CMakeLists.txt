@@ -1,4 +1,5 @@
 target_sources(semap PRIVATE
   segment_fusion.cpp
+  semantic_metrics.cpp
   semantic_render.cpp
   surfel_fusion.cpp)

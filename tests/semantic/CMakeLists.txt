@@ -1,3 +1,4 @@
 semap_add_test(test_semantic
   render_test.cpp
-  segment_fusion_test.cpp)
+  segment_fusion_test.cpp
+  semantic_metrics_test.cpp)
