@@ -24,6 +24,9 @@ gpu::TypedBuffer<float> upload(gpu::Context& ctx, const std::vector<float>& valu
 
 }  // namespace
 
+// Same-phase outputs per invocation of cnn/conv_transpose.
+constexpr std::uint32_t kTransposePixels = 4;
+
 TensorView whole(gpu::Buffer& b) { return {&b, 0, b.bytes()}; }
 
 std::vector<float> pack_weights(std::span<const float> w, std::uint32_t oc, std::uint32_t ic, std::uint32_t k,
@@ -48,33 +51,67 @@ std::vector<float> pack_bias(std::span<const float> b, std::uint32_t block) {
   return packed;
 }
 
+bool supports_broadcast(const gpu::Context& ctx) {
+  VkPhysicalDeviceSubgroupProperties sub{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+  VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+  props.pNext = &sub;
+  vkGetPhysicalDeviceProperties2(ctx.physical_device(), &props);
+  return (sub.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) && (sub.supportedOperations & VK_SUBGROUP_FEATURE_BALLOT_BIT) &&
+         sub.subgroupSize > 0;
+}
+
 ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out) {
   ConvBlocking b;
   b.workgroup = gpu::linear_workgroup(ctx).x;
-  // Register blocks measured on lavapipe (benchmarks/cnn): 4 pixels × 8 channels for the
-  // 3×3 layers; the 7×7 stem's long input span keeps fewer pixels per invocation.
-  b.pixels = kernel >= 7 ? 2 : 4;
-  b.channel_vecs = out.c <= 4 ? 1 : 2;
+  // Register blocks measured on lavapipe (benchmarks/cnn, RESULTS.md): 8 pixels × 8 channels
+  // of the direct kernel beat every broadcast block there (lavapipe's subgroupBroadcast of a
+  // loop index is not a register shuffle), so the broadcast kernel is only chosen on request.
+  (void)kernel;
   (void)stride;
+  b.pixels = out.w >= 8 ? 8 : 4;
+  b.channels = out.c <= 4 ? 4 : 8;
   return b;
 }
 
+namespace {
+
+// Checked before any pipeline is built: a bad block would give invalid specialised SPIR-V.
+const ConvBlocking& checked(const gpu::Context& ctx, const ConvBlocking& b) {
+  const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
+  if (b.pixels == 0 || b.pixels > 16) throw std::invalid_argument("cnn/conv2d: pixels per invocation must be 1..16");
+  if (b.kernel == ConvKernel::direct && (b.channels == 0 || b.channels % 4 || b.channels > 32))
+    throw std::invalid_argument("cnn/conv2d: channels per invocation must be 4, 8, ... 32");
+  if (b.kernel == ConvKernel::broadcast) {
+    if (!supports_broadcast(ctx)) throw std::invalid_argument("cnn/conv2d_broadcast: the device lacks subgroup ballot");
+    if (b.channels == 0 || b.channels % sub || b.channels / sub > 4)
+      throw std::invalid_argument("cnn/conv2d_broadcast: channels must be 1..4 subgroups");
+    if (b.workgroup % sub) throw std::invalid_argument("cnn/conv2d_broadcast: workgroup must be whole subgroups");
+  }
+  return b;
+}
+
+gpu::SpecConstants conv_constants(const gpu::Context& ctx, const Layer& l, const ConvBlocking& b) {
+  gpu::SpecConstants c;
+  const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
+  c.add(l.kernel).add(l.stride).add(b.pixels);
+  c.add(b.kernel == ConvKernel::direct ? b.channels / 4 : b.channels / sub);
+  c.add(l.relu ? 1u : 0u).add(l.inputs.size() == 2 ? 1u : 0u);
+  if (b.kernel == ConvKernel::broadcast) c.add(sub);
+  return c;
+}
+
+}  // namespace
+
 Conv2d::Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking)
-    : blocking_(blocking),
+    : blocking_(checked(ctx, blocking)),
       residual_(layer.inputs.size() == 2),
-      kernel_(ctx, "cnn/conv2d", {blocking.workgroup, 1, 1},
-              gpu::SpecConstants()
-                  .add(layer.kernel)
-                  .add(layer.stride)
-                  .add(blocking.pixels)
-                  .add(blocking.channel_vecs)
-                  .add(layer.relu ? 1u : 0u)
-                  .add(residual_ ? 1u : 0u)),
-      weights_(upload(ctx, pack_weights(layer.weights, out.c, in.c, layer.kernel, 4 * blocking.channel_vecs, false),
+      kernel_(ctx, blocking.kernel == ConvKernel::direct ? "cnn/conv2d" : "cnn/conv2d_broadcast",
+              {blocking.workgroup, 1, 1}, conv_constants(ctx, layer, blocking)),
+      weights_(upload(ctx, pack_weights(layer.weights, out.c, in.c, layer.kernel, blocking.channels, false),
                       layer.name + " weights")),
-      bias_(upload(ctx, pack_bias(layer.bias, 4 * blocking.channel_vecs), layer.name + " bias")) {
+      bias_(upload(ctx, pack_bias(layer.bias, blocking.channels), layer.name + " bias")) {
   if (layer.op != LayerOp::conv) throw std::invalid_argument("cnn/conv2d: layer '" + layer.name + "' is not a conv");
-  params_ = {in.c, in.h, in.w, layer.pad, out.c, out.h, out.w, div_up(out.c, 4 * blocking.channel_vecs)};
+  params_ = {in.c, in.h, in.w, layer.pad, out.c, out.h, out.w, div_up(out.c, blocking.channels)};
 }
 
 void Conv2d::record(gpu::CommandStream& s, TensorView in, TensorView out, TensorView residual) const {
@@ -90,8 +127,9 @@ void Conv2d::record(gpu::CommandStream& s, TensorView in, TensorView out, Tensor
 }
 
 ConvTranspose::ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out)
-    : kernel_(ctx, "cnn/conv_transpose", {gpu::linear_workgroup(ctx).x, 1, 1},
-              gpu::SpecConstants().add(layer.kernel).add(layer.stride).add(2u).add(layer.relu ? 1u : 0u)),
+    : stride_(layer.stride),
+      kernel_(ctx, "cnn/conv_transpose", {gpu::linear_workgroup(ctx).x, 1, 1},
+              gpu::SpecConstants().add(layer.kernel).add(layer.stride).add(2u).add(layer.relu ? 1u : 0u).add(kTransposePixels)),
       weights_(upload(ctx, pack_weights(layer.weights, out.c, in.c, layer.kernel, 8, true), layer.name + " weights")),
       bias_(upload(ctx, pack_bias(layer.bias, 8), layer.name + " bias")) {
   if (layer.op != LayerOp::conv_transpose)
@@ -102,8 +140,10 @@ ConvTranspose::ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape 
 void ConvTranspose::record(gpu::CommandStream& s, TensorView in, TensorView out) const {
   check(in, std::size_t{params_.in_c} * params_.in_h * params_.in_w, "conv_transpose input");
   check(out, std::size_t{params_.out_c} * params_.out_h * params_.out_w, "conv_transpose output");
+  const std::uint32_t stride = stride_;
+  const std::size_t blocks = div_up(div_up(params_.out_w, stride), kTransposePixels);
   s.dispatch(kernel_, {in.read(), gpu::reads(weights_), gpu::reads(bias_), out.write()}, params_,
-             {div_up(std::size_t{params_.out_w} * params_.out_h, kernel_.workgroup().x), params_.oc_blocks, 1});
+             {div_up(blocks * stride * params_.out_h, kernel_.workgroup().x), params_.oc_blocks, 1});
 }
 
 MaxPool::MaxPool(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out)

@@ -23,15 +23,22 @@ struct TensorView {
 };
 TensorView whole(gpu::Buffer& b);
 
-// Register block of the convolution kernel: each invocation computes `pixels` outputs along x
-// for 4·`channel_vecs` output channels; `workgroup` invocations per group (a multiple of the
-// subgroup). Chosen per device and per layer shape (choose_blocking).
+// Which convolution kernel runs a layer and its register block: each invocation computes
+// `pixels` outputs along x for `channels` output channels; `workgroup` invocations per group
+// (a multiple of the subgroup). direct (cnn/conv2d): channels a multiple of 4, weights read as
+// vec4s. broadcast (cnn/conv2d_broadcast): channels a multiple of the subgroup size, each lane
+// loads one weight and subgroupBroadcast shares it (for devices where loads dominate, such as
+// lavapipe). Chosen per device and layer shape by choose_blocking; measured in benchmarks/cnn.
+enum class ConvKernel { direct, broadcast };
 struct ConvBlocking {
+  ConvKernel kernel = ConvKernel::direct;
   std::uint32_t pixels = 4;
-  std::uint32_t channel_vecs = 2;
+  std::uint32_t channels = 8;
   std::uint32_t workgroup = 64;
 };
 ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out);
+// Whether the device runs cnn/conv2d_broadcast (compute subgroups with ballot operations).
+bool supports_broadcast(const gpu::Context& ctx);
 
 // cnn/conv2d: conv (+bias) (+residual) (+ReLU); layer.inputs.size() == 2 means a residual input.
 class Conv2d {
@@ -56,6 +63,7 @@ public:
 
 private:
   shader::ConvParams params_{};
+  std::uint32_t stride_;
   gpu::TypedKernel<shader::ConvParams> kernel_;
   gpu::TypedBuffer<float> weights_, bias_;
 };

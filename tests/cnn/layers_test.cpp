@@ -54,9 +54,17 @@ TEST_P(ConvTest, MatchesCpuForEveryBlocking) {
   TypedBuffer<float> xb(ctx(), x.size(), "x"), rb(ctx(), r.size(), "r"), yb(ctx(), out.count(), "y");
   xb.upload(x);
   rb.upload(r);
-  for (ConvBlocking b : {ConvBlocking{1, 1, 8}, ConvBlocking{4, 2, 64}, ConvBlocking{8, 1, 32}, ConvBlocking{2, 4, 64},
-                         choose_blocking(ctx(), c.k, c.stride, out)}) {
-    SCOPED_TRACE(::testing::Message() << "pixels " << b.pixels << " channel_vecs " << b.channel_vecs);
+  using enum ConvKernel;
+  std::vector<ConvBlocking> blockings{{direct, 1, 4, 8}, {direct, 4, 8, 64}, {direct, 8, 4, 32}, {direct, 2, 16, 64},
+                                      choose_blocking(ctx(), c.k, c.stride, out)};
+  const std::uint32_t sub = ctx().info().subgroup_size;
+  if (supports_broadcast(ctx()))
+    for (ConvBlocking b : {ConvBlocking{broadcast, 4, 2 * sub, 64}, ConvBlocking{broadcast, 1, sub, sub},
+                           ConvBlocking{broadcast, 8, sub, 2 * sub}})
+      if (b.workgroup <= ctx().limits().maxComputeWorkGroupInvocations) blockings.push_back(b);
+  for (const ConvBlocking& b : blockings) {
+    SCOPED_TRACE(::testing::Message() << (b.kernel == direct ? "direct" : "broadcast") << " pixels " << b.pixels
+                                      << " channels " << b.channels);
     Conv2d conv(ctx(), l, in, out, b);
     yb.poison();
     run(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb)); });

@@ -1,0 +1,256 @@
+// The Low-Res Net engine on the chosen Vulkan device: GFLOP/s of the convolution kernel per
+// register blocking, of the best matrix product (the same kernel as a 1×1 convolution over a
+// 1×N image: an implicit GEMM), and forward milliseconds of the Low-Res Net at 320×240 with
+// OpenCV dnn (CPU) on the same ONNX bytes in the same run. The network is the shipped
+// engine/cnn/models/lowres_net.onnx when it exists, else the "small" architecture of
+// tools/train/lowres_net.py rebuilt here with random weights. Run:
+//   build/benchmarks/bench_cnn --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+#include "cnn/layers.hpp"
+#include "cnn/network.hpp"
+#include "cnn/onnx_model.hpp"
+#include "onnx_builder.hpp"
+
+#include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
+#include <opencv2/dnn.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+
+namespace {
+
+using namespace semap;
+
+gpu::Context& context() {
+  static auto ctx = [] {
+    auto c = std::make_unique<gpu::Context>();
+    std::fprintf(stderr, "device: %s\n", c->info().name.c_str());
+    return c;
+  }();
+  return *ctx;
+}
+
+std::vector<float> random_floats(std::size_t n, std::uint32_t seed = 42) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<float> v(n);
+  for (auto& x : v) x = u(rng);
+  return v;
+}
+
+// tools/train/lowres_net.py LowResNet(stem, widths, blocks), as exported: BN after every conv.
+std::string lowres_net_onnx(std::uint32_t stem, std::array<std::uint32_t, 3> widths, std::array<int, 3> blocks) {
+  test::OnnxBuilder b(3, 240, 320, 7);
+  auto conv_bn = [&](const std::string& x, std::uint32_t cin, std::uint32_t cout, std::uint32_t k, std::uint32_t s) {
+    return b.batch_norm(b.conv(x, cin, cout, k, s, k / 2, false), cout);
+  };
+  auto block = [&](const std::string& x, std::uint32_t cin, std::uint32_t cout, std::uint32_t s) {
+    auto y = b.relu(conv_bn(x, cin, cout, 3, s));
+    y = conv_bn(y, cout, cout, 3, 1);
+    const auto sc = (s != 1 || cin != cout) ? conv_bn(x, cin, cout, 1, s) : x;
+    return b.relu(b.add(y, sc));
+  };
+  auto x = b.max_pool(b.relu(conv_bn("rgb", 3, stem, 7, 2)), 3, 2, 1);
+  std::uint32_t c = stem;
+  std::string f[3];
+  for (int st = 0; st < 3; ++st) {
+    for (int i = 0; i < blocks[st]; ++i) {
+      x = block(x, c, widths[st], (st > 0 && i == 0) ? 2 : 1);
+      c = widths[st];
+    }
+    f[st] = x;
+  }
+  // export_onnx.py folds up_bn into this ConvTranspose: a transposed conv with bias.
+  const auto up_f = b.conv_transpose(f[2], widths[2], widths[1], 4, 2, 1, true);
+  const auto fused = b.relu(b.add(f[1], up_f));
+  const auto score8 = b.conv(fused, widths[1], 14, 1, 1, 0);
+  const auto up_s = b.conv_transpose(b.conv(f[2], widths[2], 14, 1, 1, 0), 14, 14, 4, 2, 1, false);
+  b.output(b.softmax(b.add(score8, up_s), 1));
+  return b.bytes();
+}
+
+const std::string& network_onnx() {
+  static const std::string bytes = [] {
+    const auto path = std::filesystem::path(SEMAP_BENCH_SOURCE_DIR) / "engine/cnn/models/lowres_net.onnx";
+    if (std::filesystem::exists(path)) {
+      std::fprintf(stderr, "network: %s\n", path.c_str());
+      std::ifstream f(path, std::ios::binary);
+      return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    }
+    std::fprintf(stderr, "network: tools/train 'small' architecture, random weights (no shipped model)\n");
+    return lowres_net_onnx(24, {32, 64, 128}, {1, 1, 2});
+  }();
+  return bytes;
+}
+
+cnn::Model network_model() {
+  const auto& b = network_onnx();
+  return cnn::parse_onnx(std::as_bytes(std::span(b.data(), b.size())));
+}
+
+// lavapipe finishes compiling a pipeline on its first dispatch: one untimed run first.
+template <typename Record>
+void warm_up(gpu::CommandStream& s, Record record) {
+  s.begin();
+  record();
+  s.submit();
+  s.wait();
+}
+
+// One convolution layer: args = channels, height, width, kernel, stride, pixels per invocation,
+// channel groups per invocation (direct: ×4 channels, broadcast: ×subgroup size), broadcast kernel.
+void BM_Conv(benchmark::State& state) {
+  auto& ctx = context();
+  const auto ch = static_cast<std::uint32_t>(state.range(0));
+  const auto k = static_cast<std::uint32_t>(state.range(3)), stride = static_cast<std::uint32_t>(state.range(4));
+  const cnn::TensorShape in{ch, static_cast<std::uint32_t>(state.range(1)), static_cast<std::uint32_t>(state.range(2))};
+  const cnn::TensorShape out{ch, cnn::conv_out_size(in.h, k, stride, k / 2), cnn::conv_out_size(in.w, k, stride, k / 2)};
+  cnn::Layer l;
+  l.name = "bench";
+  l.kernel = k, l.stride = stride, l.pad = k / 2, l.relu = true;
+  l.inputs = {0};
+  l.weights = random_floats(std::size_t{ch} * ch * k * k, 1);
+  l.bias = random_floats(ch, 2);
+  const auto sub = ctx.info().subgroup_size;
+  cnn::ConvBlocking blocking{state.range(7) ? cnn::ConvKernel::broadcast : cnn::ConvKernel::direct,
+                             static_cast<std::uint32_t>(state.range(5)),
+                             static_cast<std::uint32_t>(state.range(6)) * (state.range(7) ? sub : 4u),
+                             gpu::linear_workgroup(ctx).x};
+  cnn::Conv2d conv(ctx, l, in, out, blocking);
+  gpu::TypedBuffer<float> x(ctx, in.count(), "x"), y(ctx, out.count(), "y");
+  x.upload(random_floats(in.count()));
+  gpu::CommandStream s(ctx);
+  double gpu_ms = 0;
+  warm_up(s, [&] { conv.record(s, cnn::whole(x), cnn::whole(y)); });
+  for (auto _ : state) {
+    s.begin();
+    s.begin_stage("conv");
+    conv.record(s, cnn::whole(x), cnn::whole(y));
+    s.end_stage();
+    s.submit();
+    s.wait();
+    for (const auto& t : s.timings()) gpu_ms += t.ms;
+  }
+  const double flops = 2.0 * double(out.count()) * ch * k * k;
+  state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["gpu_ms"] = benchmark::Counter(gpu_ms, benchmark::Counter::kAvgIterations);
+}
+// 3×3 at the Low-Res Net's 1/4, 1/8, 1/16 stages; the 7×7 stride-2 stem is measured in the network.
+BENCHMARK(BM_Conv)
+    ->ArgNames({"ch", "h", "w", "k", "s", "px", "grp", "bc"})
+    ->Args({64, 30, 40, 3, 1, 4, 2, 0})
+    ->Args({64, 30, 40, 3, 1, 8, 2, 0})
+    ->Args({64, 30, 40, 3, 1, 2, 2, 1})
+    ->Args({64, 30, 40, 3, 1, 4, 1, 1})
+    ->Args({64, 30, 40, 3, 1, 4, 2, 1})
+    ->Args({64, 30, 40, 3, 1, 8, 1, 1})
+    ->Args({64, 30, 40, 3, 1, 8, 2, 1})
+    ->Args({64, 30, 40, 3, 1, 4, 4, 1})
+    ->Args({32, 60, 80, 3, 1, 4, 2, 1})
+    ->Args({128, 15, 20, 3, 1, 4, 2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Matrix product C[M][N] = A[M][K]·B[K][N] as a 1×1 convolution of a K-channel 1×N image
+// to M channels. args = M, N, K, pixels, channel groups, broadcast kernel (as BM_Conv).
+void BM_Matmul(benchmark::State& state) {
+  auto& ctx = context();
+  const auto m = static_cast<std::uint32_t>(state.range(0)), n = static_cast<std::uint32_t>(state.range(1)),
+             kdim = static_cast<std::uint32_t>(state.range(2));
+  const cnn::TensorShape in{kdim, 1, n}, out{m, 1, n};
+  cnn::Layer l;
+  l.name = "matmul";
+  l.kernel = 1, l.stride = 1, l.pad = 0;
+  l.inputs = {0};
+  l.weights = random_floats(std::size_t{m} * kdim, 1);
+  l.bias.assign(m, 0.0f);
+  const auto sub = ctx.info().subgroup_size;
+  cnn::Conv2d gemm(ctx, l, in, out,
+                   {state.range(5) ? cnn::ConvKernel::broadcast : cnn::ConvKernel::direct,
+                    static_cast<std::uint32_t>(state.range(3)),
+                    static_cast<std::uint32_t>(state.range(4)) * (state.range(5) ? sub : 4u),
+                    gpu::linear_workgroup(ctx).x});
+  gpu::TypedBuffer<float> b(ctx, in.count(), "B"), c(ctx, out.count(), "C");
+  b.upload(random_floats(in.count()));
+  gpu::CommandStream s(ctx);
+  warm_up(s, [&] { gemm.record(s, cnn::whole(b), cnn::whole(c)); });
+  for (auto _ : state) {
+    s.begin();
+    gemm.record(s, cnn::whole(b), cnn::whole(c));
+    s.submit();
+    s.wait();
+  }
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(2.0 * m * n * kdim * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Matmul)
+    ->ArgNames({"M", "N", "K", "px", "grp", "bc"})
+    ->Args({256, 4096, 256, 8, 4, 0})
+    ->Args({256, 4096, 256, 4, 2, 1})
+    ->Args({256, 4096, 256, 8, 2, 1})
+    ->Args({256, 4096, 256, 16, 2, 1})
+    ->Args({256, 4096, 256, 8, 4, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Forward pass of the Low-Res Net at 320×240 from 8-bit RGB (normalisation kernel included),
+// one submission per frame, wall time per frame; GFLOP/s of the whole network.
+void BM_LowResNetVulkan(benchmark::State& state) {
+  auto& ctx = context();
+  const cnn::Model model = network_model();
+  cnn::Network net(ctx, model, {.timed_layers = state.range(0) != 0});
+  std::vector<std::uint8_t> rgb(std::size_t{320} * 240 * 3);
+  std::mt19937 rng(1);
+  for (auto& v : rgb) v = static_cast<std::uint8_t>(rng());
+  net.rgb8().write(std::as_bytes(std::span(rgb)));
+  gpu::CommandStream s(ctx, 0, 64);
+  std::map<std::string, double> stage_ms;
+  warm_up(s, [&] { net.record_from_rgb8(s); });
+  for (auto _ : state) {
+    s.begin();
+    net.record_from_rgb8(s);
+    s.submit();
+    s.wait();
+    for (const auto& t : s.timings()) stage_ms[t.name] += t.ms;
+  }
+  state.counters["GFLOP/s"] = benchmark::Counter(model.flops() * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["MFLOP"] = model.flops() * 1e-6;
+  state.counters["arena_MiB"] = double(net.arena_bytes()) / (1 << 20);
+  if (state.range(0) != 0) {
+    std::vector<std::pair<double, std::string>> top;
+    for (const auto& [name, ms] : stage_ms) top.emplace_back(ms / double(state.iterations()), name);
+    std::sort(top.rbegin(), top.rend());
+    for (std::size_t i = 0; i < top.size(); ++i)
+      std::fprintf(stderr, "  %-40s %7.2f ms\n", top[i].second.c_str(), top[i].first);
+  }
+}
+BENCHMARK(BM_LowResNetVulkan)->ArgName("per_layer_timing")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// OpenCV dnn on the CPU, same ONNX bytes, same input size (its default thread pool).
+void BM_LowResNetOpenCvDnn(benchmark::State& state) {
+  const auto& onnx = network_onnx();
+  cv::dnn::Net net = cv::dnn::readNetFromONNX(onnx.data(), onnx.size());
+  net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+  net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  const auto x = random_floats(3 * 240 * 320);
+  const int dims[4] = {1, 3, 240, 320};
+  cv::Mat blob(4, dims, CV_32F, const_cast<float*>(x.data()));
+  net.setInput(blob);
+  net.forward();  // warm-up: OpenCV allocates and fuses layers on the first forward
+  for (auto _ : state) {
+    net.setInput(blob);
+    cv::Mat out = net.forward();
+    benchmark::DoNotOptimize(out.data);
+  }
+  state.counters["threads"] = cv::getNumThreads();
+}
+BENCHMARK(BM_LowResNetOpenCvDnn)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
