@@ -5,8 +5,8 @@
 namespace semap::segment {
 
 Components::Components(gpu::Context& ctx)
-    : init_(ctx, "segment/components_init", gpu::image_workgroup(ctx)),
-      merge_(ctx, "segment/components_merge", gpu::image_workgroup(ctx)),
+    : local_(ctx, "segment/components_local", gpu::image_workgroup(ctx)),
+      merge_(ctx, "segment/components_merge", gpu::linear_workgroup(ctx)),
       compress_(ctx, "segment/components_compress", gpu::image_workgroup(ctx)),
       area_(ctx, "segment/components_area", gpu::image_workgroup(ctx)) {}
 
@@ -15,10 +15,14 @@ void Components::record(gpu::CommandStream& s, const gpu::Buffer& edges, gpu::Bu
   edges.check_range(0, size.pixels() * 4, "segment/components edges");
   labels.check_range(0, size.pixels() * 4, "segment/components labels");
   area.check_range(0, size.pixels() * 4, "segment/components area");
-  const shader::ComponentParams p{size.width, size.height, 0u, 0u};
-  const auto groups = init_.groups_for(size.width, size.height);
-  s.dispatch(init_, {gpu::reads(edges), gpu::writes(labels)}, p, groups);
-  s.dispatch(merge_, {gpu::reads(edges), gpu::reads_writes(labels)}, p, groups);
+  // components_merge joins exactly the tiles (workgroups) of components_local.
+  const auto& tile = local_.workgroup();
+  const shader::ComponentParams p{size.width, size.height, tile.x, tile.y};
+  const auto groups = local_.groups_for(size.width, size.height);
+  const std::uint32_t border_pairs =
+      (size.height - 1) / tile.y * size.width + (size.width - 1) / tile.x * size.height;
+  s.dispatch(local_, {gpu::reads(edges), gpu::writes(labels)}, p, groups);
+  s.dispatch(merge_, {gpu::reads(edges), gpu::reads_writes(labels)}, p, merge_.groups_for(border_pairs));
   s.dispatch(compress_, {gpu::reads_writes(labels)}, p, groups);
   s.fill(area, 0, 0, size.pixels() * 4);
   s.dispatch(area_, {gpu::reads(labels), gpu::reads_writes(area)}, p, groups);

@@ -25,7 +25,7 @@ LabelProbabilities::LabelProbabilities(gpu::Context& ctx, std::uint32_t capacity
 
 SegmentFusion::SegmentFusion(gpu::Context& ctx, std::uint32_t cell)
     : cell_(cell),
-      block_(ctx, "semantic/block_fusion", {cell, cell, 1}),
+      block_(ctx, "semantic/block_fusion", gpu::linear_workgroup(ctx), gpu::SpecConstants().add(cell)),
       update_(ctx, "semantic/label_update", gpu::linear_workgroup(ctx)) {}
 
 void SegmentFusion::record(gpu::CommandStream& s, const gpu::Buffer& label_map, const gpu::Buffer& prob,
@@ -40,7 +40,7 @@ void SegmentFusion::record(gpu::CommandStream& s, const gpu::Buffer& label_map, 
   prob.check_range(0, cells.pixels() * t.classes() * 4, "semantic/block_fusion probabilities");
   const shader::BlockFusionParams bp{size.width, size.height, cells.width, cells.height, t.classes(), t.capacity(), 0u, 0u};
   s.dispatch(block_, {gpu::reads(label_map), gpu::reads(prob), gpu::reads_writes(t.weighted_sum()), gpu::reads_writes(t.gamma_sum())},
-             bp, {cells.width, cells.height, 1});
+             bp, block_.groups_for(static_cast<std::uint32_t>(cells.pixels())));
   if (label_count == 0) return;
   const shader::LabelUpdateParams up{label_count, t.classes(), 0u, 0u};
   s.dispatch(update_, {gpu::reads_writes(t.weighted_sum()), gpu::reads_writes(t.gamma_sum()),

@@ -29,8 +29,8 @@ struct SemanticEdgeParams {  // segment/class_median, segment/semantic_edges
 struct ComponentParams {  // segment/components_*
   uint width;
   uint height;
-  uint pad0;
-  uint pad1;
+  uint tile_width;   // the tiles of components_local (its workgroup), for components_merge
+  uint tile_height;
 };
 
 #endif

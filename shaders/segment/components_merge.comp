@@ -1,19 +1,24 @@
 #version 450
-// Pass 2 of the union-find components: each non-edge pixel unites its tree with those of its
-// left and upper non-edge neighbours. Roots are linked towards the smaller index with
-// atomicMin, retried until the link holds, so concurrent unions cannot lose a merge.
+// Pass 2 of the block-based union-find components: every pixel pair straddling a tile border
+// unites their trees, one invocation per pair — first the pairs across horizontal borders,
+// then those across vertical ones — so no invocation idles on a tile's interior. Roots are linked towards
+// the smaller index with atomicMin, retried until the link holds, so concurrent unions cannot
+// lose a merge; finds halve their paths as they go (a non-root only ever points at an
+// ancestor, so the shortcut is safe under concurrency).
 #include "common/segment_params.glsl"
 
-layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(local_size_x_id = 0) in;
 layout(std430, binding = 0) readonly buffer EdgeIn { uint edge_in[]; };
 layout(std430, binding = 1) coherent buffer Labels { uint labels[]; };
 layout(push_constant) uniform Push { ComponentParams p; };
 
 uint find_root(uint a) {
-  uint next = labels[a];
-  while (next != a) {
-    a = next;
-    next = labels[a];
+  uint parent = labels[a];
+  while (parent != a) {
+    const uint grandparent = labels[parent];
+    if (grandparent != parent) labels[a] = grandparent;  // path halving
+    a = parent;
+    parent = grandparent;
   }
   return a;
 }
@@ -38,10 +43,21 @@ void unite(uint a, uint b) {
 }
 
 void main() {
-  const uvec2 xy = gl_GlobalInvocationID.xy;
-  if (xy.x >= p.width || xy.y >= p.height) return;
-  const uint i = xy.y * p.width + xy.x;
-  if (edge_in[i] != 0u) return;
-  if (xy.x > 0u && edge_in[i - 1u] == 0u) unite(i, i - 1u);
-  if (xy.y > 0u && edge_in[i - p.width] == 0u) unite(i, i - p.width);
+  const uint k = gl_GlobalInvocationID.x;
+  const uint rows = (p.height - 1u) / p.tile_height;   // horizontal borders inside the image
+  const uint columns = (p.width - 1u) / p.tile_width;  // vertical borders
+  uint i, j;
+  if (k < rows * p.width) {
+    const uint y = (k / p.width + 1u) * p.tile_height;
+    i = y * p.width + k % p.width;
+    j = i - p.width;
+  } else if (k < rows * p.width + columns * p.height) {
+    const uint m = k - rows * p.width;
+    const uint x = (m / p.height + 1u) * p.tile_width;
+    i = (m % p.height) * p.width + x;
+    j = i - 1u;
+  } else {
+    return;
+  }
+  if (edge_in[i] == 0u && edge_in[j] == 0u) unite(i, j);
 }

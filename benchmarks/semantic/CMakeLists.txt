@@ -1,0 +1,1 @@
+semap_add_benchmark(bench_semantic semantic_bench.cpp)
