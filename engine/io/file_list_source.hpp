@@ -1,0 +1,38 @@
+// The machinery every file-based source shares: a list of frame records (files, time, pose),
+// start/limit, image checks, depth decoding, and bringing frames to the processing resolution.
+#pragma once
+
+#include "io/frame_source.hpp"
+
+namespace semap::io {
+
+struct FrameRecord {
+  double timestamp = 0;
+  std::filesystem::path rgb, depth;
+  std::optional<std::filesystem::path> labels;
+  std::optional<Eigen::Isometry3d> gt_pose;
+};
+
+class FileListSource : public FrameSource {
+public:
+  // `native`: intrinsics of the files (their full size). `depth_scale` applies to scaled depth.
+  FileListSource(std::vector<FrameRecord> records, Intrinsics native, DepthEncoding encoding, double depth_scale,
+                 SourceOptions options, std::string description);
+
+  std::optional<Frame> next() override;
+  const Intrinsics& intrinsics() const override { return intrinsics_; }
+  std::optional<std::size_t> size() const override { return end_ - next_; }
+  std::string description() const override { return description_; }
+
+private:
+  std::vector<FrameRecord> records_;
+  Intrinsics native_, intrinsics_;
+  DepthEncoding encoding_;
+  double depth_scale_;
+  SourceOptions options_;
+  std::string description_;
+  int factor_ = 1;
+  std::size_t next_ = 0, end_ = 0;
+};
+
+}  // namespace semap::io

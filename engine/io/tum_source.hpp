@@ -1,0 +1,42 @@
+// TUM RGB-D / ICL-NUIM (TUM layout) folders: rgb.txt, depth.txt, groundtruth.txt, optional
+// camera.txt and labels/. Colour and depth are associated by nearest timestamp as the TUM
+// tools' associate.py does; ground-truth poses are interpolated at the colour timestamp.
+#pragma once
+
+#include "io/frame_source.hpp"
+
+namespace semap::io {
+
+struct StampedPath {
+  double timestamp;
+  std::string path;
+};
+struct StampedPose {
+  double timestamp;
+  Eigen::Isometry3d pose;  // camera-to-world
+};
+
+// "timestamp path" lines ('#' comments, commas and tabs as separators). Out-of-order lines are
+// sorted with a warning naming the file and line.
+std::vector<StampedPath> read_tum_list(const std::filesystem::path& file, const SourceOptions& options);
+// "timestamp tx ty tz qx qy qz qw" lines, sorted the same way.
+std::vector<StampedPose> read_tum_trajectory(const std::filesystem::path& file, const SourceOptions& options);
+void write_tum_trajectory(const std::filesystem::path& file, const std::vector<StampedPose>& poses);
+
+// associate.py: every pair closer than max_difference is a candidate; candidates are taken in
+// order of increasing |a - (b + offset)|, each stamp used at most once; the result is sorted by a.
+// Returns index pairs into a and b (both sorted by time).
+std::vector<std::pair<std::size_t, std::size_t>> associate(const std::vector<double>& a, const std::vector<double>& b,
+                                                           double max_difference, double offset = 0.0);
+
+// Pose at time t: linear in translation, slerp in rotation between the two recorded poses around
+// t when they are at most max_gap apart; otherwise the nearest pose when it is within
+// `tolerance`; otherwise none. `poses` sorted by time.
+std::optional<Eigen::Isometry3d> interpolate_pose(const std::vector<StampedPose>& poses, double t, double max_gap,
+                                                  double tolerance);
+
+std::unique_ptr<FrameSource> open_tum_folder(const std::filesystem::path& dir, const SourceOptions& options);
+// A tum-pairs style folder: img_prev/img_curr.png, dep_prev/dep_curr.png, pose_prev/pose_curr.txt.
+std::unique_ptr<FrameSource> open_image_pair_folder(const std::filesystem::path& dir, const SourceOptions& options);
+
+}  // namespace semap::io
