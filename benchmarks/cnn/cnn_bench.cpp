@@ -103,23 +103,25 @@ void warm_up(gpu::CommandStream& s, Record record) {
 }
 
 // One convolution layer: args = channels, height, width, kernel, stride, pixels per invocation,
-// channel groups per invocation (direct: ×4 channels, broadcast: ×subgroup size), broadcast kernel.
+// channel groups per invocation (×4 channels; broadcast: ×subgroup size), kernel (0 direct,
+// 1 broadcast, 2 uniform), input channels (0: as the output).
 void BM_Conv(benchmark::State& state) {
   auto& ctx = context();
   const auto ch = static_cast<std::uint32_t>(state.range(0));
+  const auto in_c = state.range(8) ? static_cast<std::uint32_t>(state.range(8)) : ch;
   const auto k = static_cast<std::uint32_t>(state.range(3)), stride = static_cast<std::uint32_t>(state.range(4));
-  const cnn::TensorShape in{ch, static_cast<std::uint32_t>(state.range(1)), static_cast<std::uint32_t>(state.range(2))};
+  const cnn::TensorShape in{in_c, static_cast<std::uint32_t>(state.range(1)), static_cast<std::uint32_t>(state.range(2))};
   const cnn::TensorShape out{ch, cnn::conv_out_size(in.h, k, stride, k / 2), cnn::conv_out_size(in.w, k, stride, k / 2)};
   cnn::Layer l;
   l.name = "bench";
   l.kernel = k, l.stride = stride, l.pad = k / 2, l.relu = true;
   l.inputs = {0};
-  l.weights = random_floats(std::size_t{ch} * ch * k * k, 1);
+  l.weights = random_floats(std::size_t{ch} * in_c * k * k, 1);
   l.bias = random_floats(ch, 2);
   const auto sub = ctx.info().subgroup_size;
-  cnn::ConvBlocking blocking{state.range(7) ? cnn::ConvKernel::broadcast : cnn::ConvKernel::direct,
-                             static_cast<std::uint32_t>(state.range(5)),
-                             static_cast<std::uint32_t>(state.range(6)) * (state.range(7) ? sub : 4u),
+  const auto kind = static_cast<cnn::ConvKernel>(state.range(7));
+  cnn::ConvBlocking blocking{kind, static_cast<std::uint32_t>(state.range(5)),
+                             static_cast<std::uint32_t>(state.range(6)) * (kind == cnn::ConvKernel::broadcast ? sub : 4u),
                              gpu::linear_workgroup(ctx).x};
   cnn::Conv2d conv(ctx, l, in, out, blocking);
   gpu::TypedBuffer<float> x(ctx, in.count(), "x"), y(ctx, out.count(), "y");
@@ -136,23 +138,33 @@ void BM_Conv(benchmark::State& state) {
     s.wait();
     for (const auto& t : s.timings()) gpu_ms += t.ms;
   }
-  const double flops = 2.0 * double(out.count()) * ch * k * k;
+  const double flops = 2.0 * double(out.count()) * in_c * k * k;
   state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["gpu_ms"] = benchmark::Counter(gpu_ms, benchmark::Counter::kAvgIterations);
 }
 // 3×3 at the Low-Res Net's 1/4, 1/8, 1/16 stages; the 7×7 stride-2 stem is measured in the network.
 BENCHMARK(BM_Conv)
-    ->ArgNames({"ch", "h", "w", "k", "s", "px", "grp", "bc"})
-    ->Args({64, 30, 40, 3, 1, 4, 2, 0})
-    ->Args({64, 30, 40, 3, 1, 8, 2, 0})
-    ->Args({64, 30, 40, 3, 1, 2, 2, 1})
-    ->Args({64, 30, 40, 3, 1, 4, 1, 1})
-    ->Args({64, 30, 40, 3, 1, 4, 2, 1})
-    ->Args({64, 30, 40, 3, 1, 8, 1, 1})
-    ->Args({64, 30, 40, 3, 1, 8, 2, 1})
-    ->Args({64, 30, 40, 3, 1, 4, 4, 1})
-    ->Args({32, 60, 80, 3, 1, 4, 2, 1})
-    ->Args({128, 15, 20, 3, 1, 4, 2, 1})
+    ->ArgNames({"ch", "h", "w", "k", "s", "px", "grp", "kind", "in"})
+    ->Args({24, 240, 320, 7, 2, 8, 2, 0, 3})
+    ->Args({24, 240, 320, 7, 2, 8, 6, 0, 3})
+    ->Args({24, 240, 320, 7, 2, 8, 2, 2, 3})
+    ->Args({24, 240, 320, 7, 2, 8, 6, 2, 3})
+    ->Args({64, 30, 40, 3, 1, 4, 2, 0, 0})
+    ->Args({64, 30, 40, 3, 1, 8, 2, 0, 0})
+    ->Args({64, 30, 40, 3, 1, 4, 2, 2, 0})
+    ->Args({64, 30, 40, 3, 1, 8, 2, 2, 0})
+    ->Args({64, 30, 40, 3, 1, 8, 4, 2, 0})
+    ->Args({64, 30, 40, 3, 1, 16, 2, 2, 0})
+    ->Args({32, 60, 80, 3, 1, 8, 2, 2, 0})
+    ->Args({128, 15, 20, 3, 1, 8, 2, 2, 0})
+    ->Args({64, 30, 40, 3, 1, 2, 2, 1, 0})
+    ->Args({64, 30, 40, 3, 1, 4, 1, 1, 0})
+    ->Args({64, 30, 40, 3, 1, 4, 2, 1, 0})
+    ->Args({64, 30, 40, 3, 1, 8, 1, 1, 0})
+    ->Args({64, 30, 40, 3, 1, 8, 2, 1, 0})
+    ->Args({64, 30, 40, 3, 1, 4, 4, 1, 0})
+    ->Args({32, 60, 80, 3, 1, 4, 2, 1, 0})
+    ->Args({128, 15, 20, 3, 1, 4, 2, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -170,10 +182,10 @@ void BM_Matmul(benchmark::State& state) {
   l.weights = random_floats(std::size_t{m} * kdim, 1);
   l.bias.assign(m, 0.0f);
   const auto sub = ctx.info().subgroup_size;
+  const auto kind = static_cast<cnn::ConvKernel>(state.range(5));
   cnn::Conv2d gemm(ctx, l, in, out,
-                   {state.range(5) ? cnn::ConvKernel::broadcast : cnn::ConvKernel::direct,
-                    static_cast<std::uint32_t>(state.range(3)),
-                    static_cast<std::uint32_t>(state.range(4)) * (state.range(5) ? sub : 4u),
+                   {kind, static_cast<std::uint32_t>(state.range(3)),
+                    static_cast<std::uint32_t>(state.range(4)) * (kind == cnn::ConvKernel::broadcast ? sub : 4u),
                     gpu::linear_workgroup(ctx).x});
   gpu::TypedBuffer<float> b(ctx, in.count(), "B"), c(ctx, out.count(), "C");
   b.upload(random_floats(in.count()));
@@ -189,8 +201,11 @@ void BM_Matmul(benchmark::State& state) {
       benchmark::Counter(2.0 * m * n * kdim * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_Matmul)
-    ->ArgNames({"M", "N", "K", "px", "grp", "bc"})
+    ->ArgNames({"M", "N", "K", "px", "grp", "kind"})
     ->Args({256, 4096, 256, 8, 4, 0})
+    ->Args({256, 4096, 256, 8, 2, 2})
+    ->Args({256, 4096, 256, 8, 4, 2})
+    ->Args({256, 4096, 256, 16, 2, 2})
     ->Args({256, 4096, 256, 4, 2, 1})
     ->Args({256, 4096, 256, 8, 2, 1})
     ->Args({256, 4096, 256, 16, 2, 1})

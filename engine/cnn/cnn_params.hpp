@@ -8,6 +8,8 @@ namespace semap::shader {
 }  // namespace semap::shader
 
 SEMAP_STD430_SIZE(semap::shader::ConvParams, 32);
+SEMAP_STD430_SIZE(semap::shader::ConvBlockParams, 48);
+SEMAP_STD430_OFFSET(semap::shader::ConvBlockParams, block, 32);
 SEMAP_STD430_SIZE(semap::shader::PoolParams, 32);
 SEMAP_STD430_SIZE(semap::shader::EltwiseParams, 16);
 SEMAP_STD430_SIZE(semap::shader::PlaneParams, 48);

@@ -60,16 +60,20 @@ bool supports_broadcast(const gpu::Context& ctx) {
          sub.subgroupSize > 0;
 }
 
-ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out) {
+ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out,
+                             std::uint32_t in_c) {
   ConvBlocking b;
   b.workgroup = gpu::linear_workgroup(ctx).x;
-  // Register blocks measured on lavapipe (benchmarks/cnn, RESULTS.md): 8 pixels × 8 channels
-  // of the direct kernel beat every broadcast block there (lavapipe's subgroupBroadcast of a
-  // loop index is not a register shuffle), so the broadcast kernel is only chosen on request.
-  (void)kernel;
   (void)stride;
+  // Register blocks measured on lavapipe (benchmarks/cnn, RESULTS.md): 8 pixels × 8 channels,
+  // weights from a uniform buffer (about twice the direct kernel there); the 7×7 stem, with
+  // only 3 input channels, takes all of its (up to 24) channels in one block. The broadcast
+  // kernel lost everywhere on lavapipe, so it is only used on request.
   b.pixels = out.w >= 8 ? 8 : 4;
   b.channels = out.c <= 4 ? 4 : 8;
+  if (kernel >= 7) b.channels = std::min(24u, (out.c + 3) / 4 * 4);
+  const std::size_t block_bytes = std::size_t{in_c} * kernel * kernel * b.channels * 4;
+  if (block_bytes <= ctx.limits().maxUniformBufferRange) b.kernel = ConvKernel::uniform;
   return b;
 }
 
@@ -79,7 +83,7 @@ namespace {
 const ConvBlocking& checked(const gpu::Context& ctx, const ConvBlocking& b) {
   const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
   if (b.pixels == 0 || b.pixels > 16) throw std::invalid_argument("cnn/conv2d: pixels per invocation must be 1..16");
-  if (b.kernel == ConvKernel::direct && (b.channels == 0 || b.channels % 4 || b.channels > 32))
+  if (b.kernel != ConvKernel::broadcast && (b.channels == 0 || b.channels % 4 || b.channels > 32))
     throw std::invalid_argument("cnn/conv2d: channels per invocation must be 4, 8, ... 32");
   if (b.kernel == ConvKernel::broadcast) {
     if (!supports_broadcast(ctx)) throw std::invalid_argument("cnn/conv2d_broadcast: the device lacks subgroup ballot");
@@ -90,27 +94,63 @@ const ConvBlocking& checked(const gpu::Context& ctx, const ConvBlocking& b) {
   return b;
 }
 
-gpu::SpecConstants conv_constants(const gpu::Context& ctx, const Layer& l, const ConvBlocking& b) {
+gpu::SpecConstants conv_constants(const gpu::Context& ctx, const Layer& l, const ConvBlocking& b,
+                                  std::uint32_t in_vecs) {
   gpu::SpecConstants c;
   const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
   c.add(l.kernel).add(l.stride).add(b.pixels);
-  c.add(b.kernel == ConvKernel::direct ? b.channels / 4 : b.channels / sub);
+  c.add(b.kernel != ConvKernel::broadcast ? b.channels / 4 : b.channels / sub);
   c.add(l.relu ? 1u : 0u).add(l.inputs.size() == 2 ? 1u : 0u);
   if (b.kernel == ConvKernel::broadcast) c.add(sub);
+  if (b.kernel == ConvKernel::uniform) c.add(in_vecs);
   return c;
+}
+
+// Vec4s of one output-channel block's weights (what cnn/conv2d_uniform binds per dispatch).
+std::uint32_t block_vecs(const Layer& l, TensorShape in, const ConvBlocking& b) {
+  return in.c * l.kernel * l.kernel * (b.channels / 4);
+}
+
+// The direct layout, with every block's weights starting at a uniform-buffer offset.
+std::vector<float> pack_uniform(const std::vector<float>& packed, std::size_t block_floats, std::size_t stride_floats) {
+  const std::size_t blocks = packed.size() / block_floats;
+  std::vector<float> out(blocks * stride_floats, 0.0f);
+  for (std::size_t b = 0; b < blocks; ++b)
+    std::copy_n(packed.begin() + std::ptrdiff_t(b * block_floats), block_floats, out.begin() + std::ptrdiff_t(b * stride_floats));
+  return out;
 }
 
 }  // namespace
 
+const char* conv_kernel_name(ConvKernel k) {
+  switch (k) {
+    case ConvKernel::direct: return "cnn/conv2d";
+    case ConvKernel::broadcast: return "cnn/conv2d_broadcast";
+    case ConvKernel::uniform: return "cnn/conv2d_uniform";
+  }
+  return "?";
+}
+
+std::size_t uniform_stride(const gpu::Context& ctx, std::uint32_t vecs) {
+  const std::size_t a = std::max<std::size_t>(16, ctx.limits().minUniformBufferOffsetAlignment);
+  return (std::size_t{vecs} * 16 + a - 1) / a * a;
+}
+
 Conv2d::Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking)
     : blocking_(checked(ctx, blocking)),
       residual_(layer.inputs.size() == 2),
-      kernel_(ctx, blocking.kernel == ConvKernel::direct ? "cnn/conv2d" : "cnn/conv2d_broadcast",
-              {blocking.workgroup, 1, 1}, conv_constants(ctx, layer, blocking)),
-      weights_(upload(ctx, pack_weights(layer.weights, out.c, in.c, layer.kernel, blocking.channels, false),
-                      layer.name + " weights")),
-      bias_(upload(ctx, pack_bias(layer.bias, blocking.channels), layer.name + " bias")) {
+      block_bytes_(blocking.kernel == ConvKernel::uniform ? uniform_stride(ctx, block_vecs(layer, in, blocking)) : 0),
+      kernel_(ctx, conv_kernel_name(blocking.kernel),
+              blocking.kernel == ConvKernel::uniform ? sizeof(shader::ConvBlockParams) : sizeof(shader::ConvParams),
+              {blocking.workgroup, 1, 1}, conv_constants(ctx, layer, blocking, block_vecs(layer, in, blocking))) {
   if (layer.op != LayerOp::conv) throw std::invalid_argument("cnn/conv2d: layer '" + layer.name + "' is not a conv");
+  if (blocking.kernel == ConvKernel::uniform && block_bytes_ > ctx.limits().maxUniformBufferRange)
+    throw std::invalid_argument("cnn/conv2d_uniform: layer '" + layer.name + "' has " + std::to_string(block_bytes_) +
+                                " bytes of weights per block, over maxUniformBufferRange");
+  auto packed = pack_weights(layer.weights, out.c, in.c, layer.kernel, blocking.channels, false);
+  if (block_bytes_) packed = pack_uniform(packed, std::size_t{block_vecs(layer, in, blocking)} * 4, block_bytes_ / 4);
+  weights_ = upload(ctx, packed, layer.name + " weights");
+  bias_ = upload(ctx, pack_bias(layer.bias, blocking.channels), layer.name + " bias");
   params_ = {in.c, in.h, in.w, layer.pad, out.c, out.h, out.w, div_up(out.c, blocking.channels)};
 }
 
@@ -122,8 +162,18 @@ void Conv2d::record(gpu::CommandStream& s, TensorView in, TensorView out, Tensor
   if (residual_) check(residual, out_count, "conv2d residual");
   const TensorView res = residual_ ? residual : in;  // bound but unread without a residual
   const std::uint32_t blocks = div_up(params_.out_w, blocking_.pixels) * params_.out_h;
-  s.dispatch(kernel_, {in.read(), gpu::reads(weights_), gpu::reads(bias_), res.read(), out.write()}, params_,
-             {div_up(blocks, blocking_.workgroup), params_.oc_blocks, 1});
+  const std::uint32_t groups = div_up(blocks, blocking_.workgroup);
+  if (!block_bytes_) {
+    const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_), gpu::reads(bias_), res.read(), out.write()};
+    s.dispatch(kernel_, uses, &params_, sizeof(params_), {groups, params_.oc_blocks, 1});
+    return;
+  }
+  for (std::uint32_t b = 0; b < params_.oc_blocks; ++b) {
+    const shader::ConvBlockParams push{params_, b, 0u, 0u, 0u};
+    const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_, b * block_bytes_, block_bytes_), gpu::reads(bias_),
+                                   res.read(), out.write()};
+    s.dispatch(kernel_, uses, &push, sizeof(push), {groups, 1, 1});
+  }
 }
 
 ConvTranspose::ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out)

@@ -28,15 +28,18 @@ TensorView whole(gpu::Buffer& b);
 // (a multiple of the subgroup). direct (cnn/conv2d): channels a multiple of 4, weights read as
 // vec4s. broadcast (cnn/conv2d_broadcast): channels a multiple of the subgroup size, each lane
 // loads one weight and subgroupBroadcast shares it (for devices where loads dominate, such as
-// lavapipe). Chosen per device and layer shape by choose_blocking; measured in benchmarks/cnn.
-enum class ConvKernel { direct, broadcast };
+// lavapipe). uniform (cnn/conv2d_uniform): as direct, but each output-channel block's weights
+// come from a uniform buffer, one dispatch per block (lavapipe gathers uniform loads as
+// vectors). Chosen per device and layer shape by choose_blocking; measured in benchmarks/cnn.
+enum class ConvKernel { direct, broadcast, uniform };
 struct ConvBlocking {
   ConvKernel kernel = ConvKernel::direct;
   std::uint32_t pixels = 4;
   std::uint32_t channels = 8;
   std::uint32_t workgroup = 64;
 };
-ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out);
+ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out,
+                             std::uint32_t in_c);
 // Whether the device runs cnn/conv2d_broadcast (compute subgroups with ballot operations).
 bool supports_broadcast(const gpu::Context& ctx);
 
@@ -51,7 +54,8 @@ private:
   shader::ConvParams params_{};
   ConvBlocking blocking_;
   bool residual_;
-  gpu::TypedKernel<shader::ConvParams> kernel_;
+  std::size_t block_bytes_ = 0;  // uniform kernel: bytes between blocks' weights
+  gpu::Kernel kernel_;
   gpu::TypedBuffer<float> weights_, bias_;
 };
 

@@ -34,7 +34,7 @@ Network::Network(gpu::Context& ctx, Model model, NetworkOptions options)
       case LayerOp::conv:
         drivers_.push_back(std::make_unique<Driver>(
             std::in_place_type<Conv2d>, ctx, l, in, out,
-            options_.blocking.value_or(choose_blocking(ctx, l.kernel, l.stride, out))));
+            options_.blocking.value_or(choose_blocking(ctx, l.kernel, l.stride, out, in.c))));
         break;
       case LayerOp::conv_transpose:
         drivers_.push_back(std::make_unique<Driver>(std::in_place_type<ConvTranspose>, ctx, l, in, out));

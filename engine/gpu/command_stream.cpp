@@ -13,7 +13,7 @@ constexpr VkPipelineStageFlags kWorkStages =
 constexpr VkAccessFlags kWrites = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
 constexpr VkAccessFlags kAll = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
                                VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT |
-                               VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
+                               VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_UNIFORM_READ_BIT;
 
 }  // namespace
 
@@ -115,27 +115,32 @@ void CommandStream::record_dispatch(const Kernel& kernel, std::span<const Buffer
     throw std::invalid_argument("kernel '" + kernel.name() + "' takes " +
                                 std::to_string(kernel.push_bytes()) + " bytes of push constants, given " +
                                 std::to_string(push_bytes));
-  const auto max_range = ctx_.limits().maxStorageBufferRange;
+
   std::vector<VkDescriptorBufferInfo> infos(buffers.size());
   std::vector<VkWriteDescriptorSet> writes(buffers.size());
   for (std::size_t i = 0; i < buffers.size(); ++i) {
     const auto& u = buffers[i];
     if (!u.buffer || !*u.buffer)
       throw std::invalid_argument("kernel '" + kernel.name() + "': binding " + std::to_string(i) + " is empty");
+    const bool uniform = kernel.uniform_binding(static_cast<std::uint32_t>(i));
+    const std::size_t max_range =
+        uniform ? ctx_.limits().maxUniformBufferRange : ctx_.limits().maxStorageBufferRange;
+    const std::size_t alignment =
+        uniform ? ctx_.limits().minUniformBufferOffsetAlignment : ctx_.limits().minStorageBufferOffsetAlignment;
     const std::size_t bytes = u.bytes ? u.bytes : u.buffer->bytes() - std::min(u.offset, u.buffer->bytes());
     u.buffer->check_range(u.offset, bytes, ("binding " + std::to_string(i) + " of '" + kernel.name() + "'").c_str());
     if (bytes > max_range)
       throw std::invalid_argument("kernel '" + kernel.name() + "': binding " + std::to_string(i) + " ('" +
                                   u.buffer->name() + "') spans " + std::to_string(bytes) +
-                                  " bytes, over maxStorageBufferRange " + std::to_string(max_range));
-    if (u.offset % ctx_.limits().minStorageBufferOffsetAlignment != 0)
+                                  " bytes, over the device's maximum range " + std::to_string(max_range));
+    if (u.offset % alignment != 0)
       throw std::invalid_argument("kernel '" + kernel.name() + "': binding " + std::to_string(i) +
                                   " offset " + std::to_string(u.offset) + " is not aligned");
     infos[i] = {u.buffer->handle(), u.offset, bytes};
     writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[i].dstBinding = static_cast<std::uint32_t>(i);
     writes[i].descriptorCount = 1;
-    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    writes[i].descriptorType = uniform ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     writes[i].pBufferInfo = &infos[i];
   }
   if (indirect) {

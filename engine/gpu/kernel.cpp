@@ -19,6 +19,7 @@ constexpr std::uint32_t kDecorationSpecId = 1;
 constexpr std::uint32_t kDecorationBinding = 33;
 constexpr std::uint32_t kDecorationDescriptorSet = 34;
 constexpr std::uint32_t kStorageClassPushConstant = 9;
+constexpr std::uint32_t kStorageClassUniform = 2;  // a uniform block (storage buffers are class 12)
 
 }  // namespace
 
@@ -28,24 +29,32 @@ KernelInterface reflect(std::span<const std::uint32_t> spirv, std::string_view n
   KernelInterface out;
   std::map<std::uint32_t, std::uint32_t> binding_of;  // variable id -> binding
   std::set<std::uint32_t> bindings;
+  std::set<std::uint32_t> uniform_vars;
   for (std::size_t i = 5; i < spirv.size();) {
     const std::uint32_t count = spirv[i] >> 16, op = spirv[i] & 0xFFFF;
     if (count == 0 || i + count > spirv.size())
       throw std::runtime_error("kernel '" + std::string(name) + "': malformed SPIR-V");
     if (op == kOpDecorate && count >= 4) {
       const std::uint32_t decoration = spirv[i + 2], value = spirv[i + 3];
-      if (decoration == kDecorationBinding) bindings.insert(value);
+      if (decoration == kDecorationBinding) {
+        bindings.insert(value);
+        binding_of[spirv[i + 1]] = value;
+      }
       if (decoration == kDecorationSpecId) out.spec_ids.push_back(value);
       if (decoration == kDecorationDescriptorSet && value != 0)
         throw std::runtime_error("kernel '" + std::string(name) + "': only descriptor set 0 is used");
     }
     if (op == kOpVariable && count >= 4 && spirv[i + 3] == kStorageClassPushConstant)
       out.has_push_constants = true;
+    if (op == kOpVariable && count >= 4 && spirv[i + 3] == kStorageClassUniform) uniform_vars.insert(spirv[i + 2]);
     i += count;
   }
   out.bindings = static_cast<std::uint32_t>(bindings.size());
   if (!bindings.empty() && *bindings.rbegin() != out.bindings - 1)
     throw std::runtime_error("kernel '" + std::string(name) + "': bindings must be 0..n-1");
+  out.uniform.assign(out.bindings, false);
+  for (const auto& [var, binding] : binding_of)
+    if (uniform_vars.count(var)) out.uniform[binding] = true;
   return out;
 }
 
@@ -85,7 +94,8 @@ Kernel::Kernel(Context& ctx, std::string_view name, std::uint32_t push_bytes, Wo
   std::vector<VkDescriptorSetLayoutBinding> bindings(interface_.bindings);
   for (std::uint32_t b = 0; b < interface_.bindings; ++b) {
     bindings[b].binding = b;
-    bindings[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    bindings[b].descriptorType =
+        uniform_binding(b) ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     bindings[b].descriptorCount = 1;
     bindings[b].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
   }

@@ -40,6 +40,7 @@ struct KernelInterface {
   std::uint32_t bindings = 0;
   bool has_push_constants = false;
   std::vector<std::uint32_t> spec_ids;
+  std::vector<bool> uniform;  // per binding: a uniform buffer (else a storage buffer)
 };
 KernelInterface reflect(std::span<const std::uint32_t> spirv, std::string_view name);
 
@@ -50,6 +51,8 @@ public:
 
   const std::string& name() const { return name_; }
   std::uint32_t bindings() const { return interface_.bindings; }
+  // Binding b is a uniform buffer (`uniform` block in GLSL) rather than a storage buffer.
+  bool uniform_binding(std::uint32_t b) const { return b < interface_.uniform.size() && interface_.uniform[b]; }
   std::uint32_t push_bytes() const { return push_bytes_; }
   const Workgroup& workgroup() const { return workgroup_; }
   VkPipeline pipeline() const { return pipeline_.get(); }

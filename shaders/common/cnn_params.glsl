@@ -18,6 +18,14 @@ struct ConvParams {  // cnn/conv2d and cnn/conv_transpose
   uint oc_blocks;  // ceil(out_c / channels per invocation)
 };
 
+struct ConvBlockParams {  // cnn/conv2d_uniform: one dispatch per output-channel block
+  ConvParams conv;
+  uint block;
+  uint pad0;
+  uint pad1;
+  uint pad2;
+};
+
 struct PoolParams {  // cnn/max_pool
   uint c;
   uint in_h;

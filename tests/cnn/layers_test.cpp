@@ -55,15 +55,16 @@ TEST_P(ConvTest, MatchesCpuForEveryBlocking) {
   xb.upload(x);
   rb.upload(r);
   using enum ConvKernel;
-  std::vector<ConvBlocking> blockings{{direct, 1, 4, 8}, {direct, 4, 8, 64}, {direct, 8, 4, 32}, {direct, 2, 16, 64},
-                                      choose_blocking(ctx(), c.k, c.stride, out)};
+  std::vector<ConvBlocking> blockings{{direct, 1, 4, 8},  {direct, 4, 8, 64},  {direct, 8, 4, 32},
+                                      {direct, 2, 16, 64}, {uniform, 8, 8, 64}, {uniform, 3, 4, 32},
+                                      choose_blocking(ctx(), c.k, c.stride, out, c.in_c)};
   const std::uint32_t sub = ctx().info().subgroup_size;
   if (supports_broadcast(ctx()))
     for (ConvBlocking b : {ConvBlocking{broadcast, 4, 2 * sub, 64}, ConvBlocking{broadcast, 1, sub, sub},
                            ConvBlocking{broadcast, 8, sub, 2 * sub}})
       if (b.workgroup <= ctx().limits().maxComputeWorkGroupInvocations) blockings.push_back(b);
   for (const ConvBlocking& b : blockings) {
-    SCOPED_TRACE(::testing::Message() << (b.kernel == direct ? "direct" : "broadcast") << " pixels " << b.pixels
+    SCOPED_TRACE(::testing::Message() << int(b.kernel) << " pixels " << b.pixels
                                       << " channels " << b.channels);
     Conv2d conv(ctx(), l, in, out, b);
     yb.poison();
