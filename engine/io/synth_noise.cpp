@@ -4,17 +4,40 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace semap::io::synth {
 
 namespace {
 
-// Standard normal from a counter: the same pixel and seed always give the same value.
+// Approximately standard normal from a counter (sum of four 16-bit uniforms, Irwin-Hall, scaled
+// to unit variance): the same pixel and seed always give the same value, and it is cheap.
 float hashed_normal(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
   const std::uint64_t h = hash(seed, a, b);
-  const float u1 = 1.0f - unit(h), u2 = unit(mix64(h));
-  return std::sqrt(-2.0f * std::log(u1)) * std::cos(6.2831853f * u2);
+  const float sum = float(h & 0xffff) + float((h >> 16) & 0xffff) + float((h >> 32) & 0xffff) + float(h >> 48);
+  return (sum * (1.0f / 65536.0f) - 2.0f) * 1.7320508f;
+}
+
+// Display response: soft shoulder 1 - exp(-1.4 v) for v in [0, 4] (linear light after gain).
+struct ToneTable {
+  static constexpr int size = 4096;
+  static constexpr float max_v = 4.0f;
+  std::array<float, size + 1> tone{};
+  std::array<std::uint8_t, size + 1> srgb{};  // [0, 1] -> 8-bit sRGB
+  ToneTable() {
+    for (int i = 0; i <= size; ++i) {
+      tone[i] = 1.0f - std::exp(-1.4f * max_v * float(i) / size);
+      const float v = float(i) / size;
+      const float e = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+      srgb[i] = std::uint8_t(std::lround(std::clamp(e, 0.0f, 1.0f) * 255.0f));
+    }
+  }
+};
+const ToneTable& tone_table() {
+  static const ToneTable table;
+  return table;
 }
 
 }  // namespace
@@ -25,9 +48,18 @@ cv::Mat kinect_depth(const cv::Mat& clean, const cv::Mat& incidence_cos, const c
   cv::Mat out(h, w, CV_32FC1, cv::Scalar(0));
   const float fb = fx * m.baseline;               // disparity (pixels) times depth at this resolution
   const float fb8_640 = 8.0f * fb * (640.0f / float(w));  // in 1/8 pixel at the sensor's 640 columns
-  const int max_shift = int(std::ceil(fb * (1.0f / m.min_range)));
+  // Projector shadow: the projector sits beside the camera (+x); the point at x with depth d is
+  // hidden from it when some nearer surface at x + s has fb (1/q - 1/d) >= s. With
+  // reach(x) = max over s >= 1 of (fb / z[x + s] - s), that is reach(x) >= fb / d, and
+  // reach(x) = max(fb / z[x + 1], reach(x + 1)) - 1 takes one pass from the right.
+  std::vector<float> reach(static_cast<std::size_t>(w));
   for (int y = 0; y < h; ++y) {
     const float* z = clean.ptr<float>(y);
+    float r = -1e30f;
+    for (int x = w - 1; x >= 0; --x) {
+      reach[std::size_t(x)] = r;
+      r = std::max(r, z[x] > 0.0f ? fb / z[x] : -1e30f) - 1.0f;
+    }
     for (int x = 0; x < w; ++x) {
       const float d = z[x];
       const std::uint64_t px = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
@@ -37,14 +69,7 @@ cv::Mat kinect_depth(const cv::Mat& clean, const cv::Mat& incidence_cos, const c
       if (c < m.grazing_cos) continue;
       if (c < 2.0f * m.grazing_cos && unit(hash(seed, px, 2)) < 0.5f * (2.0f * m.grazing_cos - c) / m.grazing_cos) continue;
       if (unit(hash(seed, px, 3)) < m.speckle_dropout) continue;
-      // Projector shadow: the projector sits beside the camera (+x); a nearer surface up to the
-      // parallax shift to the right hides this point from it.
-      bool shadow = false;
-      for (int s = 1; s <= max_shift && x + s < w && !shadow; ++s) {
-        const float q = z[x + s];
-        if (q > 0.0f && q < d - 0.01f && fb * (1.0f / q - 1.0f / d) >= float(s)) shadow = true;
-      }
-      if (shadow) continue;
+      if (reach[std::size_t(x)] >= fb / d) continue;  // projector shadow
       // Discontinuities: the correlation window straddles two surfaces.
       float jump = 0.0f;
       for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
@@ -75,6 +100,7 @@ cv::Mat camera_image(const cv::Mat& linear, std::uint64_t seed, double exposure,
   const int w = img.cols, h = img.rows;
   cv::Mat out(h, w, CV_8UC3);
   const float cx = 0.5f * float(w - 1), cy = 0.5f * float(h - 1), r2max = cx * cx + cy * cy;
+  const ToneTable& t = tone_table();
   for (int y = 0; y < h; ++y) {
     const auto* in = img.ptr<cv::Vec3f>(y);
     auto* o = out.ptr<cv::Vec3b>(y);
@@ -83,12 +109,10 @@ cv::Mat camera_image(const cv::Mat& linear, std::uint64_t seed, double exposure,
       const float gain = float(exposure) * (noise ? 1.0f - m.vignetting * r2 : 1.0f);
       const std::uint64_t px = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
       for (int c = 0; c < 3; ++c) {
-        float v = in[x][c] * gain;
-        v = 1.0f - std::exp(-1.4f * v);  // soft shoulder instead of hard clipping
-        if (noise) v += (m.read_noise + m.shot_noise * std::sqrt(std::max(v, 0.0f))) * hashed_normal(seed, px, 10 + c);
-        v = std::clamp(v, 0.0f, 1.0f);
-        const float srgb = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
-        o[x][c] = std::uint8_t(std::lround(srgb * 255.0f));
+        const float lin = std::clamp(in[x][c] * gain, 0.0f, ToneTable::max_v);
+        float v = t.tone[std::size_t(lin * (ToneTable::size / ToneTable::max_v))];
+        if (noise) v += (m.read_noise + m.shot_noise * std::sqrt(v)) * hashed_normal(seed, px, 10 + c);
+        o[x][c] = t.srgb[std::size_t(std::clamp(v, 0.0f, 1.0f) * ToneTable::size)];
       }
     }
   }

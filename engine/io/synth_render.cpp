@@ -11,8 +11,11 @@ namespace {
 
 // ---- procedural textures ------------------------------------------------------------------
 
+// A cheap 32-bit lattice hash in [0, 1) (texture noise needs speed, not statistical quality).
 float lattice(std::int64_t x, std::int64_t y, std::uint32_t seed) {
-  return unit(hash(std::uint64_t(seed), std::uint64_t(x) * 0x9E3779B1ull, std::uint64_t(y)));
+  std::uint32_t h = std::uint32_t(x) * 0x8da6b343u ^ std::uint32_t(y) * 0xd8163841u ^ seed * 0xcb1ab31fu;
+  h ^= h >> 15, h *= 0x2c1b3c6du, h ^= h >> 12, h *= 0x297a2d39u, h ^= h >> 15;
+  return float(h >> 8) * (1.0f / 16777216.0f);
 }
 
 // Value noise in [0, 1], smooth between integer lattice points.
@@ -192,7 +195,7 @@ RenderedFrame render(const Room& room, const Intrinsics& k, const Eigen::Isometr
       // Contact darkening near the room's corners and the floor (a cheap ambient-occlusion stand-in).
       float occlusion = 1.0f;
       for (const float d : {pw.z, size.z - pw.z, pw.x, size.x - pw.x, pw.y, size.y - pw.y})
-        if (d > 0.003f) occlusion *= 1.0f - 0.35f * std::exp(-d / 0.12f);
+        if (d > 0.003f && d < 0.3f) occlusion *= 1.0f - 0.35f * (1.0f - d / 0.3f) * (1.0f - d / 0.3f);
       glm::vec3 light = room.ambient * occlusion;
       glm::vec3 specular(0.0f);
       for (const Light& l : room.lights) {

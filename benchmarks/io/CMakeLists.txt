@@ -1,0 +1,1 @@
+semap_add_benchmark(bench_io synth_bench.cpp)
