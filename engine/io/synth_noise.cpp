@@ -53,6 +53,22 @@ cv::Mat kinect_depth(const cv::Mat& clean, const cv::Mat& incidence_cos, const c
   // reach(x) = max over s >= 1 of (fb / z[x + s] - s), that is reach(x) >= fb / d, and
   // reach(x) = max(fb / z[x + 1], reach(x + 1)) - 1 takes one pass from the right.
   std::vector<float> reach(static_cast<std::size_t>(w));
+  // Clustered holes (failed pattern matches come in patches): bilinear noise on a 16-pixel lattice
+  // at 640 columns, dropped above the threshold that loses blob_dropout of the image.
+  const float cell = 16.0f * float(w) / 640.0f;
+  // Quantile of the bilinear noise for a wanted fraction f (fitted to a Monte Carlo run: within
+  // 10 % of f for f in 0.01..0.08).
+  const float blob_threshold = 1.0f - 0.72f * std::pow(std::max(m.blob_dropout, 1e-6f), 0.45f);
+  auto blob = [&](int x, int y) {
+    const float gx = float(x) / cell, gy = float(y) / cell;
+    const int ix = int(gx), iy = int(gy);
+    const float tx = gx - float(ix), ty = gy - float(iy);
+    auto at = [&](int a, int b) { return unit(hash(seed ^ 0xb10bull, std::uint64_t(a), std::uint64_t(b))); };
+    const float top = at(ix, iy) + (at(ix + 1, iy) - at(ix, iy)) * tx;
+    const float bottom = at(ix, iy + 1) + (at(ix + 1, iy + 1) - at(ix, iy + 1)) * tx;
+    const float v = top + (bottom - top) * ty;
+    return v;
+  };
   for (int y = 0; y < h; ++y) {
     const float* z = clean.ptr<float>(y);
     float r = -1e30f;
@@ -69,6 +85,7 @@ cv::Mat kinect_depth(const cv::Mat& clean, const cv::Mat& incidence_cos, const c
       if (c < m.grazing_cos) continue;
       if (c < 2.0f * m.grazing_cos && unit(hash(seed, px, 2)) < 0.5f * (2.0f * m.grazing_cos - c) / m.grazing_cos) continue;
       if (unit(hash(seed, px, 3)) < m.speckle_dropout) continue;
+      if (m.blob_dropout > 0.0f && blob(x, y) > blob_threshold) continue;
       if (reach[std::size_t(x)] >= fb / d) continue;  // projector shadow
       // Discontinuities: the correlation window straddles two surfaces.
       float jump = 0.0f;

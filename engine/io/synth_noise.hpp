@@ -15,7 +15,8 @@ struct KinectModel {
   float min_range = 0.4f, max_range = 4.5f;  // metres
   float baseline = 0.075f;                   // projector to IR camera, metres
   float edge_dropout = 0.6f;                 // probability of losing a pixel at a discontinuity
-  float speckle_dropout = 0.003f;            // isolated missing pixels
+  float speckle_dropout = 0.0005f;           // isolated missing pixels
+  float blob_dropout = 0.015f;               // fraction of the image lost in small clustered holes
   float grazing_cos = 0.2f;                  // no return below this |cos| of the incidence angle
   bool quantise = true;
 };

@@ -187,11 +187,14 @@ RenderedFrame render(const Room& room, const Intrinsics& k, const Eigen::Isometr
       const glm::vec3 pw = eye + R * (ray * z);
       const glm::vec3 dir = glm::normalize(pw - eye);
       incidence.at<float>(y, x) = std::abs(glm::dot(dir, f.normal));
-      dropout.at<float>(y, x) = f.no_depth ? 1.0f : m.depth_dropout;
-
       const glm::vec2 uv(glm::dot(pw - f.origin, f.u_axis), glm::dot(pw - f.origin, f.v_axis));
       const glm::vec3 srgb_albedo = glm::clamp(albedo(m, uv, pw.z), glm::vec3(0.0f), glm::vec3(1.0f));
       const glm::vec3 a = srgb_albedo * srgb_albedo;  // material colours are picked in display space
+      // Dark surfaces return too little of the projector's pattern: no reading on most of them.
+      const float lum = glm::dot(srgb_albedo, glm::vec3(0.3f, 0.55f, 0.15f));
+      const float dark = std::clamp((0.12f - lum) / 0.08f, 0.0f, 1.0f) * 0.85f;
+      dropout.at<float>(y, x) = f.no_depth ? 1.0f : std::max(m.depth_dropout, dark);
+
       // Contact darkening near the room's corners and the floor (a cheap ambient-occlusion stand-in).
       float occlusion = 1.0f;
       for (const float d : {pw.z, size.z - pw.z, pw.x, size.x - pw.x, pw.y, size.y - pw.y})
