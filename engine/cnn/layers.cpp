@@ -69,7 +69,15 @@ ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std:
   // weights from a uniform buffer (about twice the direct kernel there); the 7×7 stem, with
   // only 3 input channels, takes all of its (up to 24) channels in one block. The broadcast
   // kernel lost everywhere on lavapipe, so it is only used on request.
+  // Pixels per invocation: 8, or the largest of 7..4 that divides the row (no idle lanes at
+  // row ends: 20-wide rows take 5).
   b.pixels = out.w >= 8 ? 8 : 4;
+  if (out.w % 8 != 0)
+    for (std::uint32_t px = 7; px >= 4; --px)
+      if (out.w % px == 0) {
+        b.pixels = px;
+        break;
+      }
   b.channels = out.c <= 4 ? 4 : 8;
   if (kernel >= 7) b.channels = std::min(24u, (out.c + 3) / 4 * 4);
   const std::size_t block_bytes = std::size_t{in_c} * kernel * kernel * b.channels * 4;
@@ -136,6 +144,13 @@ std::size_t uniform_stride(const gpu::Context& ctx, std::uint32_t vecs) {
   return (std::size_t{vecs} * 16 + a - 1) / a * a;
 }
 
+gpu::SpecConstants transpose_constants(const Layer& l, TensorShape in, bool uniform) {
+  gpu::SpecConstants c;
+  c.add(l.kernel).add(l.stride).add(2u).add(l.relu ? 1u : 0u).add(kTransposePixels);
+  if (uniform) c.add(in.c * l.kernel * l.kernel * 2);
+  return c;
+}
+
 Conv2d::Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking)
     : blocking_(checked(ctx, blocking)),
       residual_(layer.inputs.size() == 2),
@@ -178,22 +193,37 @@ void Conv2d::record(gpu::CommandStream& s, TensorView in, TensorView out, Tensor
 
 ConvTranspose::ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out)
     : stride_(layer.stride),
-      kernel_(ctx, "cnn/conv_transpose", {gpu::linear_workgroup(ctx).x, 1, 1},
-              gpu::SpecConstants().add(layer.kernel).add(layer.stride).add(2u).add(layer.relu ? 1u : 0u).add(kTransposePixels)),
-      weights_(upload(ctx, pack_weights(layer.weights, out.c, in.c, layer.kernel, 8, true), layer.name + " weights")),
-      bias_(upload(ctx, pack_bias(layer.bias, 8), layer.name + " bias")) {
+      block_bytes_(std::size_t{in.c} * layer.kernel * layer.kernel * 8 * 4 <= ctx.limits().maxUniformBufferRange
+                       ? uniform_stride(ctx, in.c * layer.kernel * layer.kernel * 2)
+                       : 0),
+      kernel_(ctx, block_bytes_ ? "cnn/conv_transpose_uniform" : "cnn/conv_transpose",
+              block_bytes_ ? sizeof(shader::ConvBlockParams) : sizeof(shader::ConvParams),
+              {gpu::linear_workgroup(ctx).x, 1, 1}, transpose_constants(layer, in, block_bytes_ != 0)) {
   if (layer.op != LayerOp::conv_transpose)
     throw std::invalid_argument("cnn/conv_transpose: layer '" + layer.name + "' is not a transposed conv");
+  auto packed = pack_weights(layer.weights, out.c, in.c, layer.kernel, 8, true);
+  if (block_bytes_) packed = pack_uniform(packed, std::size_t{in.c} * layer.kernel * layer.kernel * 8, block_bytes_ / 4);
+  weights_ = upload(ctx, packed, layer.name + " weights");
+  bias_ = upload(ctx, pack_bias(layer.bias, 8), layer.name + " bias");
   params_ = {in.c, in.h, in.w, layer.pad, out.c, out.h, out.w, div_up(out.c, 8)};
 }
 
 void ConvTranspose::record(gpu::CommandStream& s, TensorView in, TensorView out) const {
   check(in, std::size_t{params_.in_c} * params_.in_h * params_.in_w, "conv_transpose input");
   check(out, std::size_t{params_.out_c} * params_.out_h * params_.out_w, "conv_transpose output");
-  const std::uint32_t stride = stride_;
-  const std::size_t blocks = div_up(div_up(params_.out_w, stride), kTransposePixels);
-  s.dispatch(kernel_, {in.read(), gpu::reads(weights_), gpu::reads(bias_), out.write()}, params_,
-             {div_up(blocks * stride * params_.out_h, kernel_.workgroup().x), params_.oc_blocks, 1});
+  const std::size_t blocks = div_up(div_up(params_.out_w, stride_), kTransposePixels);
+  const std::uint32_t groups = div_up(blocks * stride_ * params_.out_h, kernel_.workgroup().x);
+  if (!block_bytes_) {
+    const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_), gpu::reads(bias_), out.write()};
+    s.dispatch(kernel_, uses, &params_, sizeof(params_), {groups, params_.oc_blocks, 1});
+    return;
+  }
+  for (std::uint32_t b = 0; b < params_.oc_blocks; ++b) {
+    const shader::ConvBlockParams push{params_, b, 0u, 0u, 0u};
+    const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_, b * block_bytes_, block_bytes_), gpu::reads(bias_),
+                                   out.write()};
+    s.dispatch(kernel_, uses, &push, sizeof(push), {groups, 1, 1});
+  }
 }
 
 MaxPool::MaxPool(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out)

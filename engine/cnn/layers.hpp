@@ -59,7 +59,8 @@ private:
   gpu::TypedBuffer<float> weights_, bias_;
 };
 
-// cnn/conv_transpose
+// cnn/conv_transpose (cnn/conv_transpose_uniform where a block of 8 output channels' weights
+// fits a uniform buffer).
 class ConvTranspose {
 public:
   ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out);
@@ -68,7 +69,8 @@ public:
 private:
   shader::ConvParams params_{};
   std::uint32_t stride_;
-  gpu::TypedKernel<shader::ConvParams> kernel_;
+  std::size_t block_bytes_;  // uniform-buffer kernel: bytes between blocks' weights; 0: storage buffer
+  gpu::Kernel kernel_;
   gpu::TypedBuffer<float> weights_, bias_;
 };
 

@@ -104,7 +104,8 @@ TEST_P(ConvTransposeTest, MatchesScatterReference) {
 
 INSTANTIATE_TEST_SUITE_P(Shapes, ConvTransposeTest,
                          ::testing::Values(UpCase{14, 14, 4, 2, 1, 15, 20, false}, UpCase{5, 11, 2, 2, 0, 7, 9, true},
-                                           UpCase{3, 9, 3, 2, 1, 5, 13, false}, UpCase{6, 7, 4, 2, 1, 1, 1, false}));
+                                           UpCase{3, 9, 3, 2, 1, 5, 13, false}, UpCase{6, 7, 4, 2, 1, 1, 1, false},
+                                           UpCase{130, 9, 4, 2, 1, 3, 5, true}));  // storage-buffer weights
 
 TEST_F(GpuTest, MaxPoolMatchesCpu) {
   for (auto [k, s, p] : {std::tuple{3u, 2u, 1u}, std::tuple{2u, 2u, 0u}, std::tuple{3u, 1u, 1u}}) {
