@@ -3,4 +3,5 @@ target_sources(semap PRIVATE
   geometric_edges.cpp
   label_propagation.cpp
   label_table.cpp
+  label_write.cpp
   semantic_edges.cpp)

@@ -33,4 +33,17 @@ struct ComponentParams {  // segment/components_*
   uint tile_height;
 };
 
+struct LabelWriteParams {  // segment/label_write, segment/label_histogram
+  mat4 world_to_camera;
+  vec4 intrinsics;        // of the index image and the frame label image (W × H)
+  uint width;
+  uint height;
+  uint surfel_count;
+  uint max_confidence;    // cap of a surfel's label confidence
+  uint label_capacity;
+  uint pad0;
+  uint pad1;
+  uint pad2;
+};
+
 #endif

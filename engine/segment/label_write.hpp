@@ -1,0 +1,39 @@
+// Kernels segment/label_write and segment/label_histogram: the surfels visible at the current
+// pose take their frame segment's label (with the label-confidence rule of common/label.glsl),
+// and the count of surfels per label that label recycling needs.
+#pragma once
+
+#include "gpu/command_stream.hpp"
+#include "segment/segment_params.hpp"
+#include "slam/image_size.hpp"
+#include "slam/slam_params.hpp"
+
+#include <span>
+#include <vector>
+
+namespace semap::segment {
+
+class LabelWrite {
+public:
+  explicit LabelWrite(gpu::Context& ctx, std::uint32_t max_confidence = 10);
+  // surfels: the map's live surfels; index: the winning surfel per pixel of a rendering at
+  // world_to_camera with `intrinsics`; frame_labels: per-pixel labels from propagate_labels.
+  void record_write(gpu::CommandStream& s, gpu::Buffer& surfels, std::uint32_t surfel_count, const gpu::Buffer& index,
+                    const gpu::Buffer& frame_labels, const glm::mat4& world_to_camera, glm::vec4 intrinsics,
+                    ImageSize size, std::uint32_t label_capacity) const;
+  // holders: label_capacity uints, overwritten.
+  void record_histogram(gpu::CommandStream& s, const gpu::Buffer& surfels, std::uint32_t surfel_count,
+                        gpu::Buffer& holders, std::uint32_t label_capacity) const;
+
+private:
+  std::uint32_t max_confidence_;
+  gpu::TypedKernel<shader::LabelWriteParams> write_, histogram_;
+};
+
+// CPU references (same visibility rule as semantic::surfel_fusion_cpu).
+void label_write_cpu(std::span<shader::Surfel> surfels, std::span<const std::uint32_t> index,
+                     std::span<const std::uint32_t> frame_labels, const glm::mat4& world_to_camera,
+                     glm::vec4 intrinsics, ImageSize size, std::uint32_t label_capacity, std::uint32_t max_confidence);
+std::vector<std::uint32_t> label_histogram_cpu(std::span<const shader::Surfel> surfels, std::uint32_t label_capacity);
+
+}  // namespace semap::segment

@@ -1,0 +1,35 @@
+#version 450
+// Surfels take their frame segment's label during fusion (DESIGN.md "Segments and labels"):
+// every surfel that wins the index image at its own projection observes the frame label of that
+// pixel (label propagation's result) and updates its label and label confidence
+// (common/label.glsl label_observe). One invocation per surfel, so no two pixels race on one
+// surfel. Label and confidence live in label_created.x (label + 1) and label_created.z.
+#include "common/camera.glsl"
+#include "common/label.glsl"
+#include "common/segment_params.glsl"
+#include "common/surfel.glsl"
+
+layout(local_size_x_id = 0) in;
+layout(std430, binding = 0) buffer Surfels { Surfel surfels[]; };
+layout(std430, binding = 1) readonly buffer IndexIn { uint index_in[]; };
+layout(std430, binding = 2) readonly buffer FrameLabels { uint frame_labels[]; };
+layout(push_constant) uniform Push { LabelWriteParams p; };
+
+void main() {
+  const uint s = gl_GlobalInvocationID.x;
+  if (s >= p.surfel_count) return;
+  const Surfel surfel = surfels[s];
+  const vec3 q = vec3(p.world_to_camera * vec4(vec3(surfel.pos_conf), 1.0f));
+  if (q.z <= 0.0f) return;
+  const vec2 uv = project(p.intrinsics, q);
+  const int x = int(floor(uv.x + 0.5f)), y = int(floor(uv.y + 0.5f));
+  if (x < 0 || y < 0 || x >= int(p.width) || y >= int(p.height)) return;
+  const uint i = uint(y) * p.width + uint(x);
+  if (index_in[i] != s) return;
+  uint seen = frame_labels[i];
+  if (seen >= p.label_capacity) seen = SEMAP_NO_LABEL;
+  const uvec2 next = label_observe(surfel_label_decode(surfel.label_created.x), surfel.label_created.z, seen,
+                                  p.max_confidence);
+  surfels[s].label_created.x = surfel_label_encode(next.x);
+  surfels[s].label_created.z = next.y;
+}
