@@ -104,7 +104,7 @@ void warm_up(gpu::CommandStream& s, Record record) {
 
 // One convolution layer: args = channels, height, width, kernel, stride, pixels per invocation,
 // channel groups per invocation (×4 channels; broadcast: ×subgroup size), kernel (0 direct,
-// 1 broadcast, 2 uniform), input channels (0: as the output).
+// 1 broadcast, 2 uniform), input channels (0: as the output), vec4 row loads.
 void BM_Conv(benchmark::State& state) {
   auto& ctx = context();
   const auto ch = static_cast<std::uint32_t>(state.range(0));
@@ -122,7 +122,7 @@ void BM_Conv(benchmark::State& state) {
   const auto kind = static_cast<cnn::ConvKernel>(state.range(7));
   cnn::ConvBlocking blocking{kind, static_cast<std::uint32_t>(state.range(5)),
                              static_cast<std::uint32_t>(state.range(6)) * (kind == cnn::ConvKernel::broadcast ? sub : 4u),
-                             gpu::linear_workgroup(ctx).x};
+                             gpu::linear_workgroup(ctx).x, state.range(9) != 0};
   cnn::Conv2d conv(ctx, l, in, out, blocking);
   gpu::TypedBuffer<float> x(ctx, in.count(), "x"), y(ctx, out.count(), "y");
   x.upload(random_floats(in.count()));
@@ -144,27 +144,25 @@ void BM_Conv(benchmark::State& state) {
 }
 // 3×3 at the Low-Res Net's 1/4, 1/8, 1/16 stages; the 7×7 stride-2 stem is measured in the network.
 BENCHMARK(BM_Conv)
-    ->ArgNames({"ch", "h", "w", "k", "s", "px", "grp", "kind", "in"})
-    ->Args({24, 240, 320, 7, 2, 8, 2, 0, 3})
-    ->Args({24, 240, 320, 7, 2, 8, 6, 0, 3})
-    ->Args({24, 240, 320, 7, 2, 8, 2, 2, 3})
-    ->Args({24, 240, 320, 7, 2, 8, 6, 2, 3})
-    ->Args({64, 30, 40, 3, 1, 4, 2, 0, 0})
-    ->Args({64, 30, 40, 3, 1, 8, 2, 0, 0})
-    ->Args({64, 30, 40, 3, 1, 4, 2, 2, 0})
-    ->Args({64, 30, 40, 3, 1, 8, 2, 2, 0})
-    ->Args({64, 30, 40, 3, 1, 8, 4, 2, 0})
-    ->Args({64, 30, 40, 3, 1, 16, 2, 2, 0})
-    ->Args({32, 60, 80, 3, 1, 8, 2, 2, 0})
-    ->Args({128, 15, 20, 3, 1, 8, 2, 2, 0})
-    ->Args({64, 30, 40, 3, 1, 2, 2, 1, 0})
-    ->Args({64, 30, 40, 3, 1, 4, 1, 1, 0})
-    ->Args({64, 30, 40, 3, 1, 4, 2, 1, 0})
-    ->Args({64, 30, 40, 3, 1, 8, 1, 1, 0})
-    ->Args({64, 30, 40, 3, 1, 8, 2, 1, 0})
-    ->Args({64, 30, 40, 3, 1, 4, 4, 1, 0})
-    ->Args({32, 60, 80, 3, 1, 4, 2, 1, 0})
-    ->Args({128, 15, 20, 3, 1, 4, 2, 1, 0})
+    ->ArgNames({"ch", "h", "w", "k", "s", "px", "grp", "kind", "in", "v4"})
+    ->Args({24, 240, 320, 7, 2, 8, 2, 0, 3, 1})
+    ->Args({24, 240, 320, 7, 2, 8, 6, 0, 3, 1})
+    ->Args({24, 240, 320, 7, 2, 8, 2, 2, 3, 1})
+    ->Args({24, 240, 320, 7, 2, 8, 6, 2, 3, 1})
+    ->Args({64, 30, 40, 3, 1, 4, 2, 0, 0, 1})
+    ->Args({64, 30, 40, 3, 1, 8, 2, 0, 0, 1})
+    ->Args({64, 30, 40, 3, 1, 4, 2, 2, 0, 1})
+    ->Args({64, 30, 40, 3, 1, 4, 2, 2, 0, 0})
+    ->Args({64, 30, 40, 3, 1, 8, 2, 2, 0, 1})
+    ->Args({64, 30, 40, 3, 1, 8, 2, 2, 0, 0})
+    ->Args({64, 30, 40, 3, 1, 8, 4, 2, 0, 1})
+    ->Args({64, 30, 40, 3, 1, 8, 4, 2, 0, 0})
+    ->Args({32, 60, 80, 3, 1, 8, 2, 2, 0, 1})
+    ->Args({32, 60, 80, 3, 1, 8, 2, 2, 0, 0})
+    ->Args({128, 15, 20, 3, 1, 8, 2, 2, 0, 1})
+    ->Args({128, 15, 20, 3, 1, 8, 2, 2, 0, 0})
+    ->Args({64, 30, 40, 3, 1, 4, 2, 1, 0, 1})
+    ->Args({64, 30, 40, 3, 1, 8, 2, 1, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -69,15 +69,9 @@ ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std:
   // weights from a uniform buffer (about twice the direct kernel there); the 7×7 stem, with
   // only 3 input channels, takes all of its (up to 24) channels in one block. The broadcast
   // kernel lost everywhere on lavapipe, so it is only used on request.
-  // Pixels per invocation: 8, or the largest of 7..4 that divides the row (no idle lanes at
-  // row ends: 20-wide rows take 5).
-  b.pixels = out.w >= 8 ? 8 : 4;
-  if (out.w % 8 != 0)
-    for (std::uint32_t px = 7; px >= 4; --px)
-      if (out.w % px == 0) {
-        b.pixels = px;
-        break;
-      }
+  // Pixels per invocation: 8 where that divides the row, else 4 (no idle lanes at row ends
+  // when the width is a multiple of 4; multiples of 4 also let stride-1 rows load as vec4s).
+  b.pixels = out.w % 8 == 0 ? 8 : 4;
   b.channels = out.c <= 4 ? 4 : 8;
   if (kernel >= 7) b.channels = std::min(24u, (out.c + 3) / 4 * 4);
   const std::size_t block_bytes = std::size_t{in_c} * kernel * kernel * b.channels * 4;
@@ -103,14 +97,18 @@ const ConvBlocking& checked(const gpu::Context& ctx, const ConvBlocking& b) {
 }
 
 gpu::SpecConstants conv_constants(const gpu::Context& ctx, const Layer& l, const ConvBlocking& b,
-                                  std::uint32_t in_vecs) {
+                                  std::uint32_t in_vecs, std::uint32_t in_w) {
   gpu::SpecConstants c;
   const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
   c.add(l.kernel).add(l.stride).add(b.pixels);
   c.add(b.kernel != ConvKernel::broadcast ? b.channels / 4 : b.channels / sub);
   c.add(l.relu ? 1u : 0u).add(l.inputs.size() == 2 ? 1u : 0u);
   if (b.kernel == ConvKernel::broadcast) c.add(sub);
-  if (b.kernel == ConvKernel::uniform) c.add(in_vecs);
+  if (b.kernel == ConvKernel::broadcast) return c;
+  c.add(b.kernel == ConvKernel::uniform ? in_vecs : 0u);  // id 9: WEIGHT_VECS (uniform kernel only)
+  // Only for 8+ pixels: with 4 the 6-float span costs 3 vec4 loads (measured slower on lavapipe).
+  const bool vec4_rows = b.vec4_rows && l.stride == 1 && in_w % 4 == 0 && b.pixels % 4 == 0 && b.pixels >= 8 && l.pad <= 4;
+  c.add(vec4_rows ? 1u : 0u).add(l.pad);
   return c;
 }
 
@@ -157,7 +155,7 @@ Conv2d::Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShap
       block_bytes_(blocking.kernel == ConvKernel::uniform ? uniform_stride(ctx, block_vecs(layer, in, blocking)) : 0),
       kernel_(ctx, conv_kernel_name(blocking.kernel),
               blocking.kernel == ConvKernel::uniform ? sizeof(shader::ConvBlockParams) : sizeof(shader::ConvParams),
-              {blocking.workgroup, 1, 1}, conv_constants(ctx, layer, blocking, block_vecs(layer, in, blocking))) {
+              {blocking.workgroup, 1, 1}, conv_constants(ctx, layer, blocking, block_vecs(layer, in, blocking), in.w)) {
   if (layer.op != LayerOp::conv) throw std::invalid_argument("cnn/conv2d: layer '" + layer.name + "' is not a conv");
   if (blocking.kernel == ConvKernel::uniform && block_bytes_ > ctx.limits().maxUniformBufferRange)
     throw std::invalid_argument("cnn/conv2d_uniform: layer '" + layer.name + "' has " + std::to_string(block_bytes_) +
@@ -174,6 +172,7 @@ void Conv2d::record(gpu::CommandStream& s, TensorView in, TensorView out, Tensor
   const std::size_t out_count = std::size_t{params_.out_c} * params_.out_h * params_.out_w;
   check(in, in_count, "conv2d input");
   check(out, out_count, "conv2d output");
+  if (in.offset % 16) throw std::invalid_argument("cnn/conv2d: input view not 16-byte aligned");
   if (residual_) check(residual, out_count, "conv2d residual");
   const TensorView res = residual_ ? residual : in;  // bound but unread without a residual
   const std::uint32_t blocks = div_up(params_.out_w, blocking_.pixels) * params_.out_h;

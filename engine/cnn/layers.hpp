@@ -37,6 +37,7 @@ struct ConvBlocking {
   std::uint32_t pixels = 4;
   std::uint32_t channels = 8;
   std::uint32_t workgroup = 64;
+  bool vec4_rows = true;  // stride-1 rows as vec4 loads where the row width allows
 };
 ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out,
                              std::uint32_t in_c);

@@ -1,8 +1,11 @@
 // The body of cnn/conv2d and cnn/conv2d_uniform (see conv2d.comp): the including shader
 // declares act_in, weights, bias, residual, act_out, the push constants p, and defines
 // OUTPUT_BLOCK (this invocation's output-channel block) and WEIGHT_BASE (the vec4 index of
-// that block's weights in `weights`).
+// that block's weights in `weights`), and VEC4_ROWS (read input rows as vec4s through
+// act_in4, an alias of act_in; the host sets it only where rows are 4-aligned, with ROW_PAD
+// equal to p.pad).
 const uint SPAN = (PX - 1u) * STRIDE + K;  // input columns one output row block touches
+const uint ROW_VECS = (SPAN + 4u + 3u) / 4u;  // VEC4_ROWS: vec4s from ox0 - 4 covering the span
 
 void main() {
   // x: pixel blocks of the whole output plane, row-major, so lanes are not wasted at row
@@ -31,10 +34,28 @@ void main() {
       if (iy < 0 || iy >= int(p.in_h)) continue;
       const uint row_base = plane + uint(iy) * p.in_w;
       float row[SPAN];
-      for (uint s = 0u; s < SPAN; ++s) {
-        const int ix = ix0 + int(s);
-        const float v = act_in[row_base + uint(clamp(ix, 0, last_x))];
-        row[s] = (ix >= 0 && ix <= last_x) ? v : 0.0f;
+      if (VEC4_ROWS != 0u) {
+        // Aligned rows (stride 1, width and ox0 multiples of 4, pad <= 4): the row segment
+        // from ox0 - 4 comes as whole vec4s, each inside or outside the row as a whole.
+        const int first = int(ox0 / 4u) - 1;
+        const int last_vec = int(p.in_w / 4u) - 1;
+        const uint vec_base = row_base / 4u;
+        vec4 seg[ROW_VECS];
+        for (uint t = 0u; t < ROW_VECS; ++t) {
+          const int v = first + int(t);
+          const vec4 q = act_in4[vec_base + uint(clamp(v, 0, last_vec))];
+          seg[t] = (v >= 0 && v <= last_vec) ? q : vec4(0.0f);
+        }
+        for (uint s = 0u; s < SPAN; ++s) {
+          const uint f = s + 4u - ROW_PAD;  // constant after unrolling: a register pick
+          row[s] = seg[f / 4u][f % 4u];
+        }
+      } else {
+        for (uint s = 0u; s < SPAN; ++s) {
+          const int ix = ix0 + int(s);
+          const float v = act_in[row_base + uint(clamp(ix, 0, last_x))];
+          row[s] = (ix >= 0 && ix <= last_x) ? v : 0.0f;
+        }
       }
       for (uint kx = 0u; kx < K; ++kx)
         for (uint j = 0u; j < OCV; ++j) {

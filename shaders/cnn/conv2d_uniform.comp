@@ -22,7 +22,10 @@ layout(constant_id = 6) const uint OCV = 2;
 layout(constant_id = 7) const uint RELU = 0;
 layout(constant_id = 8) const uint RESIDUAL = 0;
 
+layout(constant_id = 10) const uint VEC4_ROWS = 0;
+layout(constant_id = 11) const uint ROW_PAD = 0;
 layout(std430, binding = 0) readonly buffer ActIn { float act_in[]; };
+layout(std430, binding = 0) readonly buffer ActIn4 { vec4 act_in4[]; };  // the same tensor as vec4s
 layout(constant_id = 9) const uint WEIGHT_VECS = 4096;  // vec4s of one block's weights (<= 64 KiB)
 layout(std140, binding = 1) uniform Weights { vec4 weights[WEIGHT_VECS]; };
 layout(std430, binding = 2) readonly buffer Bias { vec4 bias[]; };

@@ -79,7 +79,10 @@ INSTANTIATE_TEST_SUITE_P(Shapes, ConvTest,
                                            ConvCase{6, 11, 3, 2, 1, 23, 37, true, true},
                                            ConvCase{3, 10, 7, 2, 3, 31, 45, true, false},
                                            ConvCase{4, 17, 3, 1, 0, 9, 11, false, true},
-                                           ConvCase{9, 5, 1, 2, 0, 15, 21, false, false}));
+                                           ConvCase{9, 5, 1, 2, 0, 15, 21, false, false},
+                                           // widths that are multiples of 4: stride-1 rows load as vec4s
+                                           ConvCase{7, 9, 3, 1, 1, 13, 40, true, true},
+                                           ConvCase{6, 12, 1, 1, 0, 7, 20, false, false}));
 
 struct UpCase {
   std::uint32_t in_c, out_c, k, stride, pad, h, w;
