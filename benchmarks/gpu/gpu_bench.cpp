@@ -6,6 +6,7 @@
 #include "gpu/reduce.hpp"
 #include "slam/normal_map.hpp"
 #include "slam/vertex_map.hpp"
+#include "process_time.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -35,10 +36,12 @@ std::vector<float> random_floats(std::size_t n) {
   return v;
 }
 
-// GPU time of the last submission's stage "work" as a counter beside the wall-clock time.
-void add_gpu_ms(benchmark::State& state, const gpu::CommandStream& s, double& total) {
+// GPU time of the last submission's stage "work" as a counter beside the wall-clock time,
+// and the process CPU time per iteration since `cpu_start`.
+void add_gpu_ms(benchmark::State& state, const gpu::CommandStream& s, double& total, double cpu_start) {
   for (const auto& t : s.timings()) total += t.ms;
   state.counters["gpu_ms"] = benchmark::Counter(total, benchmark::Counter::kAvgIterations);
+  state.counters["cpu_ms"] = benchmark::Counter(bench::process_cpu_ms() - cpu_start, benchmark::Counter::kAvgIterations);
 }
 
 constexpr std::uint32_t kIcpRow = 29;  // 21 + 6 + residual + count: the ICP normal equations
@@ -52,6 +55,7 @@ void BM_ReduceGpu(benchmark::State& state) {
   gpu::Reduce reduce(ctx, kIcpRow);
   gpu::CommandStream s(ctx);
   double gpu_total = 0;
+  const double cpu_start = bench::process_cpu_ms();
   for (auto _ : state) {
     s.begin();
     s.begin_stage("work");
@@ -59,7 +63,7 @@ void BM_ReduceGpu(benchmark::State& state) {
     s.end_stage();
     s.submit();
     s.wait();
-    add_gpu_ms(state, s, gpu_total);
+    add_gpu_ms(state, s, gpu_total, cpu_start);
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * data.size() * 4);
 }
@@ -91,6 +95,7 @@ void BM_VertexNormalGpu(benchmark::State& state) {
   slam::NormalMap nm(ctx);
   gpu::CommandStream s(ctx);
   double gpu_total = 0;
+  const double cpu_start = bench::process_cpu_ms();
   for (auto _ : state) {
     s.begin();
     s.begin_stage("work");
@@ -99,7 +104,7 @@ void BM_VertexNormalGpu(benchmark::State& state) {
     s.end_stage();
     s.submit();
     s.wait();
-    add_gpu_ms(state, s, gpu_total);
+    add_gpu_ms(state, s, gpu_total, cpu_start);
   }
 }
 BENCHMARK(BM_VertexNormalGpu)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -130,6 +135,7 @@ void BM_CopyCompute(benchmark::State& state) {
   const auto n = static_cast<std::uint32_t>(kCopyBytes / 16);
   gpu::CommandStream s(ctx);
   double gpu_total = 0;
+  const double cpu_start = bench::process_cpu_ms();
   for (auto _ : state) {
     s.begin();
     s.begin_stage("work");
@@ -137,7 +143,7 @@ void BM_CopyCompute(benchmark::State& state) {
     s.end_stage();
     s.submit();
     s.wait();
-    add_gpu_ms(state, s, gpu_total);
+    add_gpu_ms(state, s, gpu_total, cpu_start);
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * kCopyBytes));
 }
@@ -149,6 +155,7 @@ void BM_CopyTransfer(benchmark::State& state) {
   a.fill_bytes(1);
   gpu::CommandStream s(ctx);
   double gpu_total = 0;
+  const double cpu_start = bench::process_cpu_ms();
   for (auto _ : state) {
     s.begin();
     s.begin_stage("work");
@@ -156,7 +163,7 @@ void BM_CopyTransfer(benchmark::State& state) {
     s.end_stage();
     s.submit();
     s.wait();
-    add_gpu_ms(state, s, gpu_total);
+    add_gpu_ms(state, s, gpu_total, cpu_start);
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * kCopyBytes));
 }

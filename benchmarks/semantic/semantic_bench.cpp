@@ -13,6 +13,7 @@
 #include "semantic/surfel_fusion.hpp"
 #include "slam/normal_map.hpp"
 #include "slam/vertex_map.hpp"
+#include "process_time.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -60,6 +61,7 @@ std::vector<float> room_depth() {
 template <typename Record>
 void run_timed(benchmark::State& state, gpu::CommandStream& s, Record record) {
   double gpu_ms = 0;
+  const double cpu_start = bench::process_cpu_ms();
   for (auto _ : state) {
     s.begin();
     s.begin_stage("work");
@@ -70,6 +72,7 @@ void run_timed(benchmark::State& state, gpu::CommandStream& s, Record record) {
     for (const auto& t : s.timings()) gpu_ms += t.ms;
   }
   state.counters["gpu_ms"] = benchmark::Counter(gpu_ms, benchmark::Counter::kAvgIterations);
+  state.counters["cpu_ms"] = benchmark::Counter(bench::process_cpu_ms() - cpu_start, benchmark::Counter::kAvgIterations);
 }
 
 struct Frame {
