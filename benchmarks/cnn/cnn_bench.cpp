@@ -216,7 +216,7 @@ BENCHMARK(BM_Matmul)
 void BM_LowResNetVulkan(benchmark::State& state) {
   auto& ctx = context();
   const cnn::Model model = network_model();
-  cnn::Network net(ctx, model, {.timed_layers = state.range(0) != 0});
+  cnn::Network net(ctx, model, {.timed_layers = state.range(0) != 0, .half_weights = state.range(1) != 0});
   std::vector<std::uint8_t> rgb(std::size_t{320} * 240 * 3);
   std::mt19937 rng(1);
   for (auto& v : rgb) v = static_cast<std::uint8_t>(rng());
@@ -242,7 +242,13 @@ void BM_LowResNetVulkan(benchmark::State& state) {
       std::fprintf(stderr, "  %-40s %7.2f ms\n", top[i].second.c_str(), top[i].first);
   }
 }
-BENCHMARK(BM_LowResNetVulkan)->ArgName("per_layer_timing")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LowResNetVulkan)
+    ->ArgNames({"per_layer_timing", "fp16_weights"})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // OpenCV dnn on the CPU, same ONNX bytes, same input size (its default thread pool).
 void BM_LowResNetOpenCvDnn(benchmark::State& state) {

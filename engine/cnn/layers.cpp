@@ -1,6 +1,9 @@
 #include "cnn/layers.hpp"
 
+#include <glm/gtc/packing.hpp>
+
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 
@@ -93,6 +96,8 @@ const ConvBlocking& checked(const gpu::Context& ctx, const ConvBlocking& b) {
       throw std::invalid_argument("cnn/conv2d_broadcast: channels must be 1..4 subgroups");
     if (b.workgroup % sub) throw std::invalid_argument("cnn/conv2d_broadcast: workgroup must be whole subgroups");
   }
+  if (b.half_weights && (b.kernel != ConvKernel::uniform || b.channels != 8))
+    throw std::invalid_argument("cnn/conv2d: fp16 weights need the uniform kernel with 8 channels per invocation");
   return b;
 }
 
@@ -105,16 +110,27 @@ gpu::SpecConstants conv_constants(const gpu::Context& ctx, const Layer& l, const
   c.add(l.relu ? 1u : 0u).add(l.inputs.size() == 2 ? 1u : 0u);
   if (b.kernel == ConvKernel::broadcast) c.add(sub);
   if (b.kernel == ConvKernel::broadcast) return c;
-  c.add(b.kernel == ConvKernel::uniform ? in_vecs : 0u);  // id 9: WEIGHT_VECS (uniform kernel only)
+  // id 9: WEIGHT_VECS (uniform kernel only; uvec4s of 8 halves with fp16 weights)
+  c.add(b.kernel == ConvKernel::uniform ? (b.half_weights ? in_vecs / 2 : in_vecs) : 0u);
   // Only for 8+ pixels: with 4 the 6-float span costs 3 vec4 loads (measured slower on lavapipe).
   const bool vec4_rows = b.vec4_rows && l.stride == 1 && in_w % 4 == 0 && b.pixels % 4 == 0 && b.pixels >= 8 && l.pad <= 4;
   c.add(vec4_rows ? 1u : 0u).add(l.pad);
+  if (b.kernel == ConvKernel::uniform) c.add(b.half_weights ? 1u : 0u);
   return c;
 }
 
 // Vec4s of one output-channel block's weights (what cnn/conv2d_uniform binds per dispatch).
 std::uint32_t block_vecs(const Layer& l, TensorShape in, const ConvBlocking& b) {
   return in.c * l.kernel * l.kernel * (b.channels / 4);
+}
+
+// Pairs of floats as fp16 pairs in one 32-bit word (GLSL unpackHalf2x16 order: first in
+// the low half), kept in a float vector only as a carrier of bits.
+std::vector<float> pack_half(const std::vector<float>& w) {
+  std::vector<float> out(w.size() / 2);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = std::bit_cast<float>(glm::packHalf2x16(glm::vec2(w[2 * i], w[2 * i + 1])));
+  return out;
 }
 
 // The direct layout, with every block's weights starting at a uniform-buffer offset.
@@ -152,7 +168,9 @@ gpu::SpecConstants transpose_constants(const Layer& l, TensorShape in, bool unif
 Conv2d::Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking)
     : blocking_(checked(ctx, blocking)),
       residual_(layer.inputs.size() == 2),
-      block_bytes_(blocking.kernel == ConvKernel::uniform ? uniform_stride(ctx, block_vecs(layer, in, blocking)) : 0),
+      block_bytes_(blocking.kernel == ConvKernel::uniform
+                       ? uniform_stride(ctx, block_vecs(layer, in, blocking) / (blocking.half_weights ? 2 : 1))
+                       : 0),
       kernel_(ctx, conv_kernel_name(blocking.kernel),
               blocking.kernel == ConvKernel::uniform ? sizeof(shader::ConvBlockParams) : sizeof(shader::ConvParams),
               {blocking.workgroup, 1, 1}, conv_constants(ctx, layer, blocking, block_vecs(layer, in, blocking), in.w)) {
@@ -161,7 +179,10 @@ Conv2d::Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShap
     throw std::invalid_argument("cnn/conv2d_uniform: layer '" + layer.name + "' has " + std::to_string(block_bytes_) +
                                 " bytes of weights per block, over maxUniformBufferRange");
   auto packed = pack_weights(layer.weights, out.c, in.c, layer.kernel, blocking.channels, false);
-  if (block_bytes_) packed = pack_uniform(packed, std::size_t{block_vecs(layer, in, blocking)} * 4, block_bytes_ / 4);
+  if (blocking.half_weights) packed = pack_half(packed);
+  if (block_bytes_)
+    packed = pack_uniform(packed, std::size_t{block_vecs(layer, in, blocking)} * 4 / (blocking.half_weights ? 2 : 1),
+                          block_bytes_ / 4);
   weights_ = upload(ctx, packed, layer.name + " weights");
   bias_ = upload(ctx, pack_bias(layer.bias, blocking.channels), layer.name + " bias");
   params_ = {in.c, in.h, in.w, layer.pad, out.c, out.h, out.w, div_up(out.c, blocking.channels)};

@@ -38,6 +38,9 @@ struct ConvBlocking {
   std::uint32_t channels = 8;
   std::uint32_t workgroup = 64;
   bool vec4_rows = true;  // stride-1 rows as vec4 loads where the row width allows
+  // Weights stored as fp16 (uniform kernel, 8 channels): half the weight loads and bytes, at
+  // the accuracy cost measured in tests/cnn and benchmarks/cnn. Activations stay fp32.
+  bool half_weights = false;
 };
 ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out,
                              std::uint32_t in_c);

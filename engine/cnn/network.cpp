@@ -31,11 +31,12 @@ Network::Network(gpu::Context& ctx, Model model, NetworkOptions options)
     const auto& in = model_.shape(l.inputs.at(0));
     const auto& out = model_.shape(l.output);
     switch (l.op) {
-      case LayerOp::conv:
-        drivers_.push_back(std::make_unique<Driver>(
-            std::in_place_type<Conv2d>, ctx, l, in, out,
-            options_.blocking.value_or(choose_blocking(ctx, l.kernel, l.stride, out, in.c))));
+      case LayerOp::conv: {
+        ConvBlocking b = options_.blocking.value_or(choose_blocking(ctx, l.kernel, l.stride, out, in.c));
+        if (options_.half_weights && b.kernel == ConvKernel::uniform && b.channels == 8) b.half_weights = true;
+        drivers_.push_back(std::make_unique<Driver>(std::in_place_type<Conv2d>, ctx, l, in, out, b));
         break;
+      }
       case LayerOp::conv_transpose:
         drivers_.push_back(std::make_unique<Driver>(std::in_place_type<ConvTranspose>, ctx, l, in, out));
         break;

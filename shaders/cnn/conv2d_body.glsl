@@ -3,7 +3,8 @@
 // OUTPUT_BLOCK (this invocation's output-channel block) and WEIGHT_BASE (the vec4 index of
 // that block's weights in `weights`), and VEC4_ROWS (read input rows as vec4s through
 // act_in4, an alias of act_in; the host sets it only where rows are 4-aligned, with ROW_PAD
-// equal to p.pad).
+// equal to p.pad). With SEMAP_HALF_WEIGHTS defined, the shader also declares weights_h (the
+// same weights as fp16 pairs) and the constant HALF_WEIGHTS selects them.
 const uint SPAN = (PX - 1u) * STRIDE + K;  // input columns one output row block touches
 const uint ROW_VECS = (SPAN + 4u + 3u) / 4u;  // VEC4_ROWS: vec4s from ox0 - 4 covering the span
 
@@ -57,6 +58,21 @@ void main() {
           row[s] = (ix >= 0 && ix <= last_x) ? v : 0.0f;
         }
       }
+#ifdef SEMAP_HALF_WEIGHTS
+      if (HALF_WEIGHTS != 0u) {
+        // fp16 weights: one uvec4 holds a tap's 8 channels (OCV == 2, the host checks).
+        for (uint kx = 0u; kx < K; ++kx) {
+          const uvec4 h = weights_h[(wi + kx * OCV) / 2u];
+          const vec4 w0 = vec4(unpackHalf2x16(h.x), unpackHalf2x16(h.y));
+          const vec4 w1 = vec4(unpackHalf2x16(h.z), unpackHalf2x16(h.w));
+          for (uint x = 0u; x < PX; ++x) {
+            acc[x][0] += row[x * STRIDE + kx] * w0;
+            acc[x][1] += row[x * STRIDE + kx] * w1;
+          }
+        }
+        continue;
+      }
+#endif
       for (uint kx = 0u; kx < K; ++kx)
         for (uint j = 0u; j < OCV; ++j) {
           const vec4 w = weights[wi + kx * OCV + j];

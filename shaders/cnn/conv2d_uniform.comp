@@ -27,7 +27,11 @@ layout(constant_id = 11) const uint ROW_PAD = 0;
 layout(std430, binding = 0) readonly buffer ActIn { float act_in[]; };
 layout(std430, binding = 0) readonly buffer ActIn4 { vec4 act_in4[]; };  // the same tensor as vec4s
 layout(constant_id = 9) const uint WEIGHT_VECS = 4096;  // vec4s of one block's weights (<= 64 KiB)
+layout(constant_id = 12) const uint HALF_WEIGHTS = 0;   // weights stored as fp16 (option)
 layout(std140, binding = 1) uniform Weights { vec4 weights[WEIGHT_VECS]; };
+// The same binding read as fp16: WEIGHT_VECS counts uvec4s of 8 halves then.
+layout(std140, binding = 1) uniform WeightsHalf { uvec4 weights_h[WEIGHT_VECS]; };
+#define SEMAP_HALF_WEIGHTS 1
 layout(std430, binding = 2) readonly buffer Bias { vec4 bias[]; };
 layout(std430, binding = 3) readonly buffer Residual { float residual[]; };
 layout(std430, binding = 4) writeonly buffer ActOut { float act_out[]; };

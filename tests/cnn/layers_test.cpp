@@ -4,6 +4,8 @@
 #include "support/compare.hpp"
 #include "support/gpu_fixture.hpp"
 
+#include <glm/gtc/packing.hpp>
+
 #include <random>
 
 namespace semap::cnn {
@@ -71,6 +73,28 @@ TEST_P(ConvTest, MatchesCpuForEveryBlocking) {
     run(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb)); });
     EXPECT_TRUE(test::all_close(yb.download(), expected, 1e-4f, 1e-4f));
   }
+}
+
+TEST_P(ConvTest, HalfWeightsMatchCpuWithRoundedWeights) {
+  const ConvCase c = GetParam();
+  const TensorShape in{c.in_c, c.h, c.w};
+  const TensorShape out{c.out_c, conv_out_size(c.h, c.k, c.stride, c.pad), conv_out_size(c.w, c.k, c.stride, c.pad)};
+  Layer l = random_layer(LayerOp::conv, c.in_c, c.out_c, c.k, c.stride, c.pad, c.relu, 31 + c.k);
+  l.inputs = c.residual ? std::vector<int>{0, 1} : std::vector<int>{0};
+  Layer rounded = l;  // the reference sees the weights as the kernel does: rounded to fp16
+  for (auto& w : rounded.weights) w = glm::unpackHalf1x16(glm::packHalf1x16(w));
+  const auto x = test::random_floats(in.count(), -1.0f, 1.0f, 15);
+  const auto r = test::random_floats(out.count(), -1.0f, 1.0f, 16);
+  const auto res = c.residual ? std::span<const float>(r) : std::span<const float>();
+  TypedBuffer<float> xb(ctx(), x.size(), "x"), rb(ctx(), r.size(), "r"), yb(ctx(), out.count(), "y");
+  xb.upload(x);
+  rb.upload(r);
+  yb.poison();
+  Conv2d conv(ctx(), l, in, out, {ConvKernel::uniform, 8, 8, 64, true, true});
+  run(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb)); });
+  const auto y = yb.download();
+  EXPECT_TRUE(test::all_close(y, conv2d_cpu(x, in, rounded, out, res), 1e-4f, 1e-4f));
+  EXPECT_FALSE(test::all_close(y, conv2d_cpu(x, in, l, out, res), 1e-6f, 1e-6f)) << "weights were not rounded";
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, ConvTest,

@@ -110,6 +110,23 @@ TEST_F(GpuTest, SmallFcnMatchesOpenCvDnnWithPlannedMemory) {
   EXPECT_GE(argmax_agreement(labels, ref_labels), 0.999);
 }
 
+TEST_F(GpuTest, HalfWeightsStayCloseToFp32) {
+  const std::string onnx = small_fcn(47, 63);
+  const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));
+  const auto x = random_input(model.input_shape(), 6);
+  Network net(ctx(), model, {.half_weights = true});
+  const auto prob = net.run(x);
+  const auto ref = network_cpu(model, x)[static_cast<std::size_t>(model.output)];
+  const double err = max_relative_error(prob, ref);
+  const double agree = argmax_agreement(net.labels().download(), argmax_cpu(ref, model.output_shape()));
+  std::printf("fp16 weights: max relative error %.3g, argmax agreement %.4f\n", err, agree);
+  RecordProperty("fp16_max_relative_error", std::to_string(err));
+  RecordProperty("fp16_argmax_agreement", std::to_string(agree));
+  EXPECT_GT(err, 0.0) << "fp16 weights should change the result a little";
+  EXPECT_LE(err, 1e-2);
+  EXPECT_GE(agree, 0.98);
+}
+
 TEST_F(GpuTest, PlannedAndUnplannedMemoryGiveTheSameResult) {
   const std::string onnx = small_fcn(31, 45);
   const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));
@@ -164,6 +181,14 @@ TEST_F(GpuTest, ShippedModelMatchesOpenCvDnn) {
   EXPECT_LE(err, 1e-4);
   EXPECT_GE(agree, 0.999);
   if (!embedded_model_bytes().empty()) EXPECT_EQ(embedded_model_bytes().size(), onnx.size());
+  // The fp16-weight option on the same input: its accuracy cost, reported.
+  Network half(ctx(), model, {.half_weights = true});
+  const auto prob16 = half.run(x);
+  const double err16 = max_relative_error(prob16, ref);
+  const double agree16 = argmax_agreement(half.labels().download(), argmax_cpu(ref, model.output_shape()));
+  std::printf("shipped model: fp32 max relative error %.3g, argmax agreement %.5f; fp16 weights %.3g, %.5f\n", err,
+              agree, err16, agree16);
+  EXPECT_GE(agree16, 0.98);
 }
 
 }  // namespace
