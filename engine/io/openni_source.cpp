@@ -18,6 +18,7 @@ std::unique_ptr<FrameSource> open_openni(const std::string& uri, const SourceOpt
   throw IoError("openni '" + uri + "': semap was built without OpenNI2 (install libopenni2-dev and reconfigure)");
 }
 
+
 #else
 
 bool have_openni() { return true; }
@@ -107,9 +108,12 @@ private:
       }
       device_.setDepthColorSyncEnabled(true);
     } else if (auto* playback = device_.getPlaybackControl()) {
-      playback->setSpeed(-1.0f);  // one frame per read, as fast as we ask
+      // Played at the recorded rate. Frame-by-frame mode (speed -1) was tried: waiting on the
+      // streams never returned and reading them in a fixed order blocked (libopenni2 2.2.0.33,
+      // recordings of the Dummy device). Playback is untested: see openni_source.hpp.
+      playback->setSpeed(1.0f);
       playback->setRepeatEnabled(false);
-      total_ = std::size_t(std::max(0, playback->getNumberOfFrames(depth_)));
+      total_ = std::size_t(std::max(0, std::min(playback->getNumberOfFrames(depth_), playback->getNumberOfFrames(colour_))));
     }
     if (depth_.start() != openni::STATUS_OK || colour_.start() != openni::STATUS_OK)
       throw IoError(openni_error("openni '" + uri_ + "': cannot start the streams"));
@@ -128,9 +132,23 @@ private:
                    (registered_ ? ", depth registered to colour" : ", depth not registered") + ")";
   }
 
+  // One frame of each stream, taken in the order they arrive. A live device that stays silent is
+  // an error; a recording that does is at its end.
   bool read() {
-    if (depth_.readFrame(&depth_frame_) != openni::STATUS_OK || !depth_frame_.isValid()) return false;
-    if (colour_.readFrame(&colour_frame_) != openni::STATUS_OK || !colour_frame_.isValid()) return false;
+    bool have_depth = false, have_colour = false;
+    openni::VideoStream* streams[] = {&depth_, &colour_};
+    const int timeout_ms = device_.isFile() ? 500 : 3000;
+    while (!have_depth || !have_colour) {
+      int ready = -1;
+      if (openni::OpenNI::waitForAnyStream(streams, 2, &ready, timeout_ms) != openni::STATUS_OK || ready < 0) {
+        if (device_.isFile()) return false;
+        throw IoError("openni '" + uri_ + "': no frame within " + std::to_string(timeout_ms) + " ms (frame " +
+                      std::to_string(position_) + ")");
+      }
+      openni::VideoFrameRef& frame = ready == 0 ? depth_frame_ : colour_frame_;
+      if (streams[ready]->readFrame(&frame) != openni::STATUS_OK || !frame.isValid()) return false;
+      (ready == 0 ? have_depth : have_colour) = true;
+    }
     return true;
   }
 

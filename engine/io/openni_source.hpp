@@ -1,5 +1,7 @@
 // OpenNI2: a live device (the first found, or a URI) or an .oni recording, converted to the
-// common Frame. Depth is registered to colour where the device supports it.
+// common Frame. Depth is registered to colour where the device supports it. Tested with the
+// DummyDevice driver only; .oni playback is untested (recordings of the Dummy device made with
+// openni::Recorder read back no frames here).
 #pragma once
 
 #include "io/frame_source.hpp"

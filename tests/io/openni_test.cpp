@@ -1,38 +1,91 @@
 // OpenNI2 plumbing through the DummyDevice driver that Debian's libopenni2-0 ships. Its own test
-// program: OpenNI's teardown is known to crash at times, and a crash must not hide other results.
+// program, and each test that opens the Dummy device runs that part in a child process: the
+// driver's teardown is known to crash at times (a driver thread faults after Device::close, seen
+// here as SIGSEGV in libDummyDevice.so), and such a crash is reported as that test's failure,
+// with the signal, instead of killing whatever runs next in the same process.
 #include "io/openni_source.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <sys/wait.h>
+#include <unistd.h>
+
 namespace semap::io {
 namespace {
 
+// Runs body() in a child process. The body returns "" on success or a description of what went
+// wrong; "skip: ..." asks for a skip. Returns the child's report, or a failure naming the signal.
+std::string isolated(const std::function<std::string()>& body) {
+  int fds[2];
+  if (pipe(fds) != 0) return "pipe failed";
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) return "fork failed";
+  if (pid == 0) {
+    close(fds[0]);
+    std::string report;
+    try {
+      report = body();
+    } catch (const std::exception& e) {
+      report = std::string("exception: ") + e.what();
+    }
+    if (!report.empty()) (void)!write(fds[1], report.data(), report.size());
+    close(fds[1]);
+    std::exit(0);  // a normal exit: OpenNI's own exit-time teardown runs too
+  }
+  close(fds[1]);
+  std::string report;
+  char buf[512];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) report.append(buf, std::size_t(n));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFSIGNALED(status))
+    report += (report.empty() ? "" : "; ") + std::string("child killed by signal ") + std::to_string(WTERMSIG(status)) +
+              " (OpenNI2 driver teardown)";
+  else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    report += "; child exited with status " + std::to_string(WEXITSTATUS(status));
+  return report;
+}
+
+#define SEMAP_REPORT_ISOLATED(report)                          \
+  do {                                                         \
+    const std::string r = (report);                            \
+    if (r.rfind("skip: ", 0) == 0) GTEST_SKIP() << r.substr(6); \
+    EXPECT_EQ(r, "");                                          \
+  } while (0)
+
+std::string check(bool ok, const std::string& what) { return ok ? "" : what + "; "; }
+
 TEST(OpenNi, DummyDeviceDeliversFramesInTheCommonForm) {
   if (!have_openni()) GTEST_SKIP() << "built without OpenNI2";
-  SourceOptions o;
-  o.max_frames = 3;
-  std::vector<std::string> warnings;
-  o.on_warning = [&](const std::string& w) { warnings.push_back(w); };
-  std::unique_ptr<FrameSource> src;
-  try {
-    src = open_source("openni:Dummy", o);
-  } catch (const IoError& e) {
-    GTEST_SKIP() << "the DummyDevice driver is not installed here: " << e.what();
-  }
-  EXPECT_NE(src->description().find("OpenNI2"), std::string::npos);
-  EXPECT_EQ(src->intrinsics().width, 320);
-  EXPECT_EQ(src->intrinsics().height, 240);
-  EXPECT_GT(src->intrinsics().fx, 0.0f);
-  std::size_t n = 0;
-  while (auto f = src->next()) {
-    EXPECT_EQ(f->rgb.type(), CV_8UC3);
-    EXPECT_EQ(f->depth.type(), CV_32FC1);
-    EXPECT_EQ(f->rgb.size(), cv::Size(320, 240));
-    EXPECT_EQ(f->depth.size(), cv::Size(320, 240));
-    EXPECT_EQ(f->index, n);
-    ++n;
-  }
-  EXPECT_EQ(n, 3u);
+  SEMAP_REPORT_ISOLATED(isolated([] {
+    SourceOptions o;
+    o.max_frames = 3;
+    std::unique_ptr<FrameSource> src;
+    try {
+      src = open_source("openni:Dummy", o);
+    } catch (const IoError& e) {
+      return std::string("skip: the DummyDevice driver is not installed here: ") + e.what();
+    }
+    std::string bad;
+    bad += check(src->description().find("OpenNI2") != std::string::npos, "description " + src->description());
+    bad += check(src->intrinsics().width == 320 && src->intrinsics().height == 240, "processing size not 320x240");
+    bad += check(src->intrinsics().fx > 0.0f, "no focal length");
+    std::size_t n = 0;
+    while (auto f = src->next()) {
+      bad += check(f->rgb.type() == CV_8UC3 && f->depth.type() == CV_32FC1, "frame types");
+      bad += check(f->rgb.size() == cv::Size(320, 240) && f->depth.size() == cv::Size(320, 240), "frame sizes");
+      bad += check(f->index == n, "frame index");
+      ++n;
+    }
+    bad += check(n == 3, "expected 3 frames, got " + std::to_string(n));
+    src.reset();  // the teardown happens here, inside the child
+    return bad;
+  }));
 }
 
 TEST(OpenNi, NoSuchDeviceIsAClearError) {
