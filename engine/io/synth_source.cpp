@@ -127,7 +127,11 @@ synth::RenderedFrame SyntheticSource::render_frame(std::size_t frame) const {
 
 std::optional<Frame> SyntheticSource::next() {
   if (next_ >= end_) return std::nullopt;
-  return frame(next_++);
+  Frame f = ahead_.valid() ? ahead_.get() : frame(next_);
+  ++next_;
+  // Frames are pure functions of (room, pose, seed): rendering one early changes no byte.
+  if (synth_.prefetch && next_ < end_) ahead_ = std::async(std::launch::async, [this, i = next_] { return frame(i); });
+  return f;
 }
 
 Frame SyntheticSource::frame(std::size_t i) const {

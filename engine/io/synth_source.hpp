@@ -8,6 +8,7 @@
 #include "io/synth_trajectory.hpp"
 
 #include <array>
+#include <future>
 
 namespace semap::io {
 
@@ -20,6 +21,7 @@ struct SynthOptions {
   synth::RoomOptions room;
   synth::RenderOptions render;
   unsigned threads = 0;  // 0: all hardware threads (results do not depend on it)
+  bool prefetch = true;  // SyntheticSource renders the next frame in the background
 };
 
 // The Kinect-like camera at any resolution: 525 px focal length at 640x480.
@@ -28,6 +30,8 @@ Intrinsics synth_intrinsics(int width, int height);
 class SyntheticSource : public FrameSource {
 public:
   explicit SyntheticSource(SynthOptions synth, const SourceOptions& options = {});
+  SyntheticSource(const SyntheticSource&) = delete;  // a background render holds `this`
+  SyntheticSource& operator=(const SyntheticSource&) = delete;
   std::optional<Frame> next() override;
   const Intrinsics& intrinsics() const override { return intrinsics_; }
   std::optional<std::size_t> size() const override { return end_ - next_; }
@@ -45,6 +49,7 @@ private:
   synth::Trajectory trajectory_;
   Intrinsics intrinsics_;
   std::size_t next_ = 0, end_ = 0;
+  std::future<Frame> ahead_;  // frame next_, being rendered while the caller works on the last one
 };
 
 struct ClassCounts {

@@ -259,6 +259,23 @@ TEST_F(SynthFiles, TrainingSetSplitsByRoom) {
   EXPECT_EQ(n, 3u);
 }
 
+TEST(Synth, PrefetchChangesNothing) {
+  SynthOptions o;
+  o.seed = 21;
+  o.frames = 4;
+  o.width = 160, o.height = 120;
+  SyntheticSource ahead(o);
+  o.prefetch = false;
+  SyntheticSource plain(o);
+  for (int i = 0; i < 4; ++i) {
+    auto a = ahead.next(), b = plain.next();
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(cv::countNonZero(a->rgb.reshape(1) != b->rgb.reshape(1)), 0);
+    EXPECT_EQ(cv::countNonZero(a->depth != b->depth), 0);
+  }
+  EXPECT_FALSE(ahead.next());
+}
+
 TEST(Synth, OpenSourceMakesARoomOnTheFly) {
   SourceOptions o;
   o.start = 10;
