@@ -1,6 +1,7 @@
 #include "cnn/network.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 
@@ -159,6 +160,29 @@ std::vector<float> Network::download(int id) {
   std::vector<float> values(v.bytes / 4);
   arena_.read(std::as_writable_bytes(std::span(values)), v.offset);
   return values;
+}
+
+std::optional<Network::Difference> Network::first_difference(std::span<const float> input_nchw, float abs_tol,
+                                                             float rel_tol, const Model* reference) {
+  if (options_.reuse_memory)
+    throw std::logic_error("cnn: first_difference needs a network built with reuse_memory = false");
+  const Model& ref = reference ? *reference : model_;
+  if (ref.tensors != model_.tensors || ref.layers.size() != model_.layers.size())
+    throw std::invalid_argument("cnn: the reference model differs in layers or shapes");
+  run(input_nchw);
+  const auto expected = network_cpu(ref, input_nchw);
+  for (const auto& l : model_.layers) {
+    const auto gpu = download(l.output);
+    const auto& cpu = expected[static_cast<std::size_t>(l.output)];
+    const auto& shape = model_.shape(l.output);
+    for (std::size_t i = 0; i < gpu.size(); ++i) {
+      const float d = std::abs(gpu[i] - cpu[i]);
+      if (d <= abs_tol || d <= rel_tol * std::abs(cpu[i])) continue;
+      const std::size_t plane = std::size_t{shape.h} * shape.w;
+      return Difference{l.name, op_name(l.op), i / plane, i % plane / shape.w, i % shape.w, gpu[i], cpu[i]};
+    }
+  }
+  return std::nullopt;
 }
 
 std::vector<std::vector<float>> network_cpu(const Model& model, std::span<const float> input_nchw) {

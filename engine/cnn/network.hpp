@@ -48,6 +48,19 @@ public:
   std::vector<float> run(std::span<const float> input_nchw);
   std::vector<float> download(int tensor);
 
+  // Debug check: runs the pass, then the CPU reference (network_cpu of this network's model, or
+  // of `reference`, which must have the same layers and shapes), and names the first layer (in
+  // execution order) and element whose output differs by more than abs_tol and
+  // rel_tol·|reference|. Needs reuse_memory = false (every tensor must still be readable).
+  struct Difference {
+    std::string layer;
+    const char* op = "";
+    std::size_t channel = 0, y = 0, x = 0;
+    float gpu = 0, cpu = 0;
+  };
+  std::optional<Difference> first_difference(std::span<const float> input_nchw, float abs_tol = 1e-4f,
+                                             float rel_tol = 1e-3f, const Model* reference = nullptr);
+
 private:
   using Driver = std::variant<Conv2d, ConvTranspose, MaxPool, Eltwise, Softmax>;
   void plan();

@@ -94,6 +94,26 @@ TEST_F(GpuTest, SmallFcnMatchesCpuReferenceLayerByLayer) {
   EXPECT_TRUE(test::all_close(prob, expected[static_cast<std::size_t>(model.output)], 1e-5f, 1e-4f));
 }
 
+TEST_F(GpuTest, FirstDifferenceNamesTheFirstLayerThatDiffers) {
+  const std::string onnx = small_fcn(31, 37);
+  const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));
+  const auto x = random_input(model.input_shape(), 7);
+  Network net(ctx(), model, {.reuse_memory = false});
+  EXPECT_FALSE(net.first_difference(x).has_value());
+  // A reference whose fifth layer has another bias for channel 2: that layer is named, at
+  // channel 2, though every later layer differs too.
+  Model other = model;
+  ASSERT_EQ(other.layers[4].op, LayerOp::conv);
+  other.layers[4].bias[2] += 0.5f;
+  const auto d = net.first_difference(x, 1e-4f, 1e-3f, &other);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_EQ(d->layer, model.layers[4].name);
+  EXPECT_EQ(d->channel, 2u);
+  EXPECT_NEAR(d->cpu - d->gpu, 0.5f, 0.5f);  // ReLU may clip part of the shift
+  Network planned(ctx(), model);
+  EXPECT_THROW(planned.first_difference(x), std::logic_error);
+}
+
 TEST_F(GpuTest, SmallFcnMatchesOpenCvDnnWithPlannedMemory) {
   const std::string onnx = small_fcn(47, 63);
   const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));

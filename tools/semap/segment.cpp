@@ -73,6 +73,7 @@ int segment(std::span<const std::string> argv) {
   const long max_frames = args.integer("max-frames", 0, "stop after this many frames (0: all)", 0, 1L << 40);
   const std::string device = args.text("device", "", "Vulkan device by index or name substring");
   const bool cells = args.flag("cells", "also write the 40x30 class maps (one pixel per network cell)");
+  const bool check = args.flag("check", "on the first frame, compare every layer with the CPU reference and stop");
   const auto sequence = args.positional("SEQUENCE", "a sequence folder, image, .oni file or synth[:SEED]", true);
   if (args.help_requested()) {
     std::cout << args.help();
@@ -99,6 +100,8 @@ int segment(std::span<const std::string> argv) {
   config.device = device;
   config.pipeline_cache = gpu::default_pipeline_cache_path();
   gpu::Context ctx(config);
+  std::optional<cnn::Model> check_model;
+  if (check) check_model = model;
   cnn::Network net(ctx, std::move(model), {.timed_layers = false});
   gpu::CommandStream stream(ctx, 0, 8);
   std::filesystem::create_directories(out_dir);
@@ -114,6 +117,18 @@ int segment(std::span<const std::string> argv) {
       throw std::runtime_error("segment: frame " + frame->name + " is not " + std::to_string(in.w) + "x" +
                                std::to_string(in.h) + " RGB");
     const cv::Mat rgb = frame->rgb.isContinuous() ? frame->rgb : frame->rgb.clone();
+    if (check_model) {
+      cnn::Network debug(ctx, *check_model, {.reuse_memory = false});
+      const auto input = cnn::preprocess_cpu(std::span(rgb.data, rgb.total() * 3), in.w, in.h);
+      if (const auto d = debug.first_difference(input)) {
+        std::cout << "check: frame " << frame->name << ": layer '" << d->layer << "' (" << d->op << ") differs first, at"
+                  << " channel " << d->channel << ", y " << d->y << ", x " << d->x << ": GPU " << d->gpu << ", CPU "
+                  << d->cpu << "\n";
+        return 1;
+      }
+      std::cout << "check: frame " << frame->name << ": every layer matches the CPU reference\n";
+      return 0;
+    }
     net.rgb8().write(std::span(reinterpret_cast<const std::byte*>(rgb.data), rgb.total() * 3));
     const auto t0 = std::chrono::steady_clock::now();
     stream.begin();
