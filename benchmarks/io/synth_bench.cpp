@@ -1,6 +1,7 @@
 // Frame sources and synthetic scenes: rendering speed of `semap synth` (one thread, and the
 // whole writer with PNG encoding on all threads), room generation, and reading real folders.
 #include "io/frame_source.hpp"
+#include "io/synth_raycast.hpp"
 #include "io/synth_source.hpp"
 
 #include <benchmark/benchmark.h>
@@ -29,6 +30,31 @@ void BM_SynthRender(benchmark::State& state) {
   state.SetLabel(state.range(0) ? "with sensor noise" : "noise-free");
 }
 BENCHMARK(BM_SynthRender)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The geometry pass alone (depth + face per pixel) as a brute-force ray cast on the Vulkan
+// device: submit + wait per frame, 320x240, every triangle tested at every pixel.
+void BM_SynthRaycastDevice(benchmark::State& state) {
+  semap::gpu::Context ctx{semap::gpu::ContextConfig{}};
+  const SyntheticSource src(options(false));
+  const auto triangles = semap::io::synth::triangulate(src.room());
+  semap::gpu::TypedBuffer<semap::shader::SynthTriangle> tri(ctx, triangles.size(), "triangles");
+  semap::gpu::TypedBuffer<float> depth(ctx, 320 * 240, "depth");
+  semap::gpu::TypedBuffer<std::int32_t> face(ctx, 320 * 240, "face");
+  tri.upload(triangles);
+  const semap::io::synth::SynthRaycast kernel(ctx);
+  semap::gpu::CommandStream s(ctx);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    s.begin();
+    kernel.record(s, tri, depth, face,
+                  semap::io::synth::raycast_params(src.intrinsics(), src.pose_at(i++ % 300), std::uint32_t(triangles.size())));
+    s.submit();
+    s.wait();
+  }
+  state.counters["frames/s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(ctx.info().name + ", " + std::to_string(triangles.size()) + " triangles");
+}
+BENCHMARK(BM_SynthRaycastDevice)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 void BM_RoomGeneration(benchmark::State& state) {
   std::uint64_t seed = 0;

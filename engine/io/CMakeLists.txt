@@ -6,6 +6,7 @@ target_sources(semap PRIVATE
   open_source.cpp
   openni_source.cpp
   synth_noise.cpp
+  synth_raycast.cpp
   synth_render.cpp
   synth_scene.cpp
   synth_source.cpp
