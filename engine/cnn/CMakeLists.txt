@@ -14,7 +14,8 @@ target_link_libraries(semap PRIVATE onnx_proto protobuf::libprotobuf)
 # re-configures when it appears (CONFIGURE_DEPENDS glob) and rebuilds when it changes.
 file(GLOB semap_cnn_model CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/models/lowres_net.onnx)
 if(semap_cnn_model)
-  set_source_files_properties(embedded_model.cpp PROPERTIES
+  # Source properties are directory-scoped: set them where the semap target lives.
+  set_source_files_properties(embedded_model.cpp TARGET_DIRECTORY semap PROPERTIES
     COMPILE_DEFINITIONS "SEMAP_CNN_MODEL_FILE=\"${semap_cnn_model}\""
     OBJECT_DEPENDS ${semap_cnn_model})
   message(STATUS "semap: embedding the Low-Res Net ${semap_cnn_model}")
