@@ -147,6 +147,29 @@ TEST_F(GpuTest, HalfWeightsStayCloseToFp32) {
   EXPECT_GE(agree, 0.98);
 }
 
+TEST_F(GpuTest, StandaloneReluPoolAndReluAfterTransposedConvMatchOpenCv) {
+  // A ReLU on the graph input (no producer to fuse into), a 2×2 max pool, a ReLU fused into a
+  // transposed convolution, an add of two branches that are both read elsewhere, no softmax.
+  OnnxBuilder b(3, 26, 34, 9);
+  const auto r = b.relu("rgb");
+  const auto p = b.max_pool(r, 2, 2, 0);
+  const auto c = b.conv(p, 3, 6, 3, 1, 1);
+  const auto u = b.relu(b.conv_transpose(c, 6, 4, 2, 2, 0));
+  const auto s = b.conv(r, 3, 4, 1, 1, 0);
+  const auto sum = b.add(u, s);
+  b.output(b.add(sum, u));
+  const std::string onnx = b.bytes();
+  const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));
+  EXPECT_EQ(model.layers[0].op, LayerOp::relu);
+  const auto x = random_input(model.input_shape(), 8);
+  Network net(ctx(), model);
+  const auto y = net.run(x);
+  EXPECT_TRUE(test::all_close(y, network_cpu(model, x)[static_cast<std::size_t>(model.output)], 1e-4f, 1e-4f));
+  const auto ref = opencv_forward(onnx, "rgb", x, model.input_shape());
+  ASSERT_EQ(ref.size(), y.size());
+  EXPECT_LE(max_relative_error(y, ref), 1e-4);
+}
+
 TEST_F(GpuTest, PlannedAndUnplannedMemoryGiveTheSameResult) {
   const std::string onnx = small_fcn(31, 45);
   const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));
