@@ -43,37 +43,6 @@ std::vector<float> random_floats(std::size_t n, std::uint32_t seed = 42) {
   return v;
 }
 
-// tools/train/lowres_net.py LowResNet(stem, widths, blocks), as exported: BN after every conv.
-std::string lowres_net_onnx(std::uint32_t stem, std::array<std::uint32_t, 3> widths, std::array<int, 3> blocks) {
-  test::OnnxBuilder b(3, 240, 320, 7);
-  auto conv_bn = [&](const std::string& x, std::uint32_t cin, std::uint32_t cout, std::uint32_t k, std::uint32_t s) {
-    return b.batch_norm(b.conv(x, cin, cout, k, s, k / 2, false), cout);
-  };
-  auto block = [&](const std::string& x, std::uint32_t cin, std::uint32_t cout, std::uint32_t s) {
-    auto y = b.relu(conv_bn(x, cin, cout, 3, s));
-    y = conv_bn(y, cout, cout, 3, 1);
-    const auto sc = (s != 1 || cin != cout) ? conv_bn(x, cin, cout, 1, s) : x;
-    return b.relu(b.add(y, sc));
-  };
-  auto x = b.max_pool(b.relu(conv_bn("rgb", 3, stem, 7, 2)), 3, 2, 1);
-  std::uint32_t c = stem;
-  std::string f[3];
-  for (int st = 0; st < 3; ++st) {
-    for (int i = 0; i < blocks[st]; ++i) {
-      x = block(x, c, widths[st], (st > 0 && i == 0) ? 2 : 1);
-      c = widths[st];
-    }
-    f[st] = x;
-  }
-  // export_onnx.py folds up_bn into this ConvTranspose: a transposed conv with bias.
-  const auto up_f = b.conv_transpose(f[2], widths[2], widths[1], 4, 2, 1, true);
-  const auto fused = b.relu(b.add(f[1], up_f));
-  const auto score8 = b.conv(fused, widths[1], 14, 1, 1, 0);
-  const auto up_s = b.conv_transpose(b.conv(f[2], widths[2], 14, 1, 1, 0), 14, 14, 4, 2, 1, false);
-  b.output(b.softmax(b.add(score8, up_s), 1));
-  return b.bytes();
-}
-
 const std::string& network_onnx() {
   static const std::string bytes = [] {
     const auto path = std::filesystem::path(SEMAP_BENCH_SOURCE_DIR) / "engine/cnn/models/lowres_net.onnx";
@@ -83,7 +52,7 @@ const std::string& network_onnx() {
       return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
     }
     std::fprintf(stderr, "network: tools/train 'small' architecture, random weights (no shipped model)\n");
-    return lowres_net_onnx(24, {32, 64, 128}, {1, 1, 2});
+    return test::lowres_net_onnx(24, {32, 64, 128}, {1, 1, 2});
   }();
   return bytes;
 }
@@ -100,6 +69,16 @@ void warm_up(gpu::CommandStream& s, Record record) {
   record();
   s.submit();
   s.wait();
+}
+
+// tools/train's "large" variant (for GPUs), random weights.
+const std::string& large_onnx() {
+  static const std::string bytes = test::lowres_net_onnx(64, {64, 128, 256}, {2, 2, 3});
+  return bytes;
+}
+cnn::Model large_model() {
+  const auto& b = large_onnx();
+  return cnn::parse_onnx(std::as_bytes(std::span(b.data(), b.size())));
 }
 
 // One convolution layer: args = channels, height, width, kernel, stride, pixels per invocation,
@@ -215,7 +194,7 @@ BENCHMARK(BM_Matmul)
 // one submission per frame, wall time per frame; GFLOP/s of the whole network.
 void BM_LowResNetVulkan(benchmark::State& state) {
   auto& ctx = context();
-  const cnn::Model model = network_model();
+  const cnn::Model model = state.range(2) ? large_model() : network_model();
   cnn::Network net(ctx, model, {.timed_layers = state.range(0) != 0, .half_weights = state.range(1) != 0});
   std::vector<std::uint8_t> rgb(std::size_t{320} * 240 * 3);
   std::mt19937 rng(1);
@@ -243,16 +222,17 @@ void BM_LowResNetVulkan(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LowResNetVulkan)
-    ->ArgNames({"per_layer_timing", "fp16_weights"})
-    ->Args({0, 0})
-    ->Args({0, 1})
-    ->Args({1, 0})
+    ->ArgNames({"per_layer_timing", "fp16_weights", "large"})
+    ->Args({0, 0, 0})
+    ->Args({0, 1, 0})
+    ->Args({1, 0, 0})
+    ->Args({0, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 // OpenCV dnn on the CPU, same ONNX bytes, same input size (its default thread pool).
 void BM_LowResNetOpenCvDnn(benchmark::State& state) {
-  const auto& onnx = network_onnx();
+  const auto& onnx = state.range(0) ? large_onnx() : network_onnx();
   cv::dnn::Net net = cv::dnn::readNetFromONNX(onnx.data(), onnx.size());
   net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
   net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
@@ -268,7 +248,7 @@ void BM_LowResNetOpenCvDnn(benchmark::State& state) {
   }
   state.counters["threads"] = cv::getNumThreads();
 }
-BENCHMARK(BM_LowResNetOpenCvDnn)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LowResNetOpenCvDnn)->ArgName("large")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

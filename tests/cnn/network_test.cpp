@@ -198,6 +198,21 @@ TEST_F(GpuTest, Rgb8InputGoesThroughTheNormalisationKernel) {
   if (!stream.timings().empty()) EXPECT_EQ(stream.timings().size(), model.layers.size() + 2);
 }
 
+// The GPU variant of tools/train: 256-channel layers whose weight blocks exceed a uniform
+// buffer, so the storage-buffer kernels run at full size.
+TEST_F(GpuTest, LargeArchitectureMatchesOpenCvDnn) {
+  const std::string onnx = test::lowres_net_onnx(64, {64, 128, 256}, {2, 2, 3}, 11);
+  const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));
+  EXPECT_EQ(model.output_shape(), (TensorShape{14, 30, 40}));
+  const auto x = random_input(model.input_shape(), 12);
+  Network net(ctx(), model);
+  const auto prob = net.run(x);
+  const auto ref = opencv_forward(onnx, "rgb", x, model.input_shape());
+  ASSERT_EQ(ref.size(), prob.size());
+  EXPECT_LE(max_relative_error(prob, ref), 1e-4);
+  EXPECT_GE(argmax_agreement(net.labels().download(), argmax_cpu(ref, model.output_shape())), 0.999);
+}
+
 std::filesystem::path shipped_model_path() {
   const char* root = std::getenv("SEMAP_SOURCE_DIR");
   return std::filesystem::path(root ? root : SEMAP_TEST_SOURCE_DIR) / "engine/cnn/models/lowres_net.onnx";

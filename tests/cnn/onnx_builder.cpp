@@ -135,4 +135,36 @@ void OnnxBuilder::output(const std::string& name) {
 
 std::string OnnxBuilder::bytes() const { return model_.SerializeAsString(); }
 
+// tools/train/lowres_net.py LowResNet(stem, widths, blocks), as exported: BN after every conv.
+std::string lowres_net_onnx(std::uint32_t stem, std::array<std::uint32_t, 3> widths, std::array<int, 3> blocks,
+                            std::uint32_t seed) {
+  OnnxBuilder b(3, 240, 320, seed);
+  auto conv_bn = [&](const std::string& x, std::uint32_t cin, std::uint32_t cout, std::uint32_t k, std::uint32_t s) {
+    return b.batch_norm(b.conv(x, cin, cout, k, s, k / 2, false), cout);
+  };
+  auto block = [&](const std::string& x, std::uint32_t cin, std::uint32_t cout, std::uint32_t s) {
+    auto y = b.relu(conv_bn(x, cin, cout, 3, s));
+    y = conv_bn(y, cout, cout, 3, 1);
+    const auto sc = (s != 1 || cin != cout) ? conv_bn(x, cin, cout, 1, s) : x;
+    return b.relu(b.add(y, sc));
+  };
+  auto x = b.max_pool(b.relu(conv_bn("rgb", 3, stem, 7, 2)), 3, 2, 1);
+  std::uint32_t c = stem;
+  std::string f[3];
+  for (int st = 0; st < 3; ++st) {
+    for (int i = 0; i < blocks[st]; ++i) {
+      x = block(x, c, widths[st], (st > 0 && i == 0) ? 2 : 1);
+      c = widths[st];
+    }
+    f[st] = x;
+  }
+  // export_onnx.py folds up_bn into this ConvTranspose: a transposed conv with bias.
+  const auto up_f = b.conv_transpose(f[2], widths[2], widths[1], 4, 2, 1, true);
+  const auto fused = b.relu(b.add(f[1], up_f));
+  const auto score8 = b.conv(fused, widths[1], 14, 1, 1, 0);
+  const auto up_s = b.conv_transpose(b.conv(f[2], widths[2], 14, 1, 1, 0), 14, 14, 4, 2, 1, false);
+  b.output(b.softmax(b.add(score8, up_s), 1));
+  return b.bytes();
+}
+
 }  // namespace semap::test

@@ -5,6 +5,7 @@
 
 #include <onnx/onnx_pb.h>
 
+#include <array>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -43,5 +44,12 @@ private:
   std::mt19937 rng_;
   int counter_ = 0;
 };
+
+// tools/train/lowres_net.py LowResNet(stem, widths, blocks) at 320×240 with random weights, in
+// the form export_onnx.py writes (a batch norm after every conv, the one after the feature
+// up-sampling folded into its ConvTranspose): "small" is (24, {32, 64, 128}, {1, 1, 2}),
+// "large" (64, {64, 128, 256}, {2, 2, 3}).
+std::string lowres_net_onnx(std::uint32_t stem, std::array<std::uint32_t, 3> widths, std::array<int, 3> blocks,
+                            std::uint32_t seed = 7);
 
 }  // namespace semap::test
