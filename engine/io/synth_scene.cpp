@@ -266,6 +266,8 @@ public:
     const int cabinets = r.integer(1, 3);
     for (int i = 0; i < cabinets; ++i) place_against_wall([this](int wi, float s) { return cabinet(wi, s); }, 1.2f, 0.6f);
     if (r.chance(0.5f)) place_against_wall([this](int wi, float s) { return bookshelf(wi, s); }, 1.2f, 0.35f);
+    if (r.chance(0.5f)) place_against_wall([this](int wi, float s) { return desk(wi, s); }, 1.4f, 1.2f);
+    if (r.chance(0.4f)) place_against_wall([this](int wi, float s) { return armchair(wi, s); }, 1.0f, 0.9f);
     const int paintings = r.integer(1, 3);
     bool any_painting = false;
     for (int i = 0; i < paintings; ++i) any_painting |= painting();
@@ -509,6 +511,46 @@ private:
       b_.box(w.at(s + arm_w + 0.25f, back_t + 0.1f, seat_h + 0.18f), {0.18f, 0.06f, 0.16f}, yaw + 0.2f, cls::objects,
              b_.instance(), b_.material(pal_.fabric()));
     }
+    return true;
+  }
+
+  // A desk against the wall with a chair pulled up to it, and things on it.
+  bool desk(int wi, float s) {
+    Rng& r = b_.rng();
+    const Wall& w = walls_[wi];
+    const float width = r.uniform(0.9f, 1.4f), depth = r.uniform(0.5f, 0.7f), height = r.uniform(0.72f, 0.78f);
+    if (!claim(wi, s, s + width, depth + 0.6f, height)) return false;  // room for the chair
+    const std::uint16_t inst = b_.instance(), mat = b_.material(pal_.furniture());
+    const float yaw = w.yaw(), sc = s + 0.5f * width, top = 0.03f;
+    b_.box(w.at(sc, 0.5f * depth, height - 0.5f * top), {0.5f * width, 0.5f * depth, 0.5f * top}, yaw, cls::table, inst, mat, true);
+    for (float side : {-1.0f, 1.0f})
+      for (float n : {0.05f, depth - 0.05f})
+        b_.box(w.at(sc + side * (0.5f * width - 0.04f), n, 0.5f * (height - top)), {0.02f, 0.02f, 0.5f * (height - top)}, yaw,
+               cls::table, inst, mat);
+    const int things = r.integer(1, 4);
+    for (int k = 0; k < things; ++k)
+      clutter_on(w.at(s + r.uniform(0.15f, width - 0.15f), r.uniform(0.1f, depth - 0.1f), height), 0.1f, yaw);
+    if (r.chance(0.5f)) books_on(w.at(s + r.uniform(0.2f, width - 0.2f), r.uniform(0.15f, depth - 0.15f), height));
+    // The chair faces the wall (towards the desk): its front is -inward.
+    const glm::vec3 p = w.at(sc + r.uniform(-0.2f, 0.2f), depth + r.uniform(0.1f, 0.3f), 0.0f);
+    chair(p, std::atan2(-w.inward.y, -w.inward.x) + r.uniform(-0.3f, 0.3f),
+          b_.material(r.chance(0.4f) ? pal_.fabric() : pal_.furniture()));
+    return true;
+  }
+
+  bool armchair(int wi, float s) {
+    Rng& r = b_.rng();
+    const Wall& w = walls_[wi];
+    const float width = r.uniform(0.75f, 1.0f), depth = r.uniform(0.75f, 0.9f);
+    const float seat_h = r.uniform(0.38f, 0.45f), back_h = r.uniform(0.8f, 1.0f), arm_h = r.uniform(0.55f, 0.65f);
+    if (!claim(wi, s, s + width, depth, back_h)) return false;
+    const std::uint16_t inst = b_.instance(), mat = b_.material(pal_.fabric());
+    const float yaw = w.yaw(), sc = s + 0.5f * width, arm = 0.15f, back = 0.18f;
+    b_.box(w.at(sc, 0.5f * depth, 0.5f * seat_h), {0.5f * width, 0.5f * depth, 0.5f * seat_h}, yaw, cls::sofa, inst, mat);
+    b_.box(w.at(sc, 0.5f * back, 0.5f * back_h), {0.5f * width, 0.5f * back, 0.5f * back_h}, yaw, cls::sofa, inst, mat);
+    for (float side : {-1.0f, 1.0f})
+      b_.box(w.at(sc + side * (0.5f * width - 0.5f * arm), 0.5f * depth, 0.5f * arm_h), {0.5f * arm, 0.5f * depth, 0.5f * arm_h},
+             yaw, cls::sofa, inst, mat);
     return true;
   }
 

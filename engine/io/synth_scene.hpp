@@ -57,7 +57,7 @@ struct Room {
 };
 
 struct RoomOptions {
-  float min_width = 3.6f, max_width = 6.0f;  // floor extents, metres
+  float min_width = 3.6f, max_width = 5.6f;  // floor extents, metres
   float min_height = 2.4f, max_height = 3.0f;
 };
 

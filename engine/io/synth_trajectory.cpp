@@ -84,7 +84,18 @@ Eigen::Isometry3d random_view(const Room& room, std::uint64_t seed) {
       break;
     }
   }
-  return look_pose(eye, r.uniform(0.0f, 6.2831853f), r.uniform(-0.8f, 0.25f), r.uniform(-0.08f, 0.08f));
+  // Mostly aimed at furniture (as a person filming a room does), otherwise anywhere.
+  float yaw = r.uniform(0.0f, 6.2831853f), pitch = r.uniform(-0.8f, 0.25f);
+  if (!room.obstacles.empty() && r.chance(0.75f)) {
+    const Obstacle& o = room.obstacles[std::size_t(r.integer(0, int(room.obstacles.size()) - 1))];
+    const glm::vec3 target = 0.5f * (o.lo + o.hi) + glm::vec3(0.0f, 0.0f, 0.25f * (o.hi.z - o.lo.z));
+    const glm::vec3 d = target - eye;
+    if (glm::length(glm::vec2(d)) > 0.3f) {
+      yaw = std::atan2(d.y, d.x) + r.uniform(-0.35f, 0.35f);
+      pitch = std::clamp(std::atan2(d.z, glm::length(glm::vec2(d))) + r.uniform(-0.2f, 0.2f), -1.1f, 0.4f);
+    }
+  }
+  return look_pose(eye, yaw, pitch, r.uniform(-0.08f, 0.08f));
 }
 
 }  // namespace semap::io::synth
