@@ -14,9 +14,14 @@ SurfelFusion::SurfelFusion(gpu::Context& ctx, std::uint32_t surfel_capacity, std
       classes_(classes),
       cell_(cell),
       update_(ctx, "semantic/surfel_fusion", gpu::linear_workgroup(ctx)),
+      compact_(ctx, "semantic/surfel_compact", gpu::linear_workgroup(ctx)),
       class_map_(ctx, "semantic/surfel_class_map", gpu::image_workgroup(ctx)),
-      probabilities_(ctx, std::size_t{surfel_capacity} * classes, "per-surfel probabilities") {
-  probabilities_.raw().fill_bytes(0);  // never observed: the update starts from the uniform prior
+      probabilities_{gpu::TypedBuffer<float>(ctx, std::size_t{surfel_capacity} * classes, "per-surfel probabilities A"),
+                     gpu::TypedBuffer<float>(ctx, std::size_t{surfel_capacity} * classes, "per-surfel probabilities B")},
+      stamps_{gpu::TypedBuffer<std::uint32_t>(ctx, surfel_capacity, "per-surfel stamps A"),
+              gpu::TypedBuffer<std::uint32_t>(ctx, surfel_capacity, "per-surfel stamps B")} {
+  // Stamp 0 belongs to no surfel (stamps are creation frame + 1): every slot starts unobserved.
+  for (auto& s : stamps_) s.raw().fill_bytes(0);
 }
 
 void SurfelFusion::record_update(gpu::CommandStream& s, const gpu::Buffer& surfels, std::uint32_t surfel_count,
@@ -30,20 +35,39 @@ void SurfelFusion::record_update(gpu::CommandStream& s, const gpu::Buffer& surfe
   surfels.check_range(0, std::size_t{surfel_count} * sizeof(shader::Surfel), "semantic/surfel_fusion surfels");
   const shader::SurfelFusionParams p{world_to_camera, intrinsics, size.width, size.height, cells.width, cells.height,
                                      classes_, surfel_count, cell_, 0u};
-  s.dispatch(update_, {gpu::reads(surfels), gpu::reads(index), gpu::reads(prob), gpu::reads_writes(probabilities_)}, p,
-             update_.groups_for(surfel_count));
+  s.dispatch(update_,
+             {gpu::reads(surfels), gpu::reads(index), gpu::reads(prob), gpu::reads_writes(probabilities()),
+              gpu::reads_writes(stamps())},
+             p, update_.groups_for(surfel_count));
 }
 
-void SurfelFusion::record_class_map(gpu::CommandStream& s, const gpu::Buffer& index, gpu::Buffer& classes,
-                                    gpu::Buffer& class_prob, ImageSize size) const {
+void SurfelFusion::record_compact(gpu::CommandStream& s, const gpu::Buffer& remap, std::uint32_t remap_count) {
+  if (remap_count > capacity_) throw std::out_of_range("semantic/surfel_compact: remap beyond the capacity");
+  const int next = 1 - current_;
+  if (remap_count > 0) {
+    remap.check_range(0, std::size_t{remap_count} * 4, "semantic/surfel_compact remap");
+    const shader::LabelUpdateParams p{remap_count, classes_, 0u, 0u};
+    s.dispatch(compact_,
+               {gpu::reads(remap), gpu::reads(probabilities_[current_]), gpu::reads(stamps_[current_]),
+                gpu::writes(probabilities_[next]), gpu::writes(stamps_[next])},
+               p, compact_.groups_for(remap_count));
+  }
+  current_ = next;
+}
+
+void SurfelFusion::record_class_map(gpu::CommandStream& s, const gpu::Buffer& index, const gpu::Buffer& surfels,
+                                    gpu::Buffer& classes, gpu::Buffer& class_prob, ImageSize size) {
   const shader::LabelRenderParams p{size.width, size.height, classes_, capacity_};
-  s.dispatch(class_map_, {gpu::reads(index), gpu::reads(probabilities_), gpu::writes(classes), gpu::writes(class_prob)},
+  s.dispatch(class_map_,
+             {gpu::reads(index), gpu::reads(surfels), gpu::reads(probabilities()), gpu::reads(stamps()),
+              gpu::writes(classes), gpu::writes(class_prob)},
              p, class_map_.groups_for(size.width, size.height));
 }
 
 void surfel_fusion_cpu(std::span<const shader::Surfel> surfels, std::span<const std::uint32_t> index,
                        std::span<const float> prob, const glm::mat4& world_to_camera, glm::vec4 intrinsics,
-                       ImageSize size, std::uint32_t cell, std::uint32_t classes, std::span<float> sp) {
+                       ImageSize size, std::uint32_t cell, std::uint32_t classes, std::span<float> sp,
+                       std::span<std::uint32_t> stamps) {
   const ImageSize cells{size.width / cell, size.height / cell};
   for (std::uint32_t s = 0; s < surfels.size(); ++s) {
     const glm::vec3 q = glm::vec3(world_to_camera * glm::vec4(glm::vec3(surfels[s].pos_conf), 1.0f));
@@ -54,12 +78,16 @@ void surfel_fusion_cpu(std::span<const shader::Surfel> surfels, std::span<const 
     if (index[std::size_t(y) * size.width + x] != s) continue;
     const std::size_t v = std::min<std::uint32_t>(y / cell, cells.height - 1) * cells.width +
                           std::min<std::uint32_t>(x / cell, cells.width - 1);
+    const std::uint32_t stamp = surfels[s].label_created.y + 1;
     float prior = 0, total = 0;
-    for (std::uint32_t c = 0; c < classes; ++c) prior += sp[s * classes + c];
+    if (stamps[s] == stamp)
+      for (std::uint32_t c = 0; c < classes; ++c) prior += sp[s * classes + c];
     for (std::uint32_t c = 0; c < classes; ++c)
-      total += sp[s * classes + c] = shader::bayes_probability(sp[s * classes + c], prob[c * cells.pixels() + v], prior);
+      total += sp[s * classes + c] =
+          shader::bayes_probability(prior > 0 ? sp[s * classes + c] : 0.0f, prob[c * cells.pixels() + v], prior);
     for (std::uint32_t c = 0; c < classes; ++c)
       sp[s * classes + c] = total > 1e-30f ? sp[s * classes + c] / total : prob[c * cells.pixels() + v];
+    stamps[s] = stamp;
   }
 }
 

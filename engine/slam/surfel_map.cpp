@@ -42,6 +42,7 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
                gpu::TypedBuffer<Surfel>(ctx, std::max(1u, config.capacity), "surfels B")},
       counters_(ctx, 4, "surfel counters", gpu::MemoryUse::readback),
       claims_(ctx, std::max(1u, config.capacity), "surfel claims"),
+      remap_(ctx, std::max(1u, config.capacity), "surfel remap"),
       association_(ctx, frame_size.pixels(), "surfel association"),
       index_depth_(ctx, frame_size.pixels() * config.index_scale * config.index_scale, "index map depth"),
       index_map_(ctx, frame_size.pixels() * config.index_scale * config.index_scale, "index map") {
@@ -112,10 +113,15 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
 void SurfelMap::record_cleanup(gpu::CommandStream& s, std::uint32_t frame) {
   const std::uint32_t src = current_, dst = 1 - current_;
   s.fill(counters_, 0u, dst * 4, 4);
-  const shader::SurfelCleanupParams p{config_.capacity, src, dst, frame, config_.stable_conf, config_.max_unseen, 0u, 0u};
-  s.dispatch(cleanup_, {gpu::reads(surfels_[src]), gpu::writes(surfels_[dst]), gpu::reads_writes(counters_)}, p,
-             cleanup_.groups_for(std::max(1u, upper_bound_)));
+  const std::uint32_t dispatched = std::max(1u, upper_bound_);
+  const shader::SurfelCleanupParams p{config_.capacity, src, dst, frame, config_.stable_conf, config_.max_unseen,
+                                      dispatched, 0u};
+  s.dispatch(cleanup_,
+             {gpu::reads(surfels_[src]), gpu::writes(surfels_[dst]), gpu::reads_writes(counters_), gpu::writes(remap_)}, p,
+             cleanup_.groups_for(dispatched));
   current_ = dst;
+  remap_count_ = std::min(dispatched, config_.capacity);
+  ++compactions_;
 }
 
 SurfelCounts SurfelMap::sync() {

@@ -77,6 +77,15 @@ public:
   const SurfelMapConfig& config() const { return config_; }
   ImageSize frame_size() const { return frame_size_; }
 
+  // The live surfel array (its first counts().surfels entries after sync()), for kernels of
+  // other stages that read or label surfels (segment/label_write, semantic/*).
+  gpu::Buffer& surfels() { return current(); }
+  // The last compaction: remap()[id] is the new index of old surfel id, or 0xFFFFFFFF if removed,
+  // for ids below remap_count(); compactions() counts them, so per-surfel data can follow.
+  const gpu::Buffer& remap() const { return remap_; }
+  std::uint32_t remap_count() const { return remap_count_; }
+  std::uint64_t compactions() const { return compactions_; }
+
 private:
   gpu::TypedBuffer<Surfel>& current() { return surfels_[current_]; }
 
@@ -93,6 +102,9 @@ private:
   std::uint32_t current_ = 0;
   gpu::TypedBuffer<std::uint32_t> counters_;  // count[0], count[1], refused, removed
   gpu::TypedBuffer<std::uint32_t> claims_;
+  gpu::TypedBuffer<std::uint32_t> remap_;
+  std::uint32_t remap_count_ = 0;
+  std::uint64_t compactions_ = 0;
   gpu::TypedBuffer<std::uint32_t> association_;
   gpu::TypedBuffer<std::uint32_t> index_depth_;
   gpu::TypedBuffer<std::uint32_t> index_map_;

@@ -82,7 +82,7 @@ struct SurfelCleanupParams {  // slam/surfel_cleanup
   uint frame;
   float stable_conf;  // c_stable
   uint max_unseen;    // t_max: unstable surfels unseen this many frames are removed
-  uint pad0;
+  uint dispatched;    // invocations covering the source (host bound on its count): remap entries written
   uint pad1;
 };
 

@@ -1,25 +1,36 @@
 #version 450
 // Removes stale unstable surfels (common/surfel.glsl surfel_keep) by compaction into the other
 // buffer of the ping-pong pair: kept surfels take slots from the destination's atomic counter
-// (which the host zeroed), removed ones are counted.
+// (which the host zeroed), removed ones are counted. remap[id] records where source surfel id
+// went (NONE if removed, and for every id the dispatch covers past the live count), so data
+// kept per surfel elsewhere (the per-surfel semantic baseline) can follow the compaction.
 #include "common/slam_params.glsl"
 #include "common/surfel.glsl"
 
 #define REMOVED 3u
+#define NONE 0xFFFFFFFFu
 
 layout(local_size_x_id = 0) in;
 layout(std430, binding = 0) readonly buffer Source { Surfel src[]; };
 layout(std430, binding = 1) writeonly buffer Destination { Surfel dst[]; };
 layout(std430, binding = 2) buffer Counters { uint counters[]; };
+layout(std430, binding = 3) writeonly buffer Remap { uint remap[]; };
 layout(push_constant) uniform Push { SurfelCleanupParams p; };
 
 void main() {
   const uint id = gl_GlobalInvocationID.x;
-  if (id >= min(counters[p.src_slot], p.capacity)) return;
+  if (id >= min(p.dispatched, p.capacity)) return;
+  if (id >= min(counters[p.src_slot], p.capacity)) {
+    remap[id] = NONE;
+    return;
+  }
   const Surfel s = src[id];
   if (surfel_keep(s, float(p.frame), p.stable_conf, float(p.max_unseen))) {
-    dst[atomicAdd(counters[p.dst_slot], 1u)] = s;
+    const uint slot = atomicAdd(counters[p.dst_slot], 1u);
+    dst[slot] = s;
+    remap[id] = slot;
   } else {
     atomicAdd(counters[REMOVED], 1u);
+    remap[id] = NONE;
   }
 }

@@ -106,6 +106,7 @@ TEST_F(GpuTest, PerSurfelBaselineMatchesReferenceAndSkipsHiddenSurfels) {
   ib.upload(index);
   SurfelFusion fusion(ctx(), count + 100, kClasses);
   std::vector<float> expected(std::size_t{count + 100} * kClasses, 0.0f);
+  std::vector<std::uint32_t> stamps(count + 100, 0);
   gpu::CommandStream s(ctx());
   const glm::mat4 identity(1.0f);
   for (int frame = 0; frame < 3; ++frame) {
@@ -115,10 +116,11 @@ TEST_F(GpuTest, PerSurfelBaselineMatchesReferenceAndSkipsHiddenSurfels) {
     fusion.record_update(s, sb, count, ib, prob, identity, k, size);
     s.submit();
     s.wait();
-    surfel_fusion_cpu(surfels, index, p, identity, k, size, 8, kClasses, expected);
+    surfel_fusion_cpu(surfels, index, p, identity, k, size, 8, kClasses, expected, stamps);
   }
   const auto got = fusion.probabilities().download();
   EXPECT_TRUE(test::all_close(got, expected, 1e-6f, 1e-4f));
+  EXPECT_TRUE(test::all_equal<std::uint32_t>(fusion.stamps().download(), stamps));
   // Hidden surfels were never updated; visible ones hold a distribution.
   std::size_t hidden = 0;
   for (std::uint32_t i = 0; i < count; ++i) {
@@ -126,7 +128,8 @@ TEST_F(GpuTest, PerSurfelBaselineMatchesReferenceAndSkipsHiddenSurfels) {
     for (std::uint32_t c = 0; c < kClasses; ++c) z += got[i * kClasses + c];
     const bool visible = std::find(index.begin(), index.end(), i) != index.end();
     if (!visible) ++hidden;
-    EXPECT_NEAR(z, visible ? 1.0f : 0.0f, 1e-4f) << i;
+    EXPECT_EQ(stamps[i], visible ? 1u : 0u) << i;  // created at frame 0: stamp 1 once observed
+    if (visible) EXPECT_NEAR(z, 1.0f, 1e-4f) << i;
   }
   EXPECT_GT(hidden, 10u);
   EXPECT_EQ(fusion.bytes_for(count), std::size_t{count} * kClasses * 4);
