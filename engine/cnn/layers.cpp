@@ -142,8 +142,6 @@ std::vector<float> pack_uniform(const std::vector<float>& packed, std::size_t bl
   return out;
 }
 
-}  // namespace
-
 const char* conv_kernel_name(ConvKernel k) {
   switch (k) {
     case ConvKernel::direct: return "cnn/conv2d";
@@ -164,6 +162,8 @@ gpu::SpecConstants transpose_constants(const Layer& l, TensorShape in, bool unif
   if (uniform) c.add(in.c * l.kernel * l.kernel * 2);
   return c;
 }
+
+}  // namespace
 
 Conv2d::Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking)
     : blocking_(checked(ctx, blocking)),
