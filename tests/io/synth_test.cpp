@@ -2,6 +2,7 @@
 // trajectories, the sensor model, determinism, and the written folders read back through the
 // TUM source.
 #include "io/classes.hpp"
+#include "io/contact_sheet.hpp"
 #include "io/synth_source.hpp"
 #include "io/tum_source.hpp"
 #include "io_fixture.hpp"
@@ -274,6 +275,24 @@ TEST(Synth, PrefetchChangesNothing) {
     EXPECT_EQ(cv::countNonZero(a->depth != b->depth), 0);
   }
   EXPECT_FALSE(ahead.next());
+}
+
+TEST(ContactSheet, RowsOfRgbDepthAndPaletteLabels) {
+  Frame f;
+  f.rgb = cv::Mat(61, 127, CV_8UC3, cv::Scalar(10, 20, 30));
+  f.depth = cv::Mat(61, 127, CV_32FC1, cv::Scalar(2.0f));
+  f.depth.at<float>(5, 6) = 0.0f;
+  f.labels = cv::Mat(61, 127, CV_8UC1, cv::Scalar(cls::sofa));
+  f.name = "x";
+  const cv::Mat sheet = contact_sheet({f, f}, "title");
+  ASSERT_EQ(sheet.type(), CV_8UC3);
+  EXPECT_EQ(sheet.cols, 3 * 127 + 2 * 4);
+  const int top = sheet.rows - 4 - 61;  // the last row (rows are followed by a 4-pixel gap)
+  EXPECT_EQ(sheet.at<cv::Vec3b>(top + 30, 60), cv::Vec3b(10, 20, 30));
+  const auto sofa = class_colours[cls::sofa];
+  EXPECT_EQ(sheet.at<cv::Vec3b>(top + 30, 2 * (127 + 4) + 60), cv::Vec3b(sofa.r, sofa.g, sofa.b));
+  EXPECT_EQ(sheet.at<cv::Vec3b>(top + 5, 127 + 4 + 6), cv::Vec3b(0, 0, 0)) << "invalid depth is black";
+  EXPECT_NE(sheet.at<cv::Vec3b>(top + 30, 127 + 4 + 60), cv::Vec3b(0, 0, 0));
 }
 
 TEST(Synth, OpenSourceMakesARoomOnTheFly) {
