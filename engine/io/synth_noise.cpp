@@ -87,20 +87,27 @@ cv::Mat kinect_depth(const cv::Mat& clean, const cv::Mat& incidence_cos, const c
       if (unit(hash(seed, px, 3)) < m.speckle_dropout) continue;
       if (m.blob_dropout > 0.0f && blob(x, y) > blob_threshold) continue;
       if (reach[std::size_t(x)] >= fb / d) continue;  // projector shadow
-      // Discontinuities: the correlation window straddles two surfaces.
-      float jump = 0.0f;
+      // Discontinuities: the correlation window straddles two surfaces. Most such pixels are
+      // lost; of the rest, some take the other surface's depth (ragged edges).
+      float jump = 0.0f, other = d;
       for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
         const int xx = x + dx, yy = y + dy;
         if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
         const float q = clean.at<float>(yy, xx);
-        jump = std::max(jump, q > 0.0f ? std::abs(q - d) : d);
+        const float diff = q > 0.0f ? std::abs(q - d) : d;
+        if (diff > jump) jump = diff, other = q > 0.0f ? q : d;
       }
-      if (jump > 0.04f * d && unit(hash(seed, px, 4)) < m.edge_dropout) continue;
+      float surface = d;
+      if (jump > 0.04f * d) {
+        const float u = unit(hash(seed, px, 4));
+        if (u < m.edge_dropout) continue;
+        if (u < m.edge_dropout + 0.5f * (1.0f - m.edge_dropout)) surface = other;
+      }
       // Axial noise, partly correlated over 2x2 blocks as the sensor's matching window is.
-      const float sigma = 0.0012f + 0.0019f * (d - 0.4f) * (d - 0.4f);
+      const float sigma = 0.0012f + 0.0019f * (surface - 0.4f) * (surface - 0.4f);
       const float n = 0.8f * hashed_normal(seed, px, 5) +
                       0.6f * hashed_normal(seed, std::uint64_t(y / 2) * 100003u + std::uint64_t(x / 2), 6);
-      float noisy = d + sigma * n;
+      float noisy = surface + sigma * n;
       if (m.quantise) {
         const float disparity = std::round(fb8_640 / noisy);
         noisy = disparity > 0.0f ? fb8_640 / disparity : 0.0f;

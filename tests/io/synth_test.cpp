@@ -163,6 +163,11 @@ TEST(Synth, KinectModel) {
         }
         const bool window_glass = src.room().faces[std::size_t(r.face.at<std::int32_t>(y, x))].no_depth;
         ASSERT_FALSE(window_glass) << "a reading on window glass";
+        // Axial noise, measured away from discontinuities (where pixels may take the other side).
+        bool smooth = x > 0 && y > 0 && x + 1 < r.depth.cols && y + 1 < r.depth.rows;
+        for (int dy = -1; dy <= 1 && smooth; ++dy)
+          for (int dx = -1; dx <= 1 && smooth; ++dx) smooth = std::abs(r.clean_depth.at<float>(y + dy, x + dx) - c) < 0.02f * c;
+        if (!smooth) continue;
         if (c < 1.8f) err_near += std::abs(z - c), ++n_near;
         if (c > 3.0f) err_far += std::abs(z - c), ++n_far;
       }
