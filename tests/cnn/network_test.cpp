@@ -195,7 +195,9 @@ TEST_F(GpuTest, Rgb8InputGoesThroughTheNormalisationKernel) {
   const auto expected = network_cpu(model, preprocess_cpu(rgb, s.w, s.h));
   EXPECT_TRUE(test::all_close(net.download(model.output), expected[static_cast<std::size_t>(model.output)], 1e-5f,
                               1e-4f));
-  if (!stream.timings().empty()) EXPECT_EQ(stream.timings().size(), model.layers.size() + 2);
+  if (!stream.timings().empty()) {
+    EXPECT_EQ(stream.timings().size(), model.layers.size() + 2);
+  }
 }
 
 // The GPU variant of tools/train: 256-channel layers whose weight blocks exceed a uniform
@@ -238,7 +240,9 @@ TEST_F(GpuTest, ShippedModelMatchesOpenCvDnn) {
   RecordProperty("argmax_agreement", std::to_string(agree));
   EXPECT_LE(err, 1e-4);
   EXPECT_GE(agree, 0.999);
-  if (!embedded_model_bytes().empty()) EXPECT_EQ(embedded_model_bytes().size(), onnx.size());
+  if (!embedded_model_bytes().empty()) {
+    EXPECT_EQ(embedded_model_bytes().size(), onnx.size());
+  }
   // The fp16-weight option on the same input: its accuracy cost, reported.
   Network half(ctx(), model, {.half_weights = true});
   const auto prob16 = half.run(x);
