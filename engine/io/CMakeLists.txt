@@ -5,6 +5,7 @@ target_sources(semap PRIVATE
   frame_source.cpp
   open_source.cpp
   openni_source.cpp
+  prefetch_source.cpp
   synth_noise.cpp
   synth_raycast.cpp
   synth_render.cpp

@@ -67,6 +67,7 @@ struct SourceOptions {
   double max_time_difference = 0.02;  // s: colour/depth association tolerance (TUM associate.py)
   double max_pose_gap = 0.1;   // s: no ground-truth pose further than this from a recorded one
   bool labels = true;          // read labels/ when present
+  bool prefetch = true;        // file sources read the next frame in the background (same frames)
   // Non-fatal problems (all-zero depth, reordered timestamps, frames without a pose). Default:
   // one line on stderr.
   std::function<void(const std::string&)> on_warning;

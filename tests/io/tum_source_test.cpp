@@ -247,6 +247,36 @@ TEST_F(TumFolder, MalformedListsAndUnknownClassIds) {
   expect_io_error([&] { open_source(dir(), options()); }, {"no colour and depth"});
 }
 
+TEST_F(TumFolder, PrefetchingDeliversTheSameFramesErrorsAndWarnings) {
+  make_folder(dir(), 4);
+  write_image(dir() / "depth" / "000001.png", cv::Mat(480, 640, CV_16UC1, cv::Scalar(0)));
+  fs::remove(dir() / "rgb" / "000002.png");
+  for (bool prefetch : {false, true}) {
+    SCOPED_TRACE(prefetch ? "prefetch" : "direct");
+    warnings_.clear();
+    SourceOptions o = options();
+    o.prefetch = prefetch;
+    auto src = open_source(dir(), o);
+    EXPECT_EQ(src->size(), std::optional<std::size_t>(4));
+    const std::size_t construction_warnings = warnings_.size();
+    auto f0 = src->next();
+    ASSERT_TRUE(f0);
+    EXPECT_EQ(warnings_.size(), construction_warnings) << "frame 1's warning must wait for frame 1";
+    auto f1 = src->next();
+    ASSERT_TRUE(f1);
+    EXPECT_EQ(f1->index, 1u);
+    EXPECT_TRUE(warned("000001.png (frame 1): depth has no valid pixel"));
+    EXPECT_EQ(src->size(), std::optional<std::size_t>(2));
+    expect_io_error([&] { src->next(); }, {"000002.png", "frame 2"});
+    auto f3 = src->next();  // reading goes on after a bad frame
+    ASSERT_TRUE(f3);
+    EXPECT_EQ(f3->index, 3u);
+    EXPECT_FLOAT_EQ(f3->depth.at<float>(5, 100), 1.2f);
+    EXPECT_FALSE(src->next());
+    EXPECT_EQ(src->size(), std::optional<std::size_t>(0));
+  }
+}
+
 // ---- the real data ----------------------------------------------------------------------
 
 TEST(RealData, SevenScenesFolder) {
