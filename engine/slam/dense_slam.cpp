@@ -19,7 +19,8 @@ void DenseSlam::collect(gpu::CommandStream& s) {
   frame_times_.insert(frame_times_.end(), s.timings().begin(), s.timings().end());
 }
 
-FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const std::uint32_t> rgba) {
+FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const std::uint32_t> rgba,
+                               const std::optional<Eigen::Isometry3d>& known_pose) {
   FrameResult r;
   r.frame = frame_;
   frame_times_.clear();
@@ -32,7 +33,7 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
   preprocess_.record(stream_);
   stream_.end_stage();
   if (frame_ == 0) {
-    r.pose = initial_;
+    r.pose = known_pose.value_or(initial_);
     r.tracked = true;
   } else {
     const Eigen::Isometry3d guess = config_.constant_velocity ? last_good_ * velocity_ : last_good_;
@@ -47,6 +48,11 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
       velocity_ = Eigen::Isometry3d::Identity();
       r.pose = last_good_;
     }
+    if (known_pose) {
+      r.tracked = true;
+      velocity_ = last_good_.inverse() * *known_pose;
+      r.pose = *known_pose;
+    }
     if (r.tracked) stream_.begin();
   }
   if (r.tracked) {
@@ -58,7 +64,8 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
     map_.record_fuse(stream_, l0.vertices, l0.normals, preprocess_.color(), c2w, frame_);
     stream_.end_stage();
     stream_.begin_stage("rendering");
-    map_.record_render(stream_, model_, glm::inverse(c2w), 0.0f, config_.render_footprint_px);
+    const float min_conf = frame_ < config_.bootstrap_frames ? 0.0f : config_.track_min_conf;
+    map_.record_render(stream_, model_, glm::inverse(c2w), min_conf, config_.render_footprint_px);
     stream_.end_stage();
     stream_.submit();
     stream_.wait();

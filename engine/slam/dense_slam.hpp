@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -24,6 +25,11 @@ struct SlamConfig {
   SurfelMapConfig map{};
   bool constant_velocity = true;
   float render_footprint_px = 2.0f;  // model maps: splat disc radius cap
+  // Model maps for tracking draw surfels of at least this confidence (α ≈ 1 per observation
+  // near the image centre), so single noisy observations do not bias the closest-surfel-wins
+  // rendering towards the camera; the first bootstrap_frames draw every surfel.
+  float track_min_conf = 1.5f;
+  std::uint32_t bootstrap_frames = 3;
   std::size_t warmup_frames = 5;     // left out of the stage medians
 };
 
@@ -41,13 +47,17 @@ public:
             const Eigen::Isometry3d& initial_pose = Eigen::Isometry3d::Identity());
 
   // One RGB-D frame: depth in metres (0 invalid), colour as RGBA8 words (slam::pack_rgba).
-  FrameResult process(std::span<const float> depth_m, std::span<const std::uint32_t> rgba);
+  // With `known_pose` the frame is still tracked (the result reports it) but fused at known_pose,
+  // which also becomes the reference for the next frame (mapping with known poses, evaluation).
+  FrameResult process(std::span<const float> depth_m, std::span<const std::uint32_t> rgba,
+                      const std::optional<Eigen::Isometry3d>& known_pose = std::nullopt);
 
   std::uint32_t frames() const { return frame_; }
   std::uint32_t failures() const { return failures_; }
   const std::vector<Eigen::Isometry3d>& trajectory() const { return trajectory_; }
   const gpu::StageStatistics& stage_statistics() const { return stats_; }
   SurfelMap& map() { return map_; }
+  const RenderTarget& model() const { return model_; }  // rendered at the last fused pose
   const SlamConfig& config() const { return config_; }
   gpu::Context& context() { return ctx_; }
 

@@ -1,0 +1,156 @@
+#include "sequences.hpp"
+
+#include "slam/preprocess.hpp"
+#include "synthetic_scene.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace semap::bench {
+namespace {
+
+std::vector<std::pair<double, std::string>> read_list(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read " + file.string());
+  std::vector<std::pair<double, std::string>> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    double t;
+    std::string f;
+    if (s >> t >> f) out.emplace_back(t, f);
+  }
+  return out;
+}
+
+class TumLayout final : public Sequence {
+public:
+  TumLayout(const std::filesystem::path& dir, std::size_t max_frames) : dir_(dir) {
+    name = dir.filename().string();
+    rgb_ = read_list(dir / "rgb.txt");
+    depth_ = read_list(dir / "depth.txt");
+    std::ifstream gt(dir / "groundtruth.txt");
+    std::string line;
+    while (std::getline(gt, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream s(line);
+      double t, tx, ty, tz, qx, qy, qz, qw;
+      if (!(s >> t >> tx >> ty >> tz >> qx >> qy >> qz >> qw)) continue;
+      Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+      p.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+      p.translation() = Eigen::Vector3d(tx, ty, tz);
+      gt_.emplace(t, p);
+    }
+    std::map<std::string, double> cam;
+    std::ifstream c(dir / "camera.txt");
+    while (std::getline(c, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream s(line);
+      std::string key;
+      double v;
+      if (s >> key >> v) cam[key] = v;
+    }
+    full_ = {static_cast<std::uint32_t>(cam.at("width")), static_cast<std::uint32_t>(cam.at("height"))};
+    scale_ = cam.count("depth_scale") ? cam.at("depth_scale") : 5000.0;
+    const double f = double(image_size.width) / full_.width;
+    intrinsics = glm::vec4(cam.at("fx") * f, cam.at("fy") * f, (cam.at("cx") + 0.5) * f - 0.5, (cam.at("cy") + 0.5) * f - 0.5);
+    count_ = std::min(rgb_.size(), depth_.size());
+    if (max_frames) count_ = std::min(count_, max_frames);
+  }
+  std::size_t size() const override { return count_; }
+  BenchFrame frame(std::size_t i) const override {
+    BenchFrame f;
+    f.timestamp = depth_[i].first;
+    const cv::Mat raw = cv::imread((dir_ / depth_[i].second).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat bgr = cv::imread((dir_ / rgb_[i].second).string(), cv::IMREAD_COLOR);
+    if (raw.empty() || bgr.empty()) throw std::runtime_error("cannot read frame " + std::to_string(i));
+    const cv::Size size(int(image_size.width), int(image_size.height));
+    cv::Mat d, c, rgb;
+    cv::resize(raw, d, size, 0, 0, cv::INTER_NEAREST);
+    cv::resize(bgr, c, size, 0, 0, cv::INTER_AREA);
+    cv::cvtColor(c, rgb, cv::COLOR_BGR2RGB);
+    f.depth.resize(d.total());
+    for (std::size_t k = 0; k < d.total(); ++k) {
+      const std::uint16_t v = d.at<std::uint16_t>(int(k));
+      f.depth[k] = (v == 0 || v == 65535) ? 0.0f : float(v / scale_);
+    }
+    f.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
+    f.rgba = slam::pack_rgba(f.rgb);
+    const auto it = gt_.lower_bound(f.timestamp - 0.02);
+    if (it != gt_.end() && std::abs(it->first - f.timestamp) <= 0.02) f.gt = it->second;
+    return f;
+  }
+
+private:
+  std::filesystem::path dir_;
+  std::vector<std::pair<double, std::string>> rgb_, depth_;
+  std::map<double, Eigen::Isometry3d> gt_;
+  ImageSize full_;
+  double scale_ = 5000.0;
+  std::size_t count_ = 0;
+};
+
+class SyntheticHandheld final : public Sequence {
+public:
+  SyntheticHandheld(std::size_t frames, std::uint32_t seed) : frames_(frames), seed_(seed) {
+    name = "synthetic-handheld";
+    intrinsics = glm::vec4(262.5f, 262.5f, 159.5f, 119.5f);
+  }
+  std::size_t size() const override { return frames_; }
+  static Eigen::Isometry3d pose(double t) {
+    // Smooth handheld-like motion: ~0.25 m/s, sway and look-around of several degrees.
+    const double x = 0.5 * std::sin(0.35 * t) + 0.05 * std::sin(2.1 * t);
+    const double y = -0.15 + 0.1 * std::sin(0.5 * t + 1.0) + 0.02 * std::sin(3.3 * t);
+    const double z = 0.2 + 0.4 * std::sin(0.23 * t + 0.5);
+    const double yaw = 18.0 * std::sin(0.3 * t) + 2.0 * std::sin(1.7 * t);
+    const double pitch = 8.0 * std::sin(0.41 * t + 0.3) + 1.5 * std::sin(2.3 * t);
+    return test::synthetic_pose(x, y, z, yaw, pitch);
+  }
+  BenchFrame frame(std::size_t i) const override {
+    BenchFrame f;
+    f.timestamp = i / 30.0;
+    f.gt = pose(f.timestamp);
+    auto s = test::render_synthetic(image_size.width, image_size.height, intrinsics, *f.gt);
+    std::mt19937 rng(seed_ * 7919u + static_cast<std::uint32_t>(i));
+    std::normal_distribution<float> n01(0.0f, 1.0f);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    const bool noise = !std::getenv("SEMAP_BENCH_NO_NOISE");
+    for (auto& d : s.depth) {
+      if (d <= 0.0f || !noise) continue;
+      const float sigma = 0.0012f + 0.0019f * (d - 0.4f) * (d - 0.4f);
+      d = u(rng) < 0.02f ? 0.0f : d + sigma * n01(rng);
+    }
+    f.depth = std::move(s.depth);
+    f.rgba = std::move(s.rgba);
+    f.rgb.resize(f.rgba.size() * 3);
+    for (std::size_t k = 0; k < f.rgba.size(); ++k)
+      for (int c = 0; c < 3; ++c) f.rgb[3 * k + c] = static_cast<std::uint8_t>(f.rgba[k] >> (8 * c));
+    return f;
+  }
+
+private:
+  std::size_t frames_;
+  std::uint32_t seed_;
+};
+
+}  // namespace
+
+std::unique_ptr<Sequence> open_tum_layout(const std::filesystem::path& dir, std::size_t max_frames) {
+  return std::make_unique<TumLayout>(dir, max_frames);
+}
+
+std::unique_ptr<Sequence> synthetic_handheld(std::size_t frames, std::uint32_t seed) {
+  return std::make_unique<SyntheticHandheld>(frames, seed);
+}
+
+}  // namespace semap::bench

@@ -1,0 +1,42 @@
+// Frame sequences for the SLAM benchmark: a private reader of TUM-layout folders (rgb.txt,
+// depth.txt, groundtruth.txt, camera.txt; the 7-Scenes sample in ../shared/data/7scenes-a) and a
+// synthetic handheld sequence through the analytic test scene with a Kinect-like noise model.
+#pragma once
+
+#include "slam/image_size.hpp"
+
+#include <Eigen/Geometry>
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace semap::bench {
+
+struct BenchFrame {
+  double timestamp = 0;
+  std::vector<float> depth;            // metres at the working size
+  std::vector<std::uint32_t> rgba;     // RGBA8
+  std::vector<std::uint8_t> rgb;       // the same colour as RGB bytes (for Open3D)
+  std::optional<Eigen::Isometry3d> gt; // camera-to-world
+};
+
+class Sequence {
+public:
+  virtual ~Sequence() = default;
+  virtual std::size_t size() const = 0;
+  virtual BenchFrame frame(std::size_t i) const = 0;
+  ImageSize image_size{320, 240};
+  glm::vec4 intrinsics{};
+  std::string name;
+};
+
+// TUM layout at `dir`, resampled to 320×240 (depth nearest, colour area), first `max_frames`.
+std::unique_ptr<Sequence> open_tum_layout(const std::filesystem::path& dir, std::size_t max_frames);
+// Analytic room, handheld-like motion, axial noise σ(z) = 0.0012 + 0.0019 (z - 0.4)² and 2% dropouts.
+std::unique_ptr<Sequence> synthetic_handheld(std::size_t frames, std::uint32_t seed = 1);
+
+}  // namespace semap::bench

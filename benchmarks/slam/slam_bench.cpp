@@ -1,0 +1,181 @@
+// SLAM benchmark (issue 4): accuracy (ATE/RPE) and per-stage GPU medians of the dense SLAM loop
+// on the synthetic handheld sequence and on ../shared/data/7scenes-a, with Open3D's RGB-D
+// odometry chained frame to frame on the same frames for comparison when it was found at
+// configure time. Each sequence is one Google Benchmark run (one iteration) whose counters are
+// the figures; SEMAP_BENCH_FRAMES limits the frames, SEMAP_BENCH_JSON names a file for them.
+#include "export/trajectory.hpp"
+#include "gpu/context.hpp"
+#include "sequences.hpp"
+#include "slam/dense_slam.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <algorithm>
+#include <map>
+
+#ifdef SEMAP_BENCH_OPEN3D
+namespace semap::bench {
+exporter::Trajectory open3d_odometry(const Sequence& seq);
+}
+#endif
+
+namespace semap::bench {
+namespace {
+
+std::filesystem::path data_dir() {
+  if (const char* e = std::getenv("SEMAP_DATA"); e && *e) return e;
+  return std::filesystem::path(SEMAP_SOURCE_DIR) / ".." / "shared" / "data";
+}
+
+std::size_t frame_limit(std::size_t fallback) {
+  if (const char* e = std::getenv("SEMAP_BENCH_FRAMES"); e && *e) return std::stoul(e);
+  return fallback;
+}
+
+gpu::Context& context() {
+  static gpu::Context ctx{gpu::ContextConfig{}};
+  return ctx;
+}
+
+std::map<std::string, std::map<std::string, double>>& figures() {
+  static std::map<std::string, std::map<std::string, double>> f;
+  return f;
+}
+
+double env_or(const char* name, double fallback) {
+  const char* e = std::getenv(name);
+  return e && *e ? std::stod(e) : fallback;
+}
+
+// Overrides for exploring the configuration (SEMAP_SLAM_<KNOB>); the defaults are the figures'.
+void tune(slam::SlamConfig& c) {
+  c.map.cleanup_interval = std::uint32_t(env_or("SEMAP_SLAM_CLEANUP", c.map.cleanup_interval));
+  c.track_min_conf = float(env_or("SEMAP_SLAM_TRACK_MIN_CONF", c.track_min_conf));
+  c.constant_velocity = env_or("SEMAP_SLAM_CV", 1) != 0;
+  c.preprocess.bilateral = env_or("SEMAP_SLAM_BILATERAL", 1) != 0;
+  c.render_footprint_px = float(env_or("SEMAP_SLAM_FOOTPRINT", c.render_footprint_px));
+  c.tracker.rgb_weight = float(env_or("SEMAP_SLAM_RGB_WEIGHT", c.tracker.rgb_weight));
+  c.tracker.huber_m = float(env_or("SEMAP_SLAM_HUBER", c.tracker.huber_m));
+  c.tracker.max_dist_m = float(env_or("SEMAP_SLAM_MAX_DIST", c.tracker.max_dist_m));
+  c.map.min_normal_cos = float(env_or("SEMAP_SLAM_FUSE_NORMAL_COS", c.map.min_normal_cos));
+  c.map.depth_diff_rel = float(env_or("SEMAP_SLAM_FUSE_DEPTH_REL", c.map.depth_diff_rel));
+  c.map.coarsen_ratio = float(env_or("SEMAP_SLAM_COARSEN", c.map.coarsen_ratio));
+  c.map.max_unseen = std::uint32_t(env_or("SEMAP_SLAM_MAX_UNSEEN", c.map.max_unseen));
+  for (int l = 0; l < 3; ++l)
+    c.tracker.iterations[l] = int(env_or(("SEMAP_SLAM_ITERS" + std::to_string(l)).c_str(), c.tracker.iterations[l]));
+}
+
+void run_sequence(benchmark::State& state, const Sequence& seq, bool open3d) {
+  for (auto _ : state) {
+    slam::SlamConfig config;
+    tune(config);
+    const auto first = seq.frame(0);
+    slam::DenseSlam slam(context(), seq.image_size, seq.intrinsics, config,
+                         first.gt.value_or(Eigen::Isometry3d::Identity()));
+    exporter::Trajectory est, gt;
+    double wall_s = 0;
+    std::size_t timed = 0;
+    for (std::size_t i = 0; i < seq.size(); ++i) {
+      const auto f = i == 0 ? first : seq.frame(i);
+      const auto t0 = std::chrono::steady_clock::now();
+      const bool gt_map = std::getenv("SEMAP_BENCH_GT_MAP") != nullptr && i < std::size_t(env_or("SEMAP_BENCH_GT_MAP", 0));
+      const auto r = slam.process(f.depth, f.rgba, gt_map ? f.gt : std::nullopt);
+      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (i >= config.warmup_frames) {
+        wall_s += dt;
+        ++timed;
+      }
+      est.push_back({f.timestamp, r.pose});
+      if (std::getenv("SEMAP_BENCH_MODEL_CHECK")) {
+        const auto mv = slam.model().vertices.download();
+        double sum = 0, worst = 0;
+        std::vector<double> all;
+        std::size_t n = 0, holes = 0;
+        for (std::size_t k = 0; k < mv.size(); ++k) {
+          if (f.depth[k] <= 0) continue;
+          if (mv[k].w == 0) { ++holes; continue; }
+          const double dz = std::abs(mv[k].z - f.depth[k]);
+          sum += dz; worst = std::max(worst, dz); ++n; all.push_back(dz);
+        }
+        std::sort(all.begin(), all.end());
+        std::cerr << "model " << i << " median dz " << all[all.size() / 2] << " p90 " << all[all.size() * 9 / 10] << " mean dz " << sum / n << " max " << worst << " holes " << holes << "\n";
+      }
+      if (std::getenv("SEMAP_BENCH_VERBOSE"))
+        std::cerr << seq.name << " " << i << (r.tracked ? " ok " : " FAIL ") << r.tracking.failure << " inl "
+                  << r.tracking.inlier_ratio << " rms " << r.tracking.rms_m << " cond " << r.tracking.condition
+                  << " it " << r.tracking.iterations << " surfels " << slam.map().counts().surfels << " err "
+                  << (f.gt ? (f.gt->translation() - r.pose.translation()).norm() : -1.0) << " track err "
+                  << (f.gt ? (f.gt->translation() - r.tracking.pose.translation()).norm() : -1.0) << "\n";
+      if (f.gt) gt.push_back({f.timestamp, *f.gt});
+    }
+    const auto e = exporter::evaluate(gt, est);
+    auto& fig = figures()[seq.name];
+    fig["frames"] = double(seq.size());
+    fig["ate_rmse_m"] = e.ate_rmse_m;
+    fig["rpe_trans_m"] = e.rpe_trans_m;
+    fig["rpe_rot_deg"] = e.rpe_rot_deg;
+    fig["tracking_failures"] = slam.failures();
+    fig["surfels"] = slam.map().counts().surfels;
+    fig["fps"] = timed / wall_s;
+    for (const auto& [stage, ms] : slam.stage_statistics().medians_ms()) fig["ms_" + stage] = ms;
+    state.counters["ate_cm"] = e.ate_rmse_m * 100;
+    state.counters["rpe_mm"] = e.rpe_trans_m * 1000;
+    state.counters["failures"] = slam.failures();
+    state.counters["fps"] = timed / wall_s;
+    for (const auto& [stage, ms] : slam.stage_statistics().medians_ms()) state.counters[stage + "_ms"] = ms;
+#ifdef SEMAP_BENCH_OPEN3D
+    if (open3d) {
+      const auto o = exporter::evaluate(gt, open3d_odometry(seq));
+      fig["open3d_odometry_ate_rmse_m"] = o.ate_rmse_m;
+      state.counters["open3d_ate_cm"] = o.ate_rmse_m * 100;
+    }
+#else
+    (void)open3d;
+#endif
+  }
+}
+
+}  // namespace
+}  // namespace semap::bench
+
+int main(int argc, char** argv) {
+  using namespace semap::bench;
+  benchmark::Initialize(&argc, argv);
+  static auto synthetic = synthetic_handheld(frame_limit(300));
+  benchmark::RegisterBenchmark("slam/synthetic-handheld", [](benchmark::State& s) { run_sequence(s, *synthetic, false); })
+      ->Iterations(1)->Unit(benchmark::kSecond);
+  const auto scenes = data_dir() / "7scenes-a";
+  static std::unique_ptr<Sequence> seven;
+  if (std::filesystem::is_directory(scenes)) {
+    seven = open_tum_layout(scenes, frame_limit(600));
+    benchmark::RegisterBenchmark("slam/7scenes-a", [](benchmark::State& s) { run_sequence(s, *seven, true); })
+        ->Iterations(1)->Unit(benchmark::kSecond);
+  } else {
+    std::cerr << "7scenes-a not found under " << data_dir() << " (set SEMAP_DATA): skipped\n";
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  std::cout << "device: " << context().info().name << "\n";
+  std::ostream* out = &std::cout;
+  std::ofstream file;
+  if (const char* j = std::getenv("SEMAP_BENCH_JSON"); j && *j) {
+    file.open(j);
+    out = &file;
+  }
+  *out << "{\n  \"device\": \"" << context().info().name << "\"";
+  for (const auto& [seq, fig] : figures()) {
+    *out << ",\n  \"" << seq << "\": {";
+    bool first = true;
+    for (const auto& [k, v] : fig) {
+      *out << (first ? "" : ", ") << "\"" << k << "\": " << v;
+      first = false;
+    }
+    *out << "}";
+  }
+  *out << "\n}\n";
+  return 0;
+}

@@ -1,0 +1,4 @@
+target_sources(semap PRIVATE
+  image.cpp
+  ply.cpp
+  trajectory.cpp)
