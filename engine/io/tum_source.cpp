@@ -171,7 +171,9 @@ Camera folder_camera(const fs::path& dir, const SourceOptions& options) {
   } else {
     // TUM sequence names carry the camera ("rgbd_dataset_freiburg2_desk"); ICL-NUIM's do not, but
     // their folders are conventionally named after the dataset.
-    std::string name = fs::absolute(dir).lexically_normal().string();
+    fs::path own = fs::absolute(dir).lexically_normal();
+    if (own.filename().empty()) own = own.parent_path();  // "dir/" names dir
+    std::string name = own.filename().string();  // the sequence's own name, not its parents'
     std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     std::string preset = "kinect";
     if (name.find("freiburg1") != std::string::npos || name.find("fr1") != std::string::npos) preset = "freiburg1";

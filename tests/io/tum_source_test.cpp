@@ -174,6 +174,14 @@ TEST_F(TumFolder, StartLimitScaleCodesAndCameraFile) {
   EXPECT_EQ(open_source(dir(), o)->next()->depth.cols, 640);
 }
 
+TEST_F(TumFolder, CameraFromTheSequenceName) {
+  make_folder(dir() / "rgbd_dataset_freiburg2_desk", 1);
+  make_folder(dir() / "living_room_traj0_frei_png", 1);
+  EXPECT_NEAR(open_source(dir() / "rgbd_dataset_freiburg2_desk", options())->intrinsics().fx, 520.9f / 2, 1e-4);
+  EXPECT_NEAR(open_source(dir() / "living_room_traj0_frei_png", options())->intrinsics().fx, 481.2f / 2, 1e-4);
+  EXPECT_FALSE(warned("no camera.txt")) << "both names say which camera";
+}
+
 TEST_F(TumFolder, MissingAndUnreadableFiles) {
   make_folder(dir());
   expect_io_error([&] { open_source(dir() / "nope", options()); }, {"nope", "no such"});
