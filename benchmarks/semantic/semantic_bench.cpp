@@ -17,6 +17,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <bit>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -157,29 +158,30 @@ void BM_ProbabilityFusionSegmentWise(benchmark::State& state) {
 }
 BENCHMARK(BM_ProbabilityFusionSegmentWise)->Arg(100)->Arg(1032)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The per-surfel baseline with range(0) surfels in view, each winning its pixel for a share of
-// the image (surfels beyond one per pixel are projected and rejected, as hidden ones are).
+// The per-surfel baseline with range(0) surfels in view: layers of one surfel per pixel 10 cm
+// apart, the front layer visible (the rendered depth), the others projected and rejected as
+// hidden surfels are.
 void BM_ProbabilityFusionPerSurfel(benchmark::State& state) {
   auto& ctx = context();
   const auto count = static_cast<std::uint32_t>(state.range(0));
   std::vector<shader::Surfel> surfels(count);
-  std::vector<std::uint32_t> index(kSize.pixels(), 0xFFFFFFFFu);
+  std::vector<std::uint32_t> depth(kSize.pixels(), 0xFFFFFFFFu);
   for (std::uint32_t i = 0; i < count; ++i) {
     const std::uint32_t px = i % kSize.pixels();
-    const float x = float(px % kSize.width), y = float(px / kSize.width);
+    const float x = float(px % kSize.width), y = float(px / kSize.width), z = 2.0f + 0.1f * float(i / kSize.pixels());
     surfels[i] = {};
-    surfels[i].pos_conf = glm::vec4(shader::back_project(kIntrinsics, x, y, 2.0f + 0.1f * float(i / kSize.pixels())), 5.0f);
-    if (i < kSize.pixels()) index[px] = i;
+    surfels[i].pos_conf = glm::vec4(shader::back_project(kIntrinsics, x, y, z), 5.0f);
+    if (i < kSize.pixels()) depth[px] = std::bit_cast<std::uint32_t>(z);
   }
   gpu::TypedBuffer<shader::Surfel> sb(ctx, count, "surfels");
-  gpu::TypedBuffer<std::uint32_t> ib(ctx, index.size(), "index");
+  gpu::TypedBuffer<std::uint32_t> db(ctx, depth.size(), "depth");
   gpu::TypedBuffer<float> prob(ctx, kCells.pixels() * kClasses, "prob");
   sb.upload(surfels);
-  ib.upload(index);
+  db.upload(depth);
   prob.upload(softmax_cells());
   semantic::SurfelFusion fusion(ctx, count, kClasses);
   gpu::CommandStream s(ctx);
-  run_timed(state, s, [&](auto& st) { fusion.record_update(st, sb, count, ib, prob, glm::mat4(1.0f), kIntrinsics, kSize); });
+  run_timed(state, s, [&](auto& st) { fusion.record_update(st, sb, count, db, prob, glm::mat4(1.0f), kIntrinsics, kSize); });
   state.counters["prob_bytes"] = static_cast<double>(fusion.bytes_for(count));
 }
 BENCHMARK(BM_ProbabilityFusionPerSurfel)->Arg(100000)->Arg(844260)->Unit(benchmark::kMillisecond)->UseRealTime();

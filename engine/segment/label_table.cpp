@@ -24,6 +24,7 @@ std::uint32_t LabelTable::create() {
   used_[l] = true;
   parent_[l] = l;
   ++live_;
+  high_water_ = std::max(high_water_, l + 1);
   return l;
 }
 

@@ -19,6 +19,7 @@ public:
   std::uint32_t capacity() const { return capacity_; }
   std::uint32_t live() const { return live_; }          // labels in use (roots and merged ones)
   std::uint64_t refused() const { return refused_; }    // new labels refused because the table was full
+  std::uint32_t high_water() const { return high_water_; }  // 1 + the largest id ever handed out
 
   // A fresh label, or kNone (counted in refused()) when the table is full.
   std::uint32_t create();
@@ -37,6 +38,7 @@ private:
   std::vector<bool> used_;
   std::vector<std::uint32_t> free_;  // a stack of free ids, smallest on top
   std::uint32_t live_ = 0;
+  std::uint32_t high_water_ = 0;
   std::uint64_t refused_ = 0;
 };
 

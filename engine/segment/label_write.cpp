@@ -9,22 +9,23 @@ namespace semap::shader {
 
 namespace semap::segment {
 
-LabelWrite::LabelWrite(gpu::Context& ctx, std::uint32_t max_confidence)
+LabelWrite::LabelWrite(gpu::Context& ctx, std::uint32_t max_confidence, slam::DepthTolerance visibility)
     : max_confidence_(max_confidence),
+      visibility_(visibility),
       write_(ctx, "segment/label_write", gpu::linear_workgroup(ctx)),
       histogram_(ctx, "segment/label_histogram", gpu::linear_workgroup(ctx)) {}
 
 void LabelWrite::record_write(gpu::CommandStream& s, gpu::Buffer& surfels, std::uint32_t surfel_count,
-                              const gpu::Buffer& index, const gpu::Buffer& frame_labels,
+                              const gpu::Buffer& depth, const gpu::Buffer& frame_labels,
                               const glm::mat4& world_to_camera, glm::vec4 intrinsics, ImageSize size,
                               std::uint32_t label_capacity) const {
   if (surfel_count == 0) return;
   surfels.check_range(0, std::size_t{surfel_count} * sizeof(shader::Surfel), "segment/label_write surfels");
-  index.check_range(0, size.pixels() * 4, "segment/label_write index");
+  depth.check_range(0, size.pixels() * 4, "segment/label_write depth");
   frame_labels.check_range(0, size.pixels() * 4, "segment/label_write frame labels");
   const shader::LabelWriteParams p{world_to_camera, intrinsics, size.width, size.height, surfel_count,
-                                   max_confidence_, label_capacity, 0u, 0u, 0u};
-  s.dispatch(write_, {gpu::reads_writes(surfels), gpu::reads(index), gpu::reads(frame_labels)}, p,
+                                   max_confidence_, label_capacity, visibility_.abs, visibility_.rel, 0u};
+  s.dispatch(write_, {gpu::reads_writes(surfels), gpu::reads(depth), gpu::reads(frame_labels)}, p,
              write_.groups_for(surfel_count));
 }
 
@@ -33,14 +34,14 @@ void LabelWrite::record_histogram(gpu::CommandStream& s, const gpu::Buffer& surf
   holders.check_range(0, std::size_t{label_capacity} * 4, "segment/label_histogram output");
   s.fill(holders, 0, 0, std::size_t{label_capacity} * 4);
   if (surfel_count == 0) return;
-  const shader::LabelWriteParams p{glm::mat4(1.0f), glm::vec4(0.0f), 0u, 0u, surfel_count, 0u, label_capacity, 0u, 0u, 0u};
+  const shader::LabelWriteParams p{glm::mat4(1.0f), glm::vec4(0.0f), 0u, 0u, surfel_count, 0u, label_capacity, 0.0f, 0.0f, 0u};
   s.dispatch(histogram_, {gpu::reads(surfels), gpu::reads_writes(holders)}, p, histogram_.groups_for(surfel_count));
 }
 
-void label_write_cpu(std::span<shader::Surfel> surfels, std::span<const std::uint32_t> index,
+void label_write_cpu(std::span<shader::Surfel> surfels, std::span<const std::uint32_t> depth,
                      std::span<const std::uint32_t> frame_labels, const glm::mat4& world_to_camera,
                      glm::vec4 intrinsics, ImageSize size, std::uint32_t label_capacity,
-                     std::uint32_t max_confidence) {
+                     std::uint32_t max_confidence, slam::DepthTolerance visibility) {
   for (std::uint32_t s = 0; s < surfels.size(); ++s) {
     auto& surfel = surfels[s];
     const glm::vec3 q = glm::vec3(world_to_camera * glm::vec4(glm::vec3(surfel.pos_conf), 1.0f));
@@ -49,7 +50,7 @@ void label_write_cpu(std::span<shader::Surfel> surfels, std::span<const std::uin
     const int x = static_cast<int>(std::floor(uv.x + 0.5f)), y = static_cast<int>(std::floor(uv.y + 0.5f));
     if (x < 0 || y < 0 || x >= static_cast<int>(size.width) || y >= static_cast<int>(size.height)) continue;
     const std::size_t i = std::size_t(y) * size.width + x;
-    if (index[i] != s) continue;
+    if (!shader::visible_at(q.z, depth[i], visibility.abs, visibility.rel)) continue;
     std::uint32_t seen = frame_labels[i];
     if (seen >= label_capacity) seen = SEMAP_NO_LABEL;
     const glm::uvec2 next = shader::label_observe(shader::surfel_label_decode(surfel.label_created.x),

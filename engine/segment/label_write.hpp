@@ -6,6 +6,7 @@
 #include "gpu/command_stream.hpp"
 #include "segment/segment_params.hpp"
 #include "slam/image_size.hpp"
+#include "slam/depth_tolerance.hpp"
 #include "slam/slam_params.hpp"
 
 #include <span>
@@ -15,10 +16,11 @@ namespace semap::segment {
 
 class LabelWrite {
 public:
-  explicit LabelWrite(gpu::Context& ctx, std::uint32_t max_confidence = 10);
-  // surfels: the map's live surfels; index: the winning surfel per pixel of a rendering at
-  // world_to_camera with `intrinsics`; frame_labels: per-pixel labels from propagate_labels.
-  void record_write(gpu::CommandStream& s, gpu::Buffer& surfels, std::uint32_t surfel_count, const gpu::Buffer& index,
+  explicit LabelWrite(gpu::Context& ctx, std::uint32_t max_confidence = 10, slam::DepthTolerance visibility = {});
+  // surfels: the map's live surfels; depth: the closest depth per pixel (float bits, 0xFFFFFFFF
+  // empty) of a rendering at world_to_camera with `intrinsics`; frame_labels: per-pixel labels
+  // from propagate_labels.
+  void record_write(gpu::CommandStream& s, gpu::Buffer& surfels, std::uint32_t surfel_count, const gpu::Buffer& depth,
                     const gpu::Buffer& frame_labels, const glm::mat4& world_to_camera, glm::vec4 intrinsics,
                     ImageSize size, std::uint32_t label_capacity) const;
   // holders: label_capacity uints, overwritten.
@@ -27,13 +29,15 @@ public:
 
 private:
   std::uint32_t max_confidence_;
+  slam::DepthTolerance visibility_;
   gpu::TypedKernel<shader::LabelWriteParams> write_, histogram_;
 };
 
-// CPU references (same visibility rule as semantic::surfel_fusion_cpu).
-void label_write_cpu(std::span<shader::Surfel> surfels, std::span<const std::uint32_t> index,
+// CPU references (the same visibility rule).
+void label_write_cpu(std::span<shader::Surfel> surfels, std::span<const std::uint32_t> depth,
                      std::span<const std::uint32_t> frame_labels, const glm::mat4& world_to_camera,
-                     glm::vec4 intrinsics, ImageSize size, std::uint32_t label_capacity, std::uint32_t max_confidence);
+                     glm::vec4 intrinsics, ImageSize size, std::uint32_t label_capacity, std::uint32_t max_confidence,
+                     slam::DepthTolerance visibility = {});
 std::vector<std::uint32_t> label_histogram_cpu(std::span<const shader::Surfel> surfels, std::uint32_t label_capacity);
 
 }  // namespace semap::segment

@@ -9,10 +9,12 @@ namespace semap::shader {
 
 namespace semap::semantic {
 
-SurfelFusion::SurfelFusion(gpu::Context& ctx, std::uint32_t surfel_capacity, std::uint32_t classes, std::uint32_t cell)
+SurfelFusion::SurfelFusion(gpu::Context& ctx, std::uint32_t surfel_capacity, std::uint32_t classes, std::uint32_t cell,
+                           slam::DepthTolerance visibility)
     : capacity_(surfel_capacity),
       classes_(classes),
       cell_(cell),
+      visibility_(visibility),
       update_(ctx, "semantic/surfel_fusion", gpu::linear_workgroup(ctx)),
       compact_(ctx, "semantic/surfel_compact", gpu::linear_workgroup(ctx)),
       class_map_(ctx, "semantic/surfel_class_map", gpu::image_workgroup(ctx)),
@@ -25,18 +27,18 @@ SurfelFusion::SurfelFusion(gpu::Context& ctx, std::uint32_t surfel_capacity, std
 }
 
 void SurfelFusion::record_update(gpu::CommandStream& s, const gpu::Buffer& surfels, std::uint32_t surfel_count,
-                                 const gpu::Buffer& index, const gpu::Buffer& prob, const glm::mat4& world_to_camera,
+                                 const gpu::Buffer& depth, const gpu::Buffer& prob, const glm::mat4& world_to_camera,
                                  glm::vec4 intrinsics, ImageSize size) {
   if (surfel_count > capacity_) throw std::out_of_range("semantic/surfel_fusion: more surfels than its capacity");
   if (surfel_count == 0) return;
   const ImageSize cells{size.width / cell_, size.height / cell_};
-  index.check_range(0, size.pixels() * 4, "semantic/surfel_fusion index");
+  depth.check_range(0, size.pixels() * 4, "semantic/surfel_fusion depth");
   prob.check_range(0, cells.pixels() * classes_ * 4, "semantic/surfel_fusion probabilities");
   surfels.check_range(0, std::size_t{surfel_count} * sizeof(shader::Surfel), "semantic/surfel_fusion surfels");
   const shader::SurfelFusionParams p{world_to_camera, intrinsics, size.width, size.height, cells.width, cells.height,
-                                     classes_, surfel_count, cell_, 0u};
+                                     classes_, surfel_count, cell_, 0u, visibility_.abs, visibility_.rel, 0u, 0u};
   s.dispatch(update_,
-             {gpu::reads(surfels), gpu::reads(index), gpu::reads(prob), gpu::reads_writes(probabilities()),
+             {gpu::reads(surfels), gpu::reads(depth), gpu::reads(prob), gpu::reads_writes(probabilities()),
               gpu::reads_writes(stamps())},
              p, update_.groups_for(surfel_count));
 }
@@ -64,10 +66,10 @@ void SurfelFusion::record_class_map(gpu::CommandStream& s, const gpu::Buffer& in
              p, class_map_.groups_for(size.width, size.height));
 }
 
-void surfel_fusion_cpu(std::span<const shader::Surfel> surfels, std::span<const std::uint32_t> index,
+void surfel_fusion_cpu(std::span<const shader::Surfel> surfels, std::span<const std::uint32_t> depth,
                        std::span<const float> prob, const glm::mat4& world_to_camera, glm::vec4 intrinsics,
                        ImageSize size, std::uint32_t cell, std::uint32_t classes, std::span<float> sp,
-                       std::span<std::uint32_t> stamps) {
+                       std::span<std::uint32_t> stamps, slam::DepthTolerance visibility) {
   const ImageSize cells{size.width / cell, size.height / cell};
   for (std::uint32_t s = 0; s < surfels.size(); ++s) {
     const glm::vec3 q = glm::vec3(world_to_camera * glm::vec4(glm::vec3(surfels[s].pos_conf), 1.0f));
@@ -75,7 +77,7 @@ void surfel_fusion_cpu(std::span<const shader::Surfel> surfels, std::span<const 
     const glm::vec2 uv = shader::project(intrinsics, q);
     const int x = static_cast<int>(std::floor(uv.x + 0.5f)), y = static_cast<int>(std::floor(uv.y + 0.5f));
     if (x < 0 || y < 0 || x >= static_cast<int>(size.width) || y >= static_cast<int>(size.height)) continue;
-    if (index[std::size_t(y) * size.width + x] != s) continue;
+    if (!shader::visible_at(q.z, depth[std::size_t(y) * size.width + x], visibility.abs, visibility.rel)) continue;
     const std::size_t v = std::min<std::uint32_t>(y / cell, cells.height - 1) * cells.width +
                           std::min<std::uint32_t>(x / cell, cells.width - 1);
     const std::uint32_t stamp = surfels[s].label_created.y + 1;

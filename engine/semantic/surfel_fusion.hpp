@@ -9,6 +9,7 @@
 #include "gpu/command_stream.hpp"
 #include "semantic/fusion_params.hpp"
 #include "slam/image_size.hpp"
+#include "slam/depth_tolerance.hpp"
 #include "slam/slam_params.hpp"
 
 #include <span>
@@ -18,12 +19,14 @@ namespace semap::semantic {
 
 class SurfelFusion {
 public:
-  SurfelFusion(gpu::Context& ctx, std::uint32_t surfel_capacity, std::uint32_t classes, std::uint32_t cell = 8);
+  SurfelFusion(gpu::Context& ctx, std::uint32_t surfel_capacity, std::uint32_t classes, std::uint32_t cell = 8,
+               slam::DepthTolerance visibility = {});
 
-  // surfels: the map's live surfels (surfel_count of them); index: the index image rendered at
-  // world_to_camera with `intrinsics` (size = W × H); prob: S̃ as N × cells.
+  // surfels: the map's live surfels (surfel_count of them); depth: the closest depth per pixel
+  // (float bits, 0xFFFFFFFF empty) rendered at world_to_camera with `intrinsics` (W × H);
+  // prob: S̃ as N × cells.
   void record_update(gpu::CommandStream& s, const gpu::Buffer& surfels, std::uint32_t surfel_count,
-                     const gpu::Buffer& index, const gpu::Buffer& prob, const glm::mat4& world_to_camera,
+                     const gpu::Buffer& depth, const gpu::Buffer& prob, const glm::mat4& world_to_camera,
                      glm::vec4 intrinsics, ImageSize size);
   // After the map compacted: entries follow remap (slam::SurfelMap::remap(), remap_count()).
   void record_compact(gpu::CommandStream& s, const gpu::Buffer& remap, std::uint32_t remap_count);
@@ -38,6 +41,7 @@ public:
 
 private:
   std::uint32_t capacity_, classes_, cell_;
+  slam::DepthTolerance visibility_;
   gpu::TypedKernel<shader::SurfelFusionParams> update_;
   gpu::TypedKernel<shader::LabelUpdateParams> compact_;
   gpu::TypedKernel<shader::LabelRenderParams> class_map_;
@@ -47,9 +51,9 @@ private:
 };
 
 // CPU reference (same visibility and stamp rules). surfel_prob: surfels × N, stamps: surfels.
-void surfel_fusion_cpu(std::span<const shader::Surfel> surfels, std::span<const std::uint32_t> index,
+void surfel_fusion_cpu(std::span<const shader::Surfel> surfels, std::span<const std::uint32_t> depth,
                        std::span<const float> prob, const glm::mat4& world_to_camera, glm::vec4 intrinsics,
                        ImageSize size, std::uint32_t cell, std::uint32_t classes, std::span<float> surfel_prob,
-                       std::span<std::uint32_t> stamps);
+                       std::span<std::uint32_t> stamps, slam::DepthTolerance visibility = {});
 
 }  // namespace semap::semantic

@@ -13,6 +13,13 @@ SEMAP_FN vec2 project(vec4 intrinsics, vec3 p) {
   return vec2(intrinsics.x * p.x / p.z + intrinsics.z, intrinsics.y * p.y / p.z + intrinsics.w);
 }
 
+// Whether a point at camera depth z is visible against the rendered (closest) depth at its
+// pixel: within tol_abs + tol_rel · z behind it. rendered_bits: float bits, 0xFFFFFFFF empty.
+SEMAP_FN bool visible_at(float z, uint rendered_bits, float tol_abs, float tol_rel) {
+  if (rendered_bits == 0xFFFFFFFFu) return false;
+  return z <= uintBitsToFloat(rendered_bits) + tol_abs + tol_rel * z;
+}
+
 // Intrinsics of the next pyramid level (half resolution, pixel centres at integer coordinates).
 SEMAP_FN vec4 half_intrinsics(vec4 k) {
   return vec4(0.5f * k.x, 0.5f * k.y, 0.5f * (k.z + 0.5f) - 0.5f, 0.5f * (k.w + 0.5f) - 0.5f);

@@ -44,6 +44,10 @@ struct SurfelFusionParams {  // semantic/surfel_fusion (the per-surfel baseline)
   uint surfel_count;
   uint cell;           // W / cells_x
   uint pad0;
+  float depth_tol_abs;  // visibility: within depth_tol_abs + depth_tol_rel · z of the rendered depth
+  float depth_tol_rel;
+  uint pad1;
+  uint pad2;
 };
 
 #endif

@@ -41,9 +41,9 @@ struct LabelWriteParams {  // segment/label_write, segment/label_histogram
   uint surfel_count;
   uint max_confidence;    // cap of a surfel's label confidence
   uint label_capacity;
+  float depth_tol_abs;    // a surfel is visible where it lies within depth_tol_abs + depth_tol_rel · z
+  float depth_tol_rel;    //   of the rendered (closest) depth at its projection
   uint pad0;
-  uint pad1;
-  uint pad2;
 };
 
 #endif

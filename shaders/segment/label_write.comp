@@ -1,6 +1,7 @@
 #version 450
 // Surfels take their frame segment's label during fusion (DESIGN.md "Segments and labels"):
-// every surfel that wins the index image at its own projection observes the frame label of that
+// every surfel visible at the current pose (within a depth tolerance of the rendered closest
+// depth at its projection, common/camera.glsl visible_at) observes the frame label of that
 // pixel (label propagation's result) and updates its label and label confidence
 // (common/label.glsl label_observe). One invocation per surfel, so no two pixels race on one
 // surfel. Label and confidence live in label_created.x (label + 1) and label_created.z.
@@ -11,7 +12,7 @@
 
 layout(local_size_x_id = 0) in;
 layout(std430, binding = 0) buffer Surfels { Surfel surfels[]; };
-layout(std430, binding = 1) readonly buffer IndexIn { uint index_in[]; };
+layout(std430, binding = 1) readonly buffer DepthIn { uint depth_in[]; };  // rendered depth (float bits)
 layout(std430, binding = 2) readonly buffer FrameLabels { uint frame_labels[]; };
 layout(push_constant) uniform Push { LabelWriteParams p; };
 
@@ -25,7 +26,7 @@ void main() {
   const int x = int(floor(uv.x + 0.5f)), y = int(floor(uv.y + 0.5f));
   if (x < 0 || y < 0 || x >= int(p.width) || y >= int(p.height)) return;
   const uint i = uint(y) * p.width + uint(x);
-  if (index_in[i] != s) return;
+  if (!visible_at(q.z, depth_in[i], p.depth_tol_abs, p.depth_tol_rel)) return;
   uint seen = frame_labels[i];
   if (seen >= p.label_capacity) seen = SEMAP_NO_LABEL;
   const uvec2 next = label_observe(surfel_label_decode(surfel.label_created.x), surfel.label_created.z, seen,

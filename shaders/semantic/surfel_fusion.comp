@@ -1,6 +1,6 @@
 #version 450
-// The per-surfel baseline (SemanticFusion): every surfel visible at the current pose (it wins
-// the index image at its own projection) multiplies its N class probabilities by the CNN's
+// The per-surfel baseline (SemanticFusion): every surfel visible at the current pose (within a
+// depth tolerance of the rendered closest depth at its projection) multiplies its N class probabilities by the CNN's
 // output at that pixel's cell and renormalises. One invocation per surfel, so each surfel is
 // updated once per frame without races. Storage: surfels × N floats, which is what the
 // segment-wise method avoids. A slot's stamp (creation frame + 1 of the surfel whose
@@ -12,7 +12,7 @@
 
 layout(local_size_x_id = 0) in;
 layout(std430, binding = 0) readonly buffer Surfels { Surfel surfels[]; };
-layout(std430, binding = 1) readonly buffer IndexIn { uint index_in[]; };
+layout(std430, binding = 1) readonly buffer DepthIn { uint depth_in[]; };  // rendered depth (float bits)
 layout(std430, binding = 2) readonly buffer Prob { float prob[]; };  // S̃: N × cells (NCHW)
 layout(std430, binding = 3) buffer SurfelProb { float surfel_prob[]; };  // surfel × N
 layout(std430, binding = 4) buffer Stamps { uint stamps[]; };
@@ -27,7 +27,7 @@ void main() {
   const vec2 uv = project(p.intrinsics, q);
   const int x = int(floor(uv.x + 0.5f)), y = int(floor(uv.y + 0.5f));
   if (x < 0 || y < 0 || x >= int(p.width) || y >= int(p.height)) return;
-  if (index_in[uint(y) * p.width + uint(x)] != s) return;  // hidden or not the pixel's winner
+  if (!visible_at(q.z, depth_in[uint(y) * p.width + uint(x)], p.depth_tol_abs, p.depth_tol_rel)) return;
   const uint cells = p.cells_x * p.cells_y;
   const uint cell = min(uint(y) / p.cell, p.cells_y - 1u) * p.cells_x + min(uint(x) / p.cell, p.cells_x - 1u);
   const uint stamp = surfel.label_created.y + 1u;

@@ -3,6 +3,7 @@
 #include "support/compare.hpp"
 #include "support/gpu_fixture.hpp"
 
+#include <bit>
 #include <cmath>
 #include <random>
 
@@ -82,7 +83,8 @@ TEST_F(GpuTest, PerSurfelBaselineMatchesReferenceAndSkipsHiddenSurfels) {
   const ImageSize size{64, 48};
   const glm::vec4 k{60.0f, 60.0f, 31.5f, 23.5f};
   std::vector<shader::Surfel> surfels;
-  std::vector<std::uint32_t> index(size.pixels(), 0xFFFFFFFFu);
+  std::vector<std::uint32_t> index(size.pixels(), 0xFFFFFFFFu);  // the front surfel per pixel
+  std::vector<std::uint32_t> depth(size.pixels(), 0xFFFFFFFFu);  // its depth: the rendered depth
   std::mt19937 rng(2);
   // One surfel at most pixels; every 7th pixel also has a hidden one behind it.
   for (std::uint32_t y = 0; y < size.height; ++y)
@@ -92,6 +94,7 @@ TEST_F(GpuTest, PerSurfelBaselineMatchesReferenceAndSkipsHiddenSurfels) {
       shader::Surfel s{};
       s.pos_conf = glm::vec4(shader::back_project(k, float(x), float(y), z), 1.0f);
       index[std::size_t{y} * size.width + x] = static_cast<std::uint32_t>(surfels.size());
+      depth[std::size_t{y} * size.width + x] = std::bit_cast<std::uint32_t>(s.pos_conf.z);
       surfels.push_back(s);
       if ((y * size.width + x) % 7 == 0) {
         s.pos_conf = glm::vec4(shader::back_project(k, float(x), float(y), z + 0.5f), 1.0f);
@@ -100,10 +103,10 @@ TEST_F(GpuTest, PerSurfelBaselineMatchesReferenceAndSkipsHiddenSurfels) {
     }
   const auto count = static_cast<std::uint32_t>(surfels.size());
   TypedBuffer<shader::Surfel> sb(ctx(), count, "surfels");
-  TypedBuffer<std::uint32_t> ib(ctx(), index.size(), "index");
+  TypedBuffer<std::uint32_t> db(ctx(), depth.size(), "depth");
   TypedBuffer<float> prob(ctx(), 8 * 6 * kClasses, "prob");
   sb.upload(surfels);
-  ib.upload(index);
+  db.upload(depth);
   SurfelFusion fusion(ctx(), count + 100, kClasses);
   std::vector<float> expected(std::size_t{count + 100} * kClasses, 0.0f);
   std::vector<std::uint32_t> stamps(count + 100, 0);
@@ -113,10 +116,10 @@ TEST_F(GpuTest, PerSurfelBaselineMatchesReferenceAndSkipsHiddenSurfels) {
     const auto p = random_softmax(8 * 6, 40 + frame);
     prob.upload(p);
     s.begin();
-    fusion.record_update(s, sb, count, ib, prob, identity, k, size);
+    fusion.record_update(s, sb, count, db, prob, identity, k, size);
     s.submit();
     s.wait();
-    surfel_fusion_cpu(surfels, index, p, identity, k, size, 8, kClasses, expected, stamps);
+    surfel_fusion_cpu(surfels, depth, p, identity, k, size, 8, kClasses, expected, stamps);
   }
   const auto got = fusion.probabilities().download();
   EXPECT_TRUE(test::all_close(got, expected, 1e-6f, 1e-4f));

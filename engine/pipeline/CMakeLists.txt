@@ -1,0 +1,2 @@
+target_sources(semap PRIVATE
+  semantic_mapping.cpp)
