@@ -1,4 +1,5 @@
 semap_add_test(test_slam
+  export_test.cpp
   filters_test.cpp
   preprocess_test.cpp
   surfel_test.cpp
