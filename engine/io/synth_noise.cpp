@@ -48,6 +48,7 @@ cv::Mat kinect_depth(const cv::Mat& clean, const cv::Mat& incidence_cos, const c
   cv::Mat out(h, w, CV_32FC1, cv::Scalar(0));
   const float fb = fx * m.baseline;               // disparity (pixels) times depth at this resolution
   const float fb8_640 = 8.0f * fb * (640.0f / float(w));  // in 1/8 pixel at the sensor's 640 columns
+  const int subsamples = std::clamp(static_cast<int>(std::lround(640.0 / w)), 1, 4);  // sensor pixels per pixel, per axis
   // Projector shadow: the projector sits beside the camera (+x); the point at x with depth d is
   // hidden from it when some nearer surface at x + s has fb (1/q - 1/d) >= s. With
   // reach(x) = max over s >= 1 of (fb / z[x + s] - s), that is reach(x) >= fb / d, and
@@ -68,6 +69,21 @@ cv::Mat kinect_depth(const cv::Mat& clean, const cv::Mat& incidence_cos, const c
     const float bottom = at(ix, iy + 1) + (at(ix + 1, iy + 1) - at(ix, iy + 1)) * tx;
     const float v = top + (bottom - top) * ty;
     return v;
+  };
+  // Unit-variance noise correlated over about `window` sensor pixels (a Kinect matches 9x9
+  // windows), as normals on a lattice blended bilinearly and renormalised by the blend weights
+  // so the variance stays 1. With it and the sensor-pixel averaging below, geometric edges
+  // (segment/geometric_edges defaults) cover 43% of seed 5's first frame instead of 83%;
+  // noise-free it is 7%, and a real 7-Scenes frame (100) at 320x240 shows 26%.
+  constexpr int window = 12;
+  auto correlated = [&](int sx, int sy) {
+    const float gx = float(sx) / window, gy = float(sy) / window;
+    const int ix = int(gx), iy = int(gy);
+    const float tx = gx - float(ix), ty = gy - float(iy);
+    const float w00 = (1 - tx) * (1 - ty), w10 = tx * (1 - ty), w01 = (1 - tx) * ty, w11 = tx * ty;
+    auto g = [&](int a, int b) { return hashed_normal(seed ^ 0xc0ffeeull, std::uint64_t(b) * 100003u + std::uint64_t(a), 6); };
+    const float v = w00 * g(ix, iy) + w10 * g(ix + 1, iy) + w01 * g(ix, iy + 1) + w11 * g(ix + 1, iy + 1);
+    return v / std::sqrt(w00 * w00 + w10 * w10 + w01 * w01 + w11 * w11);
   };
   for (int y = 0; y < h; ++y) {
     const float* z = clean.ptr<float>(y);
@@ -103,15 +119,25 @@ cv::Mat kinect_depth(const cv::Mat& clean, const cv::Mat& incidence_cos, const c
         if (u < m.edge_dropout) continue;
         if (u < m.edge_dropout + 0.5f * (1.0f - m.edge_dropout)) surface = other;
       }
-      // Axial noise, partly correlated over 2x2 blocks as the sensor's matching window is.
+      // Axial noise, mostly correlated over the sensor's block-matching window (neighbouring
+      // pixels share most of it), and disparity quantised at the sensor's 640 columns. Below that resolution each
+      // pixel averages its sensor pixels (subsamples² of them), as a real 640x480 frame halved
+      // by the frame sources does: without it, independent noise and 1/8-pixel disparity steps
+      // at 320x240 make normals far rougher than a real Kinect's (geometric edges on most pixels).
       const float sigma = 0.0012f + 0.0019f * (surface - 0.4f) * (surface - 0.4f);
-      const float n = 0.8f * hashed_normal(seed, px, 5) +
-                      0.6f * hashed_normal(seed, std::uint64_t(y / 2) * 100003u + std::uint64_t(x / 2), 6);
-      float noisy = surface + sigma * n;
-      if (m.quantise) {
-        const float disparity = std::round(fb8_640 / noisy);
-        noisy = disparity > 0.0f ? fb8_640 / disparity : 0.0f;
+      float sum = 0.0f;
+      for (int s = 0; s < subsamples * subsamples; ++s) {
+        const int sx = x * subsamples + s % subsamples, sy = y * subsamples + s / subsamples;
+        const std::uint64_t sensor_px = std::uint64_t(sy) * std::uint64_t(w * subsamples) + std::uint64_t(sx);
+        const float n = 0.45f * hashed_normal(seed, sensor_px, 5) + 0.89f * correlated(sx, sy);
+        float noisy = surface + sigma * n;
+        if (m.quantise) {
+          const float disparity = std::round(fb8_640 / noisy);
+          noisy = disparity > 0.0f ? fb8_640 / disparity : 0.0f;
+        }
+        sum += noisy;
       }
+      const float noisy = sum / float(subsamples * subsamples);
       out.at<float>(y, x) = noisy <= m.max_range ? noisy : 0.0f;
     }
   }

@@ -156,11 +156,6 @@ TEST(Synth, KinectModel) {
         ASSERT_LE(z, 4.5f) << "no depth past the maximum range";
         ASSERT_GE(z, 0.39f);
         ASSERT_NE(r.labels.at<std::uint8_t>(y, x), 0);
-        // Quantised: fb8 / z is an integer disparity.
-        const double d = fb8 / z;
-        if (checked++ < 5000) {
-          ASSERT_NEAR(d, std::round(d), 2e-3 * d);
-        }
         const bool window_glass = src.room().faces[std::size_t(r.face.at<std::int32_t>(y, x))].no_depth;
         ASSERT_FALSE(window_glass) << "a reading on window glass";
         // Axial noise, measured away from discontinuities (where pixels may take the other side).
@@ -172,6 +167,22 @@ TEST(Synth, KinectModel) {
         if (c > 3.0f) err_far += std::abs(z - c), ++n_far;
       }
   }
+  // Quantised at the sensor's resolution: at 640x480 fb8 / z is an integer disparity (at
+  // 320x240 a pixel averages its four sensor pixels, as a halved real frame does).
+  SynthOptions full = o;
+  full.width = 640;
+  full.height = 480;
+  const SyntheticSource sensor(full);
+  const auto r640 = sensor.render_frame(100);
+  for (int y = 0; y < r640.depth.rows && checked < 5000; ++y)
+    for (int x = 0; x < r640.depth.cols && checked < 5000; ++x) {
+      const float z = r640.depth.at<float>(y, x);
+      if (z <= 0) continue;
+      const double d = fb8 / z;
+      ++checked;
+      ASSERT_NEAR(d, std::round(d), 2e-3 * d) << x << "," << y;
+    }
+  EXPECT_EQ(checked, 5000u);
   // Most pixels return depth; some are lost to range, edges, shadows and glass.
   EXPECT_GT(double(valid), 0.6 * double(clean_valid));
   EXPECT_LT(double(valid), 0.99 * double(clean_valid));
