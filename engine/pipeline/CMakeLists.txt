@@ -1,2 +1,3 @@
 target_sources(semap PRIVATE
+  pipeline.cpp
   semantic_mapping.cpp)

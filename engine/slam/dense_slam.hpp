@@ -58,6 +58,7 @@ public:
   const gpu::StageStatistics& stage_statistics() const { return stats_; }
   SurfelMap& map() { return map_; }
   const RenderTarget& model() const { return model_; }  // rendered at the last fused pose
+  const Preprocess& preprocess() const { return preprocess_; }  // the last frame's maps (level 0: full size)
   const SlamConfig& config() const { return config_; }
   gpu::Context& context() { return ctx_; }
 

@@ -1,2 +1,4 @@
 semap_add_test(test_pipeline
   semantic_mapping_test.cpp)
+semap_add_test(test_pipeline_run
+  pipeline_test.cpp)

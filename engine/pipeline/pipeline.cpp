@@ -1,0 +1,95 @@
+#include "pipeline/pipeline.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace semap::pipeline {
+namespace {
+
+glm::vec4 as_vec4(const io::Intrinsics& k) { return {k.fx, k.fy, k.cx, k.cy}; }
+
+std::size_t choose_cnn_queue(const gpu::Context& ctx, bool separate) {
+  return separate && ctx.queues().size() > 1 ? 1 : 0;
+}
+
+}  // namespace
+
+glm::mat4 to_glm(const Eigen::Isometry3d& pose) {
+  glm::mat4 m;
+  const Eigen::Matrix4f e = pose.matrix().cast<float>();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m[c][r] = e(r, c);
+  return m;
+}
+
+Pipeline::Pipeline(gpu::Context& ctx, const io::Intrinsics& k, PipelineConfig config,
+                   const Eigen::Isometry3d& initial_pose)
+    : ctx_(ctx),
+      config_(config),
+      size_{static_cast<std::uint32_t>(k.width), static_cast<std::uint32_t>(k.height)},
+      intrinsics_(as_vec4(k)),
+      slam_(ctx, size_, intrinsics_, config.slam, initial_pose),
+      network_(ctx, cnn::load_model(config.model)),
+      semantic_(ctx, size_, intrinsics_, config.slam.map.capacity, config.semantic),
+      cnn_queue_(choose_cnn_queue(ctx, config.separate_queues)),
+      cnn_stream_(ctx, cnn_queue_),
+      cnn_stats_(config.slam.warmup_frames) {
+  const auto in = network_.model().input_shape();
+  const auto out = network_.model().output_shape();
+  if (in.w != size_.width || in.h != size_.height)
+    throw std::invalid_argument("pipeline: the network takes " + std::to_string(in.w) + "x" + std::to_string(in.h) +
+                                " images, the sequence is processed at " + std::to_string(size_.width) + "x" +
+                                std::to_string(size_.height));
+  if (out.c != config.semantic.classes || out.w * config.semantic.cell != size_.width)
+    throw std::invalid_argument("pipeline: the network's output (" + std::to_string(out.c) + " x " +
+                                std::to_string(out.w) + "x" + std::to_string(out.h) +
+                                ") does not match the semantic configuration");
+}
+
+FrameReport Pipeline::process(const io::Frame& frame, const std::optional<Eigen::Isometry3d>& known_pose) {
+  if (frame.rgb.cols != int(size_.width) || frame.rgb.rows != int(size_.height) || frame.rgb.type() != CV_8UC3 ||
+      frame.depth.cols != int(size_.width) || frame.depth.rows != int(size_.height) || frame.depth.type() != CV_32FC1)
+    throw std::invalid_argument("pipeline: frame '" + frame.name + "' is not " + std::to_string(size_.width) + "x" +
+                                std::to_string(size_.height) + " RGB8 + float depth");
+  const auto t0 = std::chrono::steady_clock::now();
+  // CNN first: on a second queue it runs while SLAM works (paper Fig. 2, the concurrent branch).
+  const cv::Mat rgb = frame.rgb.isContinuous() ? frame.rgb : frame.rgb.clone();
+  network_.rgb8().write(std::span(reinterpret_cast<const std::byte*>(rgb.data), rgb.total() * 3));
+  cnn_stream_.begin();
+  cnn_stream_.begin_stage("cnn");
+  network_.record_from_rgb8(cnn_stream_);
+  cnn_stream_.end_stage();
+  cnn_stream_.submit();
+
+  const cv::Mat depth = frame.depth.isContinuous() ? frame.depth : frame.depth.clone();
+  const std::span<const float> depth_m(depth.ptr<float>(), depth.total());
+  const auto rgba = slam::pack_rgba({rgb.data, rgb.total() * 3});
+  const auto result = slam_.process(depth_m, rgba, known_pose);
+
+  cnn_stream_.wait();
+  cnn_stats_.add_frame(cnn_stream_.timings());
+  semantic_.process(slam_.preprocess().level(0), network_.output(), network_.labels(), slam_.map(),
+                    glm::inverse(to_glm(result.pose)), result.fused);
+
+  FrameReport report;
+  report.frame = frame.index;
+  report.pose = result.pose;
+  report.tracked = result.tracked;
+  report.fused = result.fused;
+  report.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  reports_.push_back(report);
+  return report;
+}
+
+std::vector<std::uint8_t> Pipeline::class_map(const Eigen::Isometry3d& camera_to_world) {
+  return semantic_.class_map(slam_.map(), glm::inverse(to_glm(camera_to_world)));
+}
+
+std::map<std::string, double> Pipeline::stage_medians() const {
+  auto all = slam_.stage_statistics().medians_ms();
+  for (const auto& [name, ms] : cnn_stats_.medians_ms()) all[name] = ms;
+  for (const auto& [name, ms] : semantic_.stage_statistics().medians_ms()) all[name] = ms;
+  return all;
+}
+
+}  // namespace semap::pipeline

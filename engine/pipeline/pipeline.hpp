@@ -1,0 +1,74 @@
+// The per-frame flow of DESIGN.md as one object a program embeds: dense SLAM, the Low-Res Net
+// and the semantic mapping (segment-wise fusion or one of the comparison modes) on every frame.
+// The CNN is recorded on its own queue when the device offers a second compute queue, so it
+// runs while SLAM tracks and fuses (the paper's concurrent branches); with one queue the two
+// are submitted one after the other on it.
+#pragma once
+
+#include "cnn/embedded_model.hpp"
+#include "cnn/network.hpp"
+#include "gpu/stage_statistics.hpp"
+#include "io/frame_source.hpp"
+#include "pipeline/semantic_mapping.hpp"
+#include "slam/dense_slam.hpp"
+
+#include <Eigen/Geometry>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+
+namespace semap::pipeline {
+
+struct PipelineConfig {
+  slam::SlamConfig slam{};
+  SemanticConfig semantic{};
+  std::filesystem::path model;  // .onnx; empty: the shipped (embedded) model
+  bool separate_queues = true;  // CNN on a second queue when the device has one
+};
+
+struct FrameReport {
+  std::size_t frame = 0;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // camera-to-world
+  bool tracked = false, fused = false;
+  double wall_ms = 0;
+};
+
+class Pipeline {
+public:
+  Pipeline(gpu::Context& ctx, const io::Intrinsics& intrinsics, PipelineConfig config = {},
+           const Eigen::Isometry3d& initial_pose = Eigen::Isometry3d::Identity());
+
+  // One frame (rgb CV_8UC3 RGB, depth CV_32F metres at the pipeline's size). known_pose: fuse at
+  // it instead of the tracked pose (mapping with ground-truth poses).
+  FrameReport process(const io::Frame& frame, const std::optional<Eigen::Isometry3d>& known_pose = std::nullopt);
+
+  // The class per pixel (0 unknown) seen from camera_to_world, as the evaluation protocol reads it.
+  std::vector<std::uint8_t> class_map(const Eigen::Isometry3d& camera_to_world);
+
+  slam::DenseSlam& slam() { return slam_; }
+  cnn::Network& network() { return network_; }
+  SemanticMapping& semantic() { return semantic_; }
+  ImageSize size() const { return size_; }
+  bool two_queues() const { return cnn_queue_ != 0; }
+  // Median GPU ms per stage over frames (SLAM, CNN and semantic stages, after warm-up).
+  std::map<std::string, double> stage_medians() const;
+  const std::vector<FrameReport>& reports() const { return reports_; }
+
+private:
+  gpu::Context& ctx_;
+  PipelineConfig config_;
+  ImageSize size_;
+  glm::vec4 intrinsics_;
+  slam::DenseSlam slam_;
+  cnn::Network network_;
+  SemanticMapping semantic_;
+  std::size_t cnn_queue_;
+  gpu::CommandStream cnn_stream_;
+  gpu::StageStatistics cnn_stats_;
+  std::vector<FrameReport> reports_;
+};
+
+glm::mat4 to_glm(const Eigen::Isometry3d& pose);  // column-major, as the shaders read it
+
+}  // namespace semap::pipeline
