@@ -10,6 +10,8 @@
 #include "cnn/onnx_model.hpp"
 #include "onnx_builder.hpp"
 
+#include "bench_context.hpp"
+
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
@@ -26,14 +28,7 @@ namespace {
 
 using namespace semap;
 
-gpu::Context& context() {
-  static auto ctx = [] {
-    auto c = std::make_unique<gpu::Context>();
-    std::fprintf(stderr, "device: %s\n", c->info().name.c_str());
-    return c;
-  }();
-  return *ctx;
-}
+using bench::context;
 
 std::vector<float> random_floats(std::size_t n, std::uint32_t seed = 42) {
   std::mt19937 rng(seed);

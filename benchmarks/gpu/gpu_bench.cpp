@@ -6,7 +6,9 @@
 #include "gpu/reduce.hpp"
 #include "slam/normal_map.hpp"
 #include "slam/vertex_map.hpp"
-#include "process_time.hpp"
+#include "bench_timing.hpp"
+
+#include "bench_context.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -19,14 +21,7 @@ namespace {
 
 using namespace semap;
 
-gpu::Context& context() {
-  static auto ctx = [] {
-    auto c = std::make_unique<gpu::Context>();
-    std::fprintf(stderr, "device: %s\n", c->info().name.c_str());
-    return c;
-  }();
-  return *ctx;
-}
+using bench::context;
 
 std::vector<float> random_floats(std::size_t n) {
   std::mt19937 rng(42);
@@ -36,13 +31,7 @@ std::vector<float> random_floats(std::size_t n) {
   return v;
 }
 
-// GPU time of the last submission's stage "work" as a counter beside the wall-clock time,
-// and the process CPU time per iteration since `cpu_start`.
-void add_gpu_ms(benchmark::State& state, const gpu::CommandStream& s, double& total, double cpu_start) {
-  for (const auto& t : s.timings()) total += t.ms;
-  state.counters["gpu_ms"] = benchmark::Counter(total, benchmark::Counter::kAvgIterations);
-  state.counters["cpu_ms"] = benchmark::Counter(bench::process_cpu_ms() - cpu_start, benchmark::Counter::kAvgIterations);
-}
+using bench::run_timed;
 
 constexpr std::uint32_t kIcpRow = 29;  // 21 + 6 + residual + count: the ICP normal equations
 
@@ -54,17 +43,7 @@ void BM_ReduceGpu(benchmark::State& state) {
   in.upload(data);
   gpu::Reduce reduce(ctx, kIcpRow);
   gpu::CommandStream s(ctx);
-  double gpu_total = 0;
-  const double cpu_start = bench::process_cpu_ms();
-  for (auto _ : state) {
-    s.begin();
-    s.begin_stage("work");
-    reduce.record(s, in, rows, out);
-    s.end_stage();
-    s.submit();
-    s.wait();
-    add_gpu_ms(state, s, gpu_total, cpu_start);
-  }
+  run_timed(state, s, [&](auto& st) { reduce.record(st, in, rows, out); });
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * data.size() * 4);
 }
 BENCHMARK(BM_ReduceGpu)->Arg(320 * 240)->Arg(640 * 480)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -94,18 +73,10 @@ void BM_VertexNormalGpu(benchmark::State& state) {
   slam::VertexMap vm(ctx);
   slam::NormalMap nm(ctx);
   gpu::CommandStream s(ctx);
-  double gpu_total = 0;
-  const double cpu_start = bench::process_cpu_ms();
-  for (auto _ : state) {
-    s.begin();
-    s.begin_stage("work");
-    vm.record(s, depth, v, size, k);
-    nm.record(s, v, n, size);
-    s.end_stage();
-    s.submit();
-    s.wait();
-    add_gpu_ms(state, s, gpu_total, cpu_start);
-  }
+  run_timed(state, s, [&](auto& st) {
+    vm.record(st, depth, v, size, k);
+    nm.record(st, v, n, size);
+  });
 }
 BENCHMARK(BM_VertexNormalGpu)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -133,18 +104,11 @@ void BM_CopyCompute(benchmark::State& state) {
   a.fill_bytes(1);
   gpu::TypedKernel<CopyPush> copy(ctx, "gpu/copy", gpu::linear_workgroup(ctx));
   const auto n = static_cast<std::uint32_t>(kCopyBytes / 16);
+  // Rows of 4096 groups (gpu/copy's 2-D grid): the count exceeds maxComputeWorkGroupCount[0].
+  const std::uint32_t per_row = 4096 * copy.workgroup().x;
+  const gpu::Groups groups{4096, (n + per_row - 1) / per_row, 1};
   gpu::CommandStream s(ctx);
-  double gpu_total = 0;
-  const double cpu_start = bench::process_cpu_ms();
-  for (auto _ : state) {
-    s.begin();
-    s.begin_stage("work");
-    s.dispatch(copy, {gpu::reads(a), gpu::writes(b)}, CopyPush{n}, {4096, (n / 64 + 4095) / 4096, 1});
-    s.end_stage();
-    s.submit();
-    s.wait();
-    add_gpu_ms(state, s, gpu_total, cpu_start);
-  }
+  run_timed(state, s, [&](auto& st) { st.dispatch(copy, {gpu::reads(a), gpu::writes(b)}, CopyPush{n}, groups); });
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * kCopyBytes));
 }
 BENCHMARK(BM_CopyCompute)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -154,17 +118,7 @@ void BM_CopyTransfer(benchmark::State& state) {
   gpu::Buffer a(ctx, kCopyBytes, "a"), b(ctx, kCopyBytes, "b");
   a.fill_bytes(1);
   gpu::CommandStream s(ctx);
-  double gpu_total = 0;
-  const double cpu_start = bench::process_cpu_ms();
-  for (auto _ : state) {
-    s.begin();
-    s.begin_stage("work");
-    s.copy(a, b);
-    s.end_stage();
-    s.submit();
-    s.wait();
-    add_gpu_ms(state, s, gpu_total, cpu_start);
-  }
+  run_timed(state, s, [&](auto& st) { st.copy(a, b); });
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * kCopyBytes));
 }
 BENCHMARK(BM_CopyTransfer)->Unit(benchmark::kMillisecond)->UseRealTime();

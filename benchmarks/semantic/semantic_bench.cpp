@@ -13,7 +13,9 @@
 #include "semantic/surfel_fusion.hpp"
 #include "slam/normal_map.hpp"
 #include "slam/vertex_map.hpp"
-#include "process_time.hpp"
+#include "bench_timing.hpp"
+
+#include "bench_context.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -36,14 +38,7 @@ constexpr ImageSize kCells{40, 30};
 constexpr std::uint32_t kClasses = 14;
 const glm::vec4 kIntrinsics{262.5f, 262.5f, 159.5f, 119.5f};
 
-gpu::Context& context() {
-  static auto ctx = [] {
-    auto c = std::make_unique<gpu::Context>();
-    std::fprintf(stderr, "device: %s\n", c->info().name.c_str());
-    return c;
-  }();
-  return *ctx;
-}
+using bench::context;
 
 // A room-like depth frame: a floor, a back wall and boxes, so edges and segments are realistic.
 std::vector<float> room_depth() {
@@ -59,22 +54,7 @@ std::vector<float> room_depth() {
   return d;
 }
 
-template <typename Record>
-void run_timed(benchmark::State& state, gpu::CommandStream& s, Record record) {
-  double gpu_ms = 0;
-  const double cpu_start = bench::process_cpu_ms();
-  for (auto _ : state) {
-    s.begin();
-    s.begin_stage("work");
-    record(s);
-    s.end_stage();
-    s.submit();
-    s.wait();
-    for (const auto& t : s.timings()) gpu_ms += t.ms;
-  }
-  state.counters["gpu_ms"] = benchmark::Counter(gpu_ms, benchmark::Counter::kAvgIterations);
-  state.counters["cpu_ms"] = benchmark::Counter(bench::process_cpu_ms() - cpu_start, benchmark::Counter::kAvgIterations);
-}
+using bench::run_timed;
 
 struct Frame {
   gpu::TypedBuffer<glm::vec4> vertices, normals;

@@ -109,7 +109,8 @@ void run_sequence(benchmark::State& state, const Sequence& seq, bool open3d) {
                   << r.tracking.inlier_ratio << " rms " << r.tracking.rms_m << " cond " << r.tracking.condition
                   << " it " << r.tracking.iterations << " surfels " << slam.map().counts().surfels << " err "
                   << (f.gt ? (f.gt->translation() - r.pose.translation()).norm() : -1.0) << " track err "
-                  << (f.gt ? (f.gt->translation() - r.tracking.pose.translation()).norm() : -1.0) << "\n";
+                  << (f.gt ? (f.gt->translation() - r.tracking.pose.translation()).norm() : -1.0) << " rot err "
+                  << (f.gt ? Eigen::AngleAxisd((f.gt->inverse() * r.pose).linear()).angle() * 57.2958 : -1.0) << "\n";
       if (f.gt) gt.push_back({f.timestamp, *f.gt});
     }
     const auto e = exporter::evaluate(gt, est);

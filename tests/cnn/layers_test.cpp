@@ -28,15 +28,6 @@ Layer random_layer(LayerOp op, std::uint32_t in_c, std::uint32_t out_c, std::uin
   return l;
 }
 
-template <typename Record>
-void run(gpu::Context& ctx, Record record) {
-  gpu::CommandStream s(ctx);
-  s.begin();
-  record(s);
-  s.submit();
-  s.wait();
-}
-
 struct ConvCase {
   std::uint32_t in_c, out_c, k, stride, pad, h, w;
   bool relu, residual;
@@ -70,7 +61,7 @@ TEST_P(ConvTest, MatchesCpuForEveryBlocking) {
                                       << " channels " << b.channels);
     Conv2d conv(ctx(), l, in, out, b);
     yb.poison();
-    run(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb)); });
+    test::run_once(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb)); });
     EXPECT_TRUE(test::all_close(yb.download(), expected, 1e-4f, 1e-4f));
   }
 }
@@ -91,7 +82,7 @@ TEST_P(ConvTest, HalfWeightsMatchCpuWithRoundedWeights) {
   rb.upload(r);
   yb.poison();
   Conv2d conv(ctx(), l, in, out, {ConvKernel::uniform, 8, 8, 64, true, true});
-  run(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb)); });
+  test::run_once(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb)); });
   const auto y = yb.download();
   EXPECT_TRUE(test::all_close(y, conv2d_cpu(x, in, rounded, out, res), 1e-4f, 1e-4f));
   EXPECT_FALSE(test::all_close(y, conv2d_cpu(x, in, l, out, res), 1e-6f, 1e-6f)) << "weights were not rounded";
@@ -125,7 +116,7 @@ TEST_P(ConvTransposeTest, MatchesScatterReference) {
   xb.upload(x);
   yb.poison();
   ConvTranspose up(ctx(), l, in, out);
-  run(ctx(), [&](auto& s) { up.record(s, whole(xb), whole(yb)); });
+  test::run_once(ctx(), [&](auto& s) { up.record(s, whole(xb), whole(yb)); });
   EXPECT_TRUE(test::all_close(yb.download(), conv_transpose_cpu(x, in, l, out), 1e-4f, 1e-4f));
 }
 
@@ -145,7 +136,7 @@ TEST_F(GpuTest, MaxPoolMatchesCpu) {
     xb.upload(x);
     yb.poison();
     MaxPool pool(ctx(), l, in, out);
-    run(ctx(), [&](auto& st) { pool.record(st, whole(xb), whole(yb)); });
+    test::run_once(ctx(), [&](auto& st) { pool.record(st, whole(xb), whole(yb)); });
     EXPECT_TRUE(test::all_equal<float>(yb.download(), max_pool_cpu(x, in, l, out))) << k << " " << s << " " << p;
   }
 }
@@ -159,7 +150,7 @@ TEST_F(GpuTest, EltwiseAddAndReluMatchCpu) {
   for (auto [add, relu] : {std::pair{true, true}, std::pair{true, false}, std::pair{false, true}}) {
     Eltwise e(ctx(), n, add, relu);
     yb.poison();
-    run(ctx(), [&](auto& s) { e.record(s, whole(ab), whole(bb), whole(yb)); });
+    test::run_once(ctx(), [&](auto& s) { e.record(s, whole(ab), whole(bb), whole(yb)); });
     EXPECT_TRUE(test::all_equal<float>(yb.download(), eltwise_cpu(a, b, add, relu)));
   }
 }
@@ -175,7 +166,7 @@ TEST_F(GpuTest, SoftmaxAndArgmaxMatchCpu) {
   lb.poison();
   Softmax softmax(ctx(), shape);
   Argmax argmax(ctx(), shape);
-  run(ctx(), [&](auto& s) {
+  test::run_once(ctx(), [&](auto& s) {
     softmax.record(s, whole(xb), whole(yb));
     argmax.record(s, whole(yb), whole(lb));
   });
@@ -196,7 +187,7 @@ TEST_F(GpuTest, PreprocessMatchesCpuAndImagenetConstants) {
   TypedBuffer<float> out(ctx(), std::size_t{w} * h * 3, "x");
   out.poison();
   Preprocess pre(ctx(), w, h);
-  run(ctx(), [&](auto& s) { pre.record(s, whole(in), whole(out)); });
+  test::run_once(ctx(), [&](auto& s) { pre.record(s, whole(in), whole(out)); });
   const auto expected = preprocess_cpu(rgb, w, h);
   EXPECT_TRUE(test::all_close(out.download(), expected, 1e-6f, 1e-6f));
   // Independent of the shared function: torchvision's Normalize on pixel 0.

@@ -19,15 +19,6 @@ namespace {
 using gpu::TypedBuffer;
 using test::GpuTest;
 
-template <typename Record>
-void run(gpu::Context& ctx, Record record) {
-  gpu::CommandStream s(ctx);
-  s.begin();
-  record(s);
-  s.submit();
-  s.wait();
-}
-
 // A floor seen at an angle with a box standing on it: the box's base meets the floor in a
 // concave junction (an edge), the floor far from the box is not.
 struct BoxScene {
@@ -69,7 +60,7 @@ TEST_F(GpuTest, GeometricEdgesMatchReferenceAndFindTheConcaveJunction) {
   edges.poison();
   GeometricEdges k(ctx());
   const GeometricEdgeConfig config;
-  run(ctx(), [&](auto& s) { k.record(s, vb, nb, edges, scene.size, config); });
+  test::run_once(ctx(), [&](auto& s) { k.record(s, vb, nb, edges, scene.size, config); });
   const auto gpu = edges.download();
   const auto cpu = geometric_edges_cpu(v, n, scene.size, config);
   EXPECT_TRUE(test::all_equal<std::uint32_t>(gpu, cpu));
@@ -103,7 +94,7 @@ TEST_F(GpuTest, GeometricEdgesMatchReferenceOnRandomSurfaces) {
   nb.upload(n);
   edges.poison();
   GeometricEdges kernel(ctx());
-  run(ctx(), [&](auto& s) { kernel.record(s, vb, nb, edges, size, {}); });
+  test::run_once(ctx(), [&](auto& s) { kernel.record(s, vb, nb, edges, size, {}); });
   const auto gpu = edges.download();
   const auto cpu = geometric_edges_cpu(v, n, size, {});
   // Exact for most pixels; a value within float rounding of a threshold may flip (FMA).
@@ -154,7 +145,7 @@ TEST_F(GpuTest, SemanticEdgesMatchReference) {
     eb.poison();
     SemanticEdges k(ctx());
     for (const bool semantic : {true, false}) {
-      run(ctx(), [&](auto& s) { k.record(s, gb, cb, fb, eb, size, cells, semantic); });
+      test::run_once(ctx(), [&](auto& s) { k.record(s, gb, cb, fb, eb, size, cells, semantic); });
       const auto filtered = class_median_cpu(classes, cells);
       EXPECT_TRUE(test::all_equal<std::uint32_t>(fb.download(), filtered));
       EXPECT_TRUE(test::all_equal<std::uint32_t>(eb.download(), semantic_edges_cpu(geometric, filtered, size, cells, semantic)));

@@ -20,18 +20,6 @@ using test::GpuTest;
 
 constexpr std::uint32_t kClasses = 14;
 
-std::vector<float> random_softmax(std::size_t cells, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<float> n(0.0f, 2.0f);
-  std::vector<float> p(cells * kClasses);
-  for (std::size_t v = 0; v < cells; ++v) {
-    float z = 0;
-    for (std::uint32_t c = 0; c < kClasses; ++c) z += p[c * cells + v] = std::exp(n(rng));
-    for (std::uint32_t c = 0; c < kClasses; ++c) p[c * cells + v] /= z;
-  }
-  return p;
-}
-
 TEST_F(GpuTest, LabelAndClassMapsMatchReference) {
   const ImageSize size{104, 56};
   const std::uint32_t surfel_count = 700, capacity = 40;
@@ -113,7 +101,7 @@ TEST_F(GpuTest, PerSurfelBaselineMatchesReferenceAndSkipsHiddenSurfels) {
   gpu::CommandStream s(ctx());
   const glm::mat4 identity(1.0f);
   for (int frame = 0; frame < 3; ++frame) {
-    const auto p = random_softmax(8 * 6, 40 + frame);
+    const auto p = test::random_distributions(kClasses, 8 * 6, 40 + frame);
     prob.upload(p);
     s.begin();
     fusion.record_update(s, sb, count, db, prob, identity, k, size);

@@ -28,18 +28,6 @@ std::vector<std::uint32_t> random_label_map(ImageSize size, std::uint32_t labels
   return L;
 }
 
-std::vector<float> random_softmax(std::size_t cells, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<float> n(0.0f, 2.0f);
-  std::vector<float> p(cells * kClasses);
-  for (std::size_t v = 0; v < cells; ++v) {
-    float z = 0;
-    for (std::uint32_t c = 0; c < kClasses; ++c) z += p[c * cells + v] = std::exp(n(rng));
-    for (std::uint32_t c = 0; c < kClasses; ++c) p[c * cells + v] /= z;
-  }
-  return p;
-}
-
 TEST_F(GpuTest, SegmentFusionMatchesEquationsFiveToEightOverFrames) {
   const ImageSize size{320, 240};
   const std::uint32_t capacity = 50, labels = 50;
@@ -51,7 +39,7 @@ TEST_F(GpuTest, SegmentFusionMatchesEquationsFiveToEightOverFrames) {
   gpu::CommandStream s(ctx());
   for (std::uint32_t frame = 0; frame < 4; ++frame) {
     const auto l = random_label_map(size, labels - 3, 100 + frame);
-    const auto p = random_softmax(40 * 30, 200 + frame);
+    const auto p = test::random_distributions(kClasses, 40 * 30, 200 + frame);
     L.upload(l);
     prob.upload(p);
     s.begin();

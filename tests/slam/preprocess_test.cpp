@@ -38,15 +38,6 @@ std::vector<float> random_depth(ImageSize size, std::uint32_t seed) {
   return d;
 }
 
-template <typename Record>
-void run(gpu::Context& ctx, Record record) {
-  gpu::CommandStream s(ctx);
-  s.begin();
-  record(s);
-  s.submit();
-  s.wait();
-}
-
 TEST_F(GpuTest, DepthMetricFromRawMatchesReference) {
   std::mt19937 rng(7);
   std::vector<std::uint16_t> raw(kOdd.pixels());
@@ -61,7 +52,7 @@ TEST_F(GpuTest, DepthMetricFromRawMatchesReference) {
   TypedBuffer<float> out(ctx(), raw.size(), "depth");
   out.poison();
   DepthMetric k(ctx());
-  run(ctx(), [&](auto& s) { k.record_raw(s, in, out, kOdd, format, range); });
+  test::run_once(ctx(), [&](auto& s) { k.record_raw(s, in, out, kOdd, format, range); });
   const auto expected = depth_metric_cpu(raw, format, range);
   EXPECT_TRUE(test::all_close(out.download(), expected, 0.0f, 1e-6f));
   EXPECT_EQ(expected[0], 0.0f);
@@ -79,7 +70,7 @@ TEST_F(GpuTest, DepthMetricFromFloatMapsNanInfAndRangeToInvalid) {
   in.upload(d);
   out.poison();
   DepthMetric k(ctx());
-  run(ctx(), [&](auto& s) { k.record_float(s, in, out, kOdd, range); });
+  test::run_once(ctx(), [&](auto& s) { k.record_float(s, in, out, kOdd, range); });
   const auto gpu = out.download();
   EXPECT_TRUE(test::all_close(gpu, depth_metric_cpu(d, range), 0.0f));
   EXPECT_EQ(gpu[0], 0.0f);
@@ -96,7 +87,7 @@ TEST_F(GpuTest, VertexAndNormalMapsMatchReference) {
   normals.poison();
   VertexMap vm(ctx());
   NormalMap nm(ctx());
-  run(ctx(), [&](auto& s) {
+  test::run_once(ctx(), [&](auto& s) {
     vm.record(s, depth, vertices, kOdd, kIntrinsics);
     nm.record(s, vertices, normals, kOdd);
   });
@@ -122,7 +113,7 @@ TEST_F(GpuTest, PlaneGivesItsAnalyticNormal) {
   normals.poison();
   VertexMap vm(ctx());
   NormalMap nm(ctx());
-  run(ctx(), [&](auto& s) {
+  test::run_once(ctx(), [&](auto& s) {
     vm.record(s, depth, vertices, kOdd, kIntrinsics);
     nm.record(s, vertices, normals, kOdd);
   });
@@ -145,7 +136,7 @@ TEST_F(GpuTest, DepthPyramidMatchesReferenceOnOddSizes) {
     a.upload(d);
     b.poison();
     DepthPyramid k(ctx(), 0.03f);
-    run(ctx(), [&](auto& s) { k.record(s, a, b, in); });
+    test::run_once(ctx(), [&](auto& s) { k.record(s, a, b, in); });
     EXPECT_TRUE(test::all_close(b.download(), depth_pyramid_cpu(d, in, 0.03f), 1e-6f, 1e-6f)) << in.width;
   }
 }
@@ -183,7 +174,7 @@ TEST_F(GpuTest, RealTumFrameMatchesReference) {
   VertexMap vm(ctx());
   NormalMap nm(ctx());
   DepthPyramid pyr(ctx());
-  run(ctx(), [&](auto& s) {
+  test::run_once(ctx(), [&](auto& s) {
     dm.record_raw(s, in, depth, size, format, range);
     vm.record(s, depth, vertices, size, k);
     nm.record(s, vertices, normals, size);

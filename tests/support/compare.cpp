@@ -53,4 +53,16 @@ std::vector<float> random_floats(std::size_t n, float lo, float hi, std::uint32_
   return v;
 }
 
+std::vector<float> random_distributions(std::uint32_t classes, std::size_t cells, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> n(0.0f, 2.0f);
+  std::vector<float> p(cells * classes);
+  for (std::size_t v = 0; v < cells; ++v) {
+    float z = 0;
+    for (std::uint32_t c = 0; c < classes; ++c) z += p[c * cells + v] = std::exp(n(rng));
+    for (std::uint32_t c = 0; c < classes; ++c) p[c * cells + v] /= z;
+  }
+  return p;
+}
+
 }  // namespace semap::test

@@ -35,5 +35,8 @@ template <typename T>
 
 // Deterministic random data.
 std::vector<float> random_floats(std::size_t n, float lo, float hi, std::uint32_t seed);
+// `cells` random probability distributions over `classes`, channel-major (classes × cells),
+// as the CNN's softmax output S̃ is laid out.
+std::vector<float> random_distributions(std::uint32_t classes, std::size_t cells, std::uint32_t seed);
 
 }  // namespace semap::test

@@ -3,6 +3,7 @@
 // anything while it ran.
 #pragma once
 
+#include "gpu/command_stream.hpp"
 #include "gpu/context.hpp"
 
 #include <gtest/gtest.h>
@@ -20,6 +21,16 @@ protected:
   void TearDown() override;
   gpu::Context& ctx() { return gpu_context(); }
 };
+
+// Records with `record(stream)` into a fresh stream, submits once and waits.
+template <typename Record>
+void run_once(gpu::Context& ctx, Record record) {
+  gpu::CommandStream s(ctx);
+  s.begin();
+  record(s);
+  s.submit();
+  s.wait();
+}
 
 // The real RGB-D data: $SEMAP_DATA, else ../shared/data beside the project root. Empty when
 // absent (tests then GTEST_SKIP with a message naming where they looked).
