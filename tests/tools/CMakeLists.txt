@@ -15,3 +15,11 @@ semap_cli_test(cli_devices_llvmpipe ARGS devices ENV SEMAP_DEVICE=llvmpipe EXPEC
 semap_cli_test(cli_unknown_command ARGS frobnicate EXPECT "unknown command 'frobnicate'")
 semap_cli_test(cli_unknown_option ARGS devices --colour EXPECT "unknown option --colour")
 semap_cli_test(cli_devices_help ARGS devices --help EXPECT "usage: semap devices")
+
+# The training tools' own tests, on Debian's interpreter (it sees python3-torch, -onnx, -opencv).
+find_program(SEMAP_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SEMAP_DEBIAN_PYTHON)
+  add_test(NAME train_python_tests
+           COMMAND ${SEMAP_DEBIAN_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/tools/train -p test_*.py
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
