@@ -23,9 +23,12 @@ using Surfel = shader::Surfel;
 struct SurfelMapConfig {
   std::uint32_t capacity = 2'000'000;  // 64 bytes each: 2M = 128 MB, within lavapipe's 128 MiB binding limit
   std::uint32_t index_scale = 4;       // index map resolution factor
+  std::uint32_t search_margin = 3;     // association: index pixels searched around a pixel's block
   float max_depth_diff_m = 0.01f;      // association: along-ray distance ≤ this + depth_diff_rel · depth
   float depth_diff_rel = 0.01f;
-  float min_normal_cos = 0.9397f;      // cos 20°
+  // cos 37°: with Kinect-like depth noise at 320x240, cos 20° refused ~1 in 8 pixels of a frame
+  // at its exact pose (noisy normals), each appending a duplicate surfel; 37° refuses ~1 in 20.
+  float min_normal_cos = 0.8f;
   float sigma = 0.6f;                  // confidence α = exp(-γ²/2σ²)
   float coarsen_ratio = 1.5f;
   float stable_conf = 10.0f;           // c_stable

@@ -1,7 +1,7 @@
 #version 450
 // Surfel fusion of one frame (DESIGN.md "Surfel fusion"), two passes over the frame's pixels.
-// Mode 0: search the pixel's index_scale² block of the index map for the compatible surfel
-// with the highest confidence (nearest the ray on ties), record it and claim it (atomic min of
+// Mode 0: search the pixel's index_scale² block of the index map (plus SEARCH_MARGIN) for the compatible surfel
+// nearest the ray (highest confidence on ties), record it and claim it (atomic min of
 // the pixel id, so each surfel takes exactly one measurement per frame). Mode 1: the claim's
 // winner merges (common/surfel.glsl surfel_merge) and releases the claim; a pixel without a
 // surfel appends one through the atomic counter, refused and counted once the capacity is full.
@@ -13,6 +13,11 @@
 #define REFUSED 2u
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
+// Index-map pixels searched beyond the pixel's own index_scale² block on each side. Surfels
+// project one index pixel each, so after the camera moves a pixel's own block is often empty
+// while its surfel sits just across the border: without a margin ~40% of every frame's pixels
+// appended duplicates instead of merging (measured on a synthetic room at ground-truth poses).
+layout(constant_id = 3) const int SEARCH_MARGIN = 2;
 layout(std430, binding = 0) readonly buffer FrameVertices { vec4 frame_vertices[]; };
 layout(std430, binding = 1) readonly buffer FrameNormals { vec4 frame_normals[]; };
 layout(std430, binding = 2) readonly buffer FrameColor { uint frame_color[]; };
@@ -39,15 +44,23 @@ void main() {
       const float max_diff = p.max_depth_diff + p.depth_diff_rel * v.z;
       float best_conf = -1.0f;
       float best_d2 = 0.0f;
-      const uint iw = p.width * p.index_scale;
-      for (uint dy = 0u; dy < p.index_scale; ++dy)
-        for (uint dx = 0u; dx < p.index_scale; ++dx) {
-          const uint id = index_in[(xy.y * p.index_scale + dy) * iw + xy.x * p.index_scale + dx];
+      const int iw = int(p.width * p.index_scale), ih = int(p.height * p.index_scale);
+      const int x0 = max(int(xy.x * p.index_scale) - SEARCH_MARGIN, 0);
+      const int y0 = max(int(xy.y * p.index_scale) - SEARCH_MARGIN, 0);
+      const int x1 = min(int((xy.x + 1u) * p.index_scale) + SEARCH_MARGIN, iw);
+      const int y1 = min(int((xy.y + 1u) * p.index_scale) + SEARCH_MARGIN, ih);
+      for (int iy = y0; iy < y1; ++iy)
+        for (int ix = x0; ix < x1; ++ix) {
+          const uint id = index_in[uint(iy * iw + ix)];
           if (id == NONE) continue;
           const Surfel s = surfels[id];
           if (!surfel_compatible(s, pw, nw, cam, max_diff, p.min_normal_cos)) continue;
           const float d2 = surfel_ray_distance2(s, pw, cam);
-          if (s.pos_conf.w > best_conf || (s.pos_conf.w == best_conf && d2 < best_d2)) {
+          // Nearest the viewing ray first, then the highest confidence: with the search margin
+          // a pixel also sees its neighbours' surfels, and preferring confidence there would
+          // hand a measurement to the neighbour nearer the image centre (larger α) instead of
+          // the surfel it lies on.
+          if (best == NONE || d2 < best_d2 || (d2 == best_d2 && s.pos_conf.w > best_conf)) {
             best = id;
             best_conf = s.pos_conf.w;
             best_d2 = d2;
