@@ -190,19 +190,20 @@ private:
     fail(n, "operator is not supported by the engine");
   }
 
-  void conv(const onnx::NodeProto& n) {
-    single_output(n);
-    const auto a = attrs(n, {"kernel_shape", "strides", "pads", "dilations", "group", "auto_pad"});
-    const int x = input_of(n, 0);
+  // Conv and ConvTranspose alike: square 4-D weights (input channels on axis in_axis, output
+  // channels on out_axis), window attributes, optional bias.
+  template <typename Attrs>
+  Layer weighted_layer(const onnx::NodeProto& n, const Attrs& a, LayerOp op, const TensorShape& in, int in_axis,
+                       int out_axis) {
     const auto& w = weight(n, 1, 4);
-    const auto in = model_.shape(x);
-    if (w.dims[1] != in.c) fail(n, "weights expect " + std::to_string(w.dims[1]) + " input channels, got " + std::to_string(in.c));
+    if (w.dims[in_axis] != in.c)
+      fail(n, "weights expect " + std::to_string(w.dims[in_axis]) + " input channels, got " + std::to_string(in.c));
     if (w.dims[2] != w.dims[3]) fail(n, "only square kernels are supported");
     Layer l;
     l.name = n.name().empty() ? n.output(0) : n.name();
-    l.op = LayerOp::conv;
+    l.op = op;
     window(n, a, l, w.dims[2]);
-    const auto oc = static_cast<std::uint32_t>(w.dims[0]);
+    const auto oc = static_cast<std::uint32_t>(w.dims[out_axis]);
     l.weights = w.values;
     l.bias.assign(oc, 0.0f);
     if (n.input_size() > 2 && !n.input(2).empty()) {
@@ -210,7 +211,16 @@ private:
       if (b.dims[0] != oc) fail(n, "bias size differs from the output channels");
       l.bias = b.values;
     }
-    TensorShape out{oc, 0, 0};
+    return l;
+  }
+
+  void conv(const onnx::NodeProto& n) {
+    single_output(n);
+    const auto a = attrs(n, {"kernel_shape", "strides", "pads", "dilations", "group", "auto_pad"});
+    const int x = input_of(n, 0);
+    const auto in = model_.shape(x);
+    Layer l = weighted_layer(n, a, LayerOp::conv, in, 1, 0);
+    TensorShape out{static_cast<std::uint32_t>(l.bias.size()), 0, 0};
     try {
       out.h = conv_out_size(in.h, l.kernel, l.stride, l.pad);
       out.w = conv_out_size(in.w, l.kernel, l.stride, l.pad);
@@ -328,23 +338,9 @@ private:
     for (auto v : ints(a, "output_padding", {0, 0}))
       if (v != 0) fail(n, "output_padding is not supported");
     const int x = input_of(n, 0);
-    const auto& w = weight(n, 1, 4);
     const auto in = model_.shape(x);
-    if (w.dims[0] != in.c) fail(n, "weights expect " + std::to_string(w.dims[0]) + " input channels, got " + std::to_string(in.c));
-    if (w.dims[2] != w.dims[3]) fail(n, "only square kernels are supported");
-    Layer l;
-    l.name = n.name().empty() ? n.output(0) : n.name();
-    l.op = LayerOp::conv_transpose;
-    window(n, a, l, w.dims[2]);
-    const auto oc = static_cast<std::uint32_t>(w.dims[1]);
-    l.weights = w.values;
-    l.bias.assign(oc, 0.0f);
-    if (n.input_size() > 2 && !n.input(2).empty()) {
-      const auto& b = weight(n, 2, 1);
-      if (b.dims[0] != oc) fail(n, "bias size differs from the output channels");
-      l.bias = b.values;
-    }
-    TensorShape out{oc, 0, 0};
+    Layer l = weighted_layer(n, a, LayerOp::conv_transpose, in, 0, 1);
+    TensorShape out{static_cast<std::uint32_t>(l.bias.size()), 0, 0};
     try {
       out.h = conv_transpose_out_size(in.h, l.kernel, l.stride, l.pad);
       out.w = conv_transpose_out_size(in.w, l.kernel, l.stride, l.pad);

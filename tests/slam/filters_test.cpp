@@ -18,15 +18,6 @@ using test::GpuTest;
 
 constexpr ImageSize kOdd{127, 61};
 
-template <typename Record>
-void run(gpu::Context& ctx, Record record) {
-  gpu::CommandStream s(ctx);
-  s.begin();
-  record(s);
-  s.submit();
-  s.wait();
-}
-
 std::vector<float> noisy_steps(ImageSize size, std::uint32_t seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<float> noise(0.0f, 0.005f);
@@ -54,7 +45,7 @@ TEST_F(GpuTest, BilateralMatchesReferenceAndKeepsEdges) {
   in.upload(d);
   out.poison();
   Bilateral k(ctx());
-  run(ctx(), [&](auto& s) { k.record(s, in, out, kOdd); });
+  test::run_once(ctx(), [&](auto& s) { k.record(s, in, out, kOdd); });
   const auto gpu = out.download();
   EXPECT_TRUE(test::all_close(gpu, bilateral_cpu(d, kOdd), 1e-6f, 1e-5f));
   double noise_in = 0, noise_out = 0;
@@ -84,7 +75,7 @@ TEST_F(GpuTest, IntensityMatchesReferenceAndOpenCv) {
     const ImageSize out{kOdd.width / stride, kOdd.height / stride};
     TypedBuffer<float> intensity(ctx(), out.pixels(), "intensity");
     intensity.poison();
-    run(ctx(), [&](auto& s) { k.record(s, color, intensity, kOdd, stride); });
+    test::run_once(ctx(), [&](auto& s) { k.record(s, color, intensity, kOdd, stride); });
     EXPECT_TRUE(test::all_close(intensity.download(), intensity_cpu(c, kOdd, stride), 1e-6f, 1e-5f)) << stride;
   }
   // Independent: OpenCV's RGB -> grey (same Rec. 601 weights, rounded to 8 bits).
@@ -103,7 +94,7 @@ TEST_F(GpuTest, IntensityGradientMatchesReferenceAndSobel) {
   intensity.upload(in);
   gradient.poison();
   IntensityGradient k(ctx());
-  run(ctx(), [&](auto& s) { k.record(s, intensity, gradient, kOdd); });
+  test::run_once(ctx(), [&](auto& s) { k.record(s, intensity, gradient, kOdd); });
   const auto gpu = gradient.download();
   EXPECT_TRUE(test::all_close(gpu, intensity_gradient_cpu(in, kOdd), 1e-6f, 1e-5f));
   EXPECT_EQ(gpu[5 * kOdd.width + 8].w, 0.0f) << "a neighbour of the hole has no gradient";
