@@ -190,6 +190,18 @@ private:
     fail(n, "operator is not supported by the engine");
   }
 
+  // Output shape of a Conv or MaxPool window over `in`; a window that does not fit names the node.
+  TensorShape windowed_output(const onnx::NodeProto& n, const TensorShape& in, std::uint32_t channels, const Layer& l) {
+    TensorShape out{channels, 0, 0};
+    try {
+      out.h = conv_out_size(in.h, l.kernel, l.stride, l.pad);
+      out.w = conv_out_size(in.w, l.kernel, l.stride, l.pad);
+    } catch (const std::invalid_argument& e) {
+      fail(n, e.what());
+    }
+    return out;
+  }
+
   // Conv and ConvTranspose alike: square 4-D weights (input channels on axis in_axis, output
   // channels on out_axis), window attributes, optional bias.
   template <typename Attrs>
@@ -220,13 +232,7 @@ private:
     const int x = input_of(n, 0);
     const auto in = model_.shape(x);
     Layer l = weighted_layer(n, a, LayerOp::conv, in, 1, 0);
-    TensorShape out{static_cast<std::uint32_t>(l.bias.size()), 0, 0};
-    try {
-      out.h = conv_out_size(in.h, l.kernel, l.stride, l.pad);
-      out.w = conv_out_size(in.w, l.kernel, l.stride, l.pad);
-    } catch (const std::invalid_argument& e) {
-      fail(n, e.what());
-    }
+    const TensorShape out = windowed_output(n, in, static_cast<std::uint32_t>(l.bias.size()), l);
     l.inputs = {x};
     l.output = add_tensor(n.output(0), out);
     model_.layers.push_back(std::move(l));
@@ -292,13 +298,7 @@ private:
     window(n, a, l, 0);
     if (l.pad >= l.kernel) fail(n, "padding must be smaller than the kernel");
     const auto in = model_.shape(x);
-    TensorShape out{in.c, 0, 0};
-    try {
-      out.h = conv_out_size(in.h, l.kernel, l.stride, l.pad);
-      out.w = conv_out_size(in.w, l.kernel, l.stride, l.pad);
-    } catch (const std::invalid_argument& e) {
-      fail(n, e.what());
-    }
+    const TensorShape out = windowed_output(n, in, in.c, l);
     l.inputs = {x};
     l.output = add_tensor(n.output(0), out);
     model_.layers.push_back(std::move(l));
