@@ -24,9 +24,7 @@ glm::mat4 to_glm(const Eigen::Isometry3d& pose) {
 
 Pipeline::Pipeline(gpu::Context& ctx, const io::Intrinsics& k, PipelineConfig config,
                    const Eigen::Isometry3d& initial_pose)
-    : ctx_(ctx),
-      config_(config),
-      size_{static_cast<std::uint32_t>(k.width), static_cast<std::uint32_t>(k.height)},
+    : size_{static_cast<std::uint32_t>(k.width), static_cast<std::uint32_t>(k.height)},
       intrinsics_(as_vec4(k)),
       slam_(ctx, size_, intrinsics_, config.slam, initial_pose),
       network_(ctx, cnn::load_model(config.model)),

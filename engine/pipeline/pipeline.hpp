@@ -56,8 +56,6 @@ public:
   const std::vector<FrameReport>& reports() const { return reports_; }
 
 private:
-  gpu::Context& ctx_;
-  PipelineConfig config_;
   ImageSize size_;
   glm::vec4 intrinsics_;
   slam::DenseSlam slam_;

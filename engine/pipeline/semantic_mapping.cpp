@@ -45,8 +45,7 @@ const char* mode_name(SemanticMode mode) {
 
 SemanticMapping::SemanticMapping(gpu::Context& ctx, ImageSize size, glm::vec4 intrinsics,
                                  std::uint32_t surfel_capacity, SemanticConfig config)
-    : ctx_(ctx),
-      config_(config),
+    : config_(config),
       size_(size),
       cells_{size.width / config.cell, size.height / config.cell},
       intrinsics_(intrinsics),
@@ -194,34 +193,38 @@ void SemanticMapping::run_segment_mode(const slam::FrameLevel& frame, const gpu:
   stream_.wait();
   times.insert(times.end(), stream_.timings().begin(), stream_.timings().end());
   stats_.add_frame(times);
-  if (recycle_now) recycle(map);
+  if (recycle_now) recycle();
   counts_.labels = table_.live();
+}
+
+void SemanticMapping::edit_probabilities(
+    const std::function<void(std::vector<float>& P, std::vector<float>& gamma)>& edit) {
+  auto P = probabilities_.probabilities().download();
+  auto gamma = probabilities_.confidence().download();
+  edit(P, gamma);
+  probabilities_.probabilities().upload(P);
+  probabilities_.confidence().upload(gamma);
 }
 
 void SemanticMapping::apply_merges(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& merges) {
   if (merges.empty()) return;
   // Merges are rare (a few per frame at most): Γ-weighted on a host copy of the table.
-  auto P = probabilities_.probabilities().download();
-  auto gamma = probabilities_.confidence().download();
-  for (const auto& [survivor, absorbed] : merges)
-    semantic::merge_labels_cpu(P, gamma, config_.classes, survivor, absorbed);
-  probabilities_.probabilities().upload(P);
-  probabilities_.confidence().upload(gamma);
+  edit_probabilities([&](std::vector<float>& P, std::vector<float>& gamma) {
+    for (const auto& [survivor, absorbed] : merges)
+      semantic::merge_labels_cpu(P, gamma, config_.classes, survivor, absorbed);
+  });
 }
 
-void SemanticMapping::recycle(slam::SurfelMap&) {
-  const auto holders = holders_.download();
-  const auto freed = table_.recycle(holders);
+void SemanticMapping::recycle() {
+  const auto freed = table_.recycle(holders_.download());
   if (freed.empty()) return;
   counts_.recycled += freed.size();
-  auto P = probabilities_.probabilities().download();
-  auto gamma = probabilities_.confidence().download();
-  for (const std::uint32_t l : freed) {  // a reused id starts as a new label: P = 0, Γ = 0
-    std::fill_n(P.begin() + std::size_t{l} * config_.classes, config_.classes, 0.0f);
-    gamma[l] = 0.0f;
-  }
-  probabilities_.probabilities().upload(P);
-  probabilities_.confidence().upload(gamma);
+  edit_probabilities([&](std::vector<float>& P, std::vector<float>& gamma) {
+    for (const std::uint32_t l : freed) {  // a reused id starts as a new label: P = 0, Γ = 0
+      std::fill_n(P.begin() + std::size_t{l} * config_.classes, config_.classes, 0.0f);
+      gamma[l] = 0.0f;
+    }
+  });
   upload_resolve();
 }
 

@@ -24,6 +24,7 @@
 #include "slam/preprocess.hpp"
 #include "slam/surfel_map.hpp"
 
+#include <functional>
 #include <optional>
 #include <string_view>
 
@@ -90,10 +91,12 @@ private:
   void follow_compaction(gpu::CommandStream& s, slam::SurfelMap& map);
   void upload_resolve();
   void apply_merges(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& merges);
-  void recycle(slam::SurfelMap& map);
+  void recycle();
+  // Downloads the label table's P and Γ, lets `edit` change them, uploads them again (merges and
+  // recycling are rare and touch few labels; the table is a few hundred kB).
+  void edit_probabilities(const std::function<void(std::vector<float>& P, std::vector<float>& gamma)>& edit);
   std::vector<std::uint8_t> download_classes();
 
-  gpu::Context& ctx_;
   SemanticConfig config_;
   ImageSize size_, cells_;
   glm::vec4 intrinsics_;
