@@ -14,14 +14,6 @@ std::size_t choose_cnn_queue(const gpu::Context& ctx, bool separate) {
 
 }  // namespace
 
-glm::mat4 to_glm(const Eigen::Isometry3d& pose) {
-  glm::mat4 m;
-  const Eigen::Matrix4f e = pose.matrix().cast<float>();
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m[c][r] = e(r, c);
-  return m;
-}
-
 Pipeline::Pipeline(gpu::Context& ctx, const io::Intrinsics& k, PipelineConfig config,
                    const Eigen::Isometry3d& initial_pose)
     : size_{static_cast<std::uint32_t>(k.width), static_cast<std::uint32_t>(k.height)},
@@ -67,7 +59,7 @@ FrameReport Pipeline::process(const io::Frame& frame, const std::optional<Eigen:
   cnn_stream_.wait();
   cnn_stats_.add_frame(cnn_stream_.timings());
   semantic_.process(slam_.preprocess().level(0), network_.output(), network_.labels(), slam_.map(),
-                    glm::inverse(to_glm(result.pose)), result.fused);
+                    glm::inverse(slam::to_glm(result.pose)), result.fused);
 
   FrameReport report;
   report.frame = frame.index;
@@ -80,7 +72,7 @@ FrameReport Pipeline::process(const io::Frame& frame, const std::optional<Eigen:
 }
 
 std::vector<std::uint8_t> Pipeline::class_map(const Eigen::Isometry3d& camera_to_world) {
-  return semantic_.class_map(slam_.map(), glm::inverse(to_glm(camera_to_world)));
+  return semantic_.class_map(slam_.map(), glm::inverse(slam::to_glm(camera_to_world)));
 }
 
 std::map<std::string, double> Pipeline::stage_medians() const {

@@ -11,6 +11,7 @@
 #include "io/frame_source.hpp"
 #include "pipeline/semantic_mapping.hpp"
 #include "slam/dense_slam.hpp"
+#include "slam/tracker.hpp"  // slam::to_glm
 
 #include <Eigen/Geometry>
 
@@ -66,7 +67,5 @@ private:
   gpu::StageStatistics cnn_stats_;
   std::vector<FrameReport> reports_;
 };
-
-glm::mat4 to_glm(const Eigen::Isometry3d& pose);  // column-major, as the shaders read it
 
 }  // namespace semap::pipeline

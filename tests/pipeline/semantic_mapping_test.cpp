@@ -6,6 +6,7 @@
 #include "io/synth_source.hpp"
 #include "pipeline/semantic_mapping.hpp"
 #include "semantic/semantic_metrics.hpp"
+#include "slam/tracker.hpp"
 #include "support/gpu_fixture.hpp"
 
 #include <array>
@@ -17,14 +18,6 @@ using test::GpuTest;
 
 constexpr ImageSize kSize{320, 240};
 constexpr std::uint32_t kClasses = 14;
-
-glm::mat4 to_glm(const Eigen::Isometry3d& pose) {  // column-major, as GLSL
-  glm::mat4 m;
-  const Eigen::Matrix4f e = pose.matrix().cast<float>();
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m[c][r] = e(r, c);
-  return m;
-}
 
 // S̃ and its argmax from ground-truth labels: 0.86 on each cell's majority class.
 struct OracleCnn {
@@ -85,7 +78,7 @@ Run run_mode(gpu::Context& ctx, SemanticMode mode, std::size_t frames) {
   while (auto frame = source.next()) {
     const std::vector<float> depth(frame->depth.begin<float>(), frame->depth.end<float>());
     const auto rgba = slam::pack_rgba({frame->rgb.data, frame->rgb.total() * 3});
-    const glm::mat4 c2w = to_glm(*frame->gt_pose);
+    const glm::mat4 c2w = slam::to_glm(*frame->gt_pose);
     frame_maps.upload(depth, rgba);
     s.begin();
     frame_maps.record(s);
