@@ -2,7 +2,6 @@ target_sources(semap PRIVATE
   bilateral.cpp
   dense_slam.cpp
   depth_metric.cpp
-  depth_pyramid.cpp
   icp_reduce.cpp
   intensity.cpp
   intensity_gradient.cpp
@@ -10,4 +9,5 @@ target_sources(semap PRIVATE
   preprocess.cpp
   surfel_map.cpp
   tracker.cpp
-  vertex_map.cpp)
+  vertex_map.cpp
+  vertex_pyramid.cpp)

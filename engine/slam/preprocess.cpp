@@ -18,6 +18,7 @@ Preprocess::Preprocess(gpu::Context& ctx, ImageSize size, glm::vec4 intrinsics, 
       intensity_(ctx),
       depth_in_(ctx, size.pixels(), "depth in"),
       depth_metric_(ctx, size.pixels(), "depth metric"),
+      depth_(ctx, size.pixels(), "depth filtered"),
       color_(ctx, size.pixels(), "colour in") {
   if (config.levels == 0 || (size.width >> (config.levels - 1)) < 4 || (size.height >> (config.levels - 1)) < 4)
     throw std::invalid_argument("slam::Preprocess: image too small for the pyramid");
@@ -25,8 +26,7 @@ Preprocess::Preprocess(gpu::Context& ctx, ImageSize size, glm::vec4 intrinsics, 
   glm::vec4 k = intrinsics;
   for (std::uint32_t l = 0; l < config.levels; ++l) {
     const std::string n = "level " + std::to_string(l);
-    levels_.push_back(FrameLevel{s, k, gpu::TypedBuffer<float>(ctx, s.pixels(), n + " depth"),
-                                 gpu::TypedBuffer<glm::vec4>(ctx, s.pixels(), n + " vertices"),
+    levels_.push_back(FrameLevel{s, k, gpu::TypedBuffer<glm::vec4>(ctx, s.pixels(), n + " vertices"),
                                  gpu::TypedBuffer<glm::vec4>(ctx, s.pixels(), n + " normals"),
                                  gpu::TypedBuffer<float>(ctx, s.pixels(), n + " intensity")});
     s = s.half();
@@ -43,17 +43,18 @@ void Preprocess::upload(std::span<const float> depth_m, std::span<const std::uin
 
 void Preprocess::record(gpu::CommandStream& s) {
   const ImageSize size0 = size();
-  // Level 0: range check, then the bilateral filter straight into the level's depth.
+  // Level 0: range check, then the bilateral filter; its vertex map is the pyramid's base.
   if (config_.bilateral) {
     metric_.record_float(s, depth_in_, depth_metric_, size0, config_.range);
-    bilateral_.record(s, depth_metric_, levels_[0].depth, size0);
+    bilateral_.record(s, depth_metric_, depth_, size0);
   } else {
-    metric_.record_float(s, depth_in_, levels_[0].depth, size0, config_.range);
+    metric_.record_float(s, depth_in_, depth_, size0, config_.range);
   }
-  for (std::size_t l = 1; l < levels_.size(); ++l) pyramid_.record(s, levels_[l - 1].depth, levels_[l].depth, levels_[l - 1].size);
+  vertex_map_.record(s, depth_, levels_[0].vertices, size0, levels_[0].intrinsics);
+  for (std::size_t l = 1; l < levels_.size(); ++l)
+    pyramid_.record(s, levels_[l - 1].vertices, levels_[l].vertices, levels_[l - 1].size);
   for (std::size_t l = 0; l < levels_.size(); ++l) {
     auto& level = levels_[l];
-    vertex_map_.record(s, level.depth, level.vertices, level.size, level.intrinsics);
     normal_map_.record(s, level.vertices, level.normals, level.size);
     intensity_.record(s, color_, level.intensity, size0, 1u << l);
   }

@@ -1,5 +1,5 @@
 // The preprocessing chain of one RGB-D frame (DESIGN.md "Preprocessing"): metric depth ->
-// bilateral filter -> 3-level pyramid -> vertex and normal maps per level, and the intensity
+// bilateral filter -> vertex map -> 3-level vertex pyramid, normal maps per level, and the intensity
 // image per level for the photometric term. Owns its per-frame buffers; records, never submits.
 #pragma once
 
@@ -7,10 +7,10 @@
 #include "gpu/command_stream.hpp"
 #include "slam/bilateral.hpp"
 #include "slam/depth_metric.hpp"
-#include "slam/depth_pyramid.hpp"
 #include "slam/intensity.hpp"
 #include "slam/normal_map.hpp"
 #include "slam/vertex_map.hpp"
+#include "slam/vertex_pyramid.hpp"
 
 #include <cstdint>
 #include <span>
@@ -22,14 +22,13 @@ struct PreprocessConfig {
   DepthRange range{0.1f, 8.0f};
   bool bilateral = true;
   BilateralConfig bilateral_config{};
-  float pyramid_max_diff_m = 0.03f;
+  float pyramid_max_diff_m = 0.03f;  // vertex pyramid: depth-edge test (slam/vertex_pyramid)
   std::uint32_t levels = 3;
 };
 
 struct FrameLevel {
   ImageSize size;
-  glm::vec4 intrinsics;  // fx, fy, cx, cy at this level
-  gpu::TypedBuffer<float> depth;
+  glm::vec4 intrinsics;  // fx, fy, cx, cy of this level's pixel grid (coarse vertices are block means, near these rays)
   gpu::TypedBuffer<glm::vec4> vertices;  // camera space, w = 1 valid
   gpu::TypedBuffer<glm::vec4> normals;
   gpu::TypedBuffer<float> intensity;
@@ -47,6 +46,7 @@ public:
   std::size_t levels() const { return levels_.size(); }
   const FrameLevel& level(std::size_t i) const { return levels_.at(i); }
   const gpu::Buffer& color() const { return color_; }
+  const gpu::Buffer& depth() const { return depth_; }  // level 0, filtered, metres (0 invalid)
   ImageSize size() const { return levels_.front().size; }
   const PreprocessConfig& config() const { return config_; }
 
@@ -54,12 +54,13 @@ private:
   PreprocessConfig config_;
   DepthMetric metric_;
   Bilateral bilateral_;
-  DepthPyramid pyramid_;
+  VertexPyramid pyramid_;
   VertexMap vertex_map_;
   NormalMap normal_map_;
   Intensity intensity_;
   gpu::TypedBuffer<float> depth_in_;
   gpu::TypedBuffer<float> depth_metric_;
+  gpu::TypedBuffer<float> depth_;
   gpu::TypedBuffer<std::uint32_t> color_;
   std::vector<FrameLevel> levels_;
 };

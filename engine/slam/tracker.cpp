@@ -16,6 +16,12 @@ Eigen::Isometry3d twist_exp(const Eigen::Matrix<double, 6, 1>& xi) {
   return t;
 }
 
+Eigen::Isometry3d orthonormalized(const Eigen::Isometry3d& pose) {
+  Eigen::Isometry3d t = pose;
+  t.linear() = Eigen::Quaterniond(pose.linear()).normalized().toRotationMatrix();
+  return t;
+}
+
 glm::mat4 to_glm(const Eigen::Isometry3d& pose) {
   glm::mat4 m(1.0f);
   for (int c = 0; c < 4; ++c)
@@ -85,7 +91,10 @@ TrackResult Tracker::track(gpu::CommandStream& stream, const Preprocess& frame, 
     stream.wait();
     if (on_submitted) on_submitted(stream);
   }
-  result.pose = model_pose * rel;
+  // Re-orthonormalised: Isometry3d::inverse() transposes the rotation, so a rotation off by ε
+  // comes back from P · (P⁻¹ · guess) off by about 3ε; chained over frames that grew from
+  // rounding (1e-16) to centimetre pose errors in ~25 frames (benchmarks/RESULTS.md, SLAM).
+  result.pose = orthonormalized(model_pose * rel);
 
   // Quality of the final iteration at the finest level (DESIGN.md: inliers, residual, condition, jump).
   result.inlier_ratio = valid ? last.inliers / double(valid) : 0.0;

@@ -65,6 +65,9 @@ private:
 
 // Left-multiplied increment exp(ξ) for ξ = (t, ω) (rotation by the axis-angle ω).
 Eigen::Isometry3d twist_exp(const Eigen::Matrix<double, 6, 1>& xi);
+// The nearest proper rigid motion (rotation through a normalised quaternion): chained poses
+// must stay orthonormal, or Isometry3d::inverse() (a transpose) amplifies the error per frame.
+Eigen::Isometry3d orthonormalized(const Eigen::Isometry3d& pose);
 glm::mat4 to_glm(const Eigen::Isometry3d& pose);
 Eigen::Isometry3d to_eigen(const glm::mat4& m);
 

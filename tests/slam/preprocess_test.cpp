@@ -1,9 +1,9 @@
 // The first preprocessing kernels against their CPU references (random odd-sized inputs,
 // poisoned outputs) and against analytic geometry (an independent reference).
 #include "slam/depth_metric.hpp"
-#include "slam/depth_pyramid.hpp"
 #include "slam/normal_map.hpp"
 #include "slam/vertex_map.hpp"
+#include "slam/vertex_pyramid.hpp"
 #include "support/compare.hpp"
 #include "support/gpu_fixture.hpp"
 
@@ -129,25 +129,71 @@ TEST_F(GpuTest, PlaneGivesItsAnalyticNormal) {
   EXPECT_EQ(nn[0].w, 0.0f);  // border
 }
 
-TEST_F(GpuTest, DepthPyramidMatchesReferenceOnOddSizes) {
+TEST_F(GpuTest, VertexPyramidMatchesReferenceOnOddSizes) {
   for (const ImageSize in : {kOdd, ImageSize{320, 240}, ImageSize{3, 5}}) {
-    const auto d = random_depth(in, in.width);
-    TypedBuffer<float> a(ctx(), d.size(), "level0"), b(ctx(), in.half().pixels(), "level1");
-    a.upload(d);
+    const auto v = vertex_map_cpu(random_depth(in, in.width), in, kIntrinsics);
+    TypedBuffer<glm::vec4> a(ctx(), v.size(), "level0"), b(ctx(), in.half().pixels(), "level1");
+    a.upload(v);
     b.poison();
-    DepthPyramid k(ctx(), 0.03f);
+    VertexPyramid k(ctx(), 0.03f);
     test::run_once(ctx(), [&](auto& s) { k.record(s, a, b, in); });
-    EXPECT_TRUE(test::all_close(b.download(), depth_pyramid_cpu(d, in, 0.03f), 1e-6f, 1e-6f)) << in.width;
+    EXPECT_TRUE(test::all_close(b.download(), vertex_pyramid_cpu(v, in, 0.03f), 1e-6f, 1e-6f)) << in.width;
   }
 }
 
-TEST(DepthPyramidRule, DoesNotBlendAcrossEdgesOrInvalid) {
-  const std::vector<float> d = {1.0f, 1.02f, 0.0f, 3.0f,  //
-                                1.0f, 2.0f, 3.0f, 3.0f};
-  const auto out = depth_pyramid_cpu(d, {4, 2}, 0.03f);
+TEST(VertexPyramidRule, DoesNotBlendAcrossEdgesOrInvalid) {
+  const glm::vec4 none(0.0f);
+  const std::vector<glm::vec4> v = {{0, 0, 1.0f, 1}, {1, 0, 1.02f, 1}, none, none,  //
+                                    {0, 1, 1.0f, 1}, {1, 1, 2.0f, 1},  none, none};
+  const auto out = vertex_pyramid_cpu(v, {4, 2}, 0.03f);
   ASSERT_EQ(out.size(), 2u);
-  EXPECT_NEAR(out[0], (1.0f + 1.02f + 1.0f) / 3.0f, 1e-6f);  // 2.0 is across an edge
-  EXPECT_EQ(out[1], 0.0f);                                    // reference pixel invalid
+  // 2.0 is across an edge; the three others are averaged as points.
+  EXPECT_NEAR(out[0].x, 1.0f / 3.0f, 1e-6f);
+  EXPECT_NEAR(out[0].y, 1.0f / 3.0f, 1e-6f);
+  EXPECT_NEAR(out[0].z, (1.0f + 1.02f + 1.0f) / 3.0f, 1e-6f);
+  EXPECT_EQ(out[0].w, 1.0f);
+  EXPECT_EQ(out[1].w, 0.0f);  // every block point invalid
+}
+
+TEST(VertexPyramidRule, MedianReferenceFavoursNoBlockPosition) {
+  // The top-left point alone is across the edge: the block keeps the other three, whichever
+  // position the lone point takes.
+  for (int lone = 0; lone < 4; ++lone) {
+    std::vector<glm::vec4> v(4);
+    for (int k = 0; k < 4; ++k) v[k] = {float(k % 2), float(k / 2), k == lone ? 3.0f : 1.0f, 1.0f};
+    const std::vector<glm::vec4> block = {v[0], v[1], v[2], v[3]};
+    const auto out = vertex_pyramid_cpu(block, {2, 2}, 0.03f);
+    EXPECT_NEAR(out[0].z, 1.0f, 1e-6f) << lone;
+  }
+}
+
+// Coarse points stay on the surface: on a steep plane (neighbouring depths farther apart than the
+// edge test, so blocks keep only some of their points), every coarse point of every level lies on
+// the plane. Averaged depths back-projected through block centres missed it by centimetres.
+TEST(VertexPyramidRule, CoarsePointsLieOnASteepPlane) {
+  const ImageSize size{64, 48};
+  const glm::vec3 n = glm::normalize(glm::vec3(0.0f, -0.97f, -0.25f));  // a floor seen at a grazing angle
+  const float c = -1.0f;                                                 // plane n·p = c
+  std::vector<float> depth(size.pixels(), 0.0f);
+  for (std::uint32_t y = 0; y < size.height; ++y)
+    for (std::uint32_t x = 0; x < size.width; ++x) {
+      const glm::vec3 ray((x - kIntrinsics.z) / kIntrinsics.x, (y - kIntrinsics.w) / kIntrinsics.y, 1.0f);
+      const float t = c / glm::dot(n, ray);
+      if (t > 0.0f && t < 8.0f) depth[std::size_t{y} * size.width + x] = t;
+    }
+  auto level = vertex_map_cpu(depth, size, kIntrinsics);
+  ImageSize s = size;
+  std::size_t checked = 0;
+  for (int l = 1; l < 3; ++l) {
+    level = vertex_pyramid_cpu(level, s, 0.03f);
+    s = s.half();
+    for (const auto& v : level)
+      if (v.w != 0.0f) {
+        ASSERT_NEAR(glm::dot(glm::vec3(v), n), c, 1e-4f) << "level " << l;
+        ++checked;
+      }
+  }
+  EXPECT_GT(checked, 500u);
 }
 
 // A real Kinect frame through the GPU chain, compared with the CPU chain.
@@ -165,27 +211,28 @@ TEST_F(GpuTest, RealTumFrameMatchesReference) {
   const glm::vec4 k{525.0f, 525.0f, 319.5f, 239.5f};
   TypedBuffer<std::uint16_t> in(ctx(), r.size(), "raw");
   in.upload(r);
-  TypedBuffer<float> depth(ctx(), r.size(), "depth"), half(ctx(), size.half().pixels(), "half");
-  TypedBuffer<glm::vec4> vertices(ctx(), r.size(), "vertices"), normals(ctx(), r.size(), "normals");
+  TypedBuffer<float> depth(ctx(), r.size(), "depth");
+  TypedBuffer<glm::vec4> vertices(ctx(), r.size(), "vertices"), normals(ctx(), r.size(), "normals"),
+      half(ctx(), size.half().pixels(), "half");
   depth.poison();
   half.poison();
   normals.poison();
   DepthMetric dm(ctx());
   VertexMap vm(ctx());
   NormalMap nm(ctx());
-  DepthPyramid pyr(ctx());
+  VertexPyramid pyr(ctx());
   test::run_once(ctx(), [&](auto& s) {
     dm.record_raw(s, in, depth, size, format, range);
     vm.record(s, depth, vertices, size, k);
     nm.record(s, vertices, normals, size);
-    pyr.record(s, depth, half, size);
+    pyr.record(s, vertices, half, size);
   });
   const auto d_cpu = depth_metric_cpu(r, format, range);
   EXPECT_TRUE(test::all_close(depth.download(), d_cpu, 0.0f, 1e-6f));
   const auto v_cpu = vertex_map_cpu(d_cpu, size, k);
   EXPECT_TRUE(test::all_close(vertices.download(), v_cpu, 1e-6f, 1e-5f));
   EXPECT_TRUE(test::all_close(normals.download(), normal_map_cpu(v_cpu, size), 1e-3f, 1e-3f));
-  EXPECT_TRUE(test::all_close(half.download(), depth_pyramid_cpu(d_cpu, size), 1e-6f, 1e-6f));
+  EXPECT_TRUE(test::all_close(half.download(), vertex_pyramid_cpu(v_cpu, size), 1e-6f, 1e-5f));
   std::size_t valid = 0;
   for (float v : d_cpu) valid += v > 0;
   EXPECT_GT(valid, r.size() / 2);  // a real frame is mostly valid

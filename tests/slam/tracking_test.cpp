@@ -103,6 +103,74 @@ TEST_F(GpuTest, TrackerRecoversKnownRigidMotion) {
   }
 }
 
+// Every pyramid level on its own must agree with the full-resolution model of the same frame:
+// a frame tracked against itself stays where it is. (Coarse levels built by averaging depths
+// drifted 9 mm away on this scene; slam/vertex_pyramid.)
+TEST_F(GpuTest, EachPyramidLevelAloneKeepsAFrameOnItself) {
+  const ImageSize size{320, 240};
+  const glm::vec4 k{262.5f, 262.5f, 159.5f, 119.5f};
+  const Eigen::Isometry3d pose = test::synthetic_pose(0.1, -0.1, 0.2, 5, -3);
+  const auto f = test::render_synthetic(size.width, size.height, k, pose);
+  for (int level = 0; level < 3; ++level) {
+    Preprocess pre(ctx(), size, k);
+    RenderTarget model(ctx(), size, k);
+    fill_model(model, f);
+    TrackerConfig tc;
+    tc.iterations = {0, 0, 0};
+    tc.iterations[level] = 10;
+    Tracker tracker(ctx(), tc);
+    pre.upload(f.depth, f.rgba);
+    gpu::CommandStream s(ctx());
+    s.begin();
+    pre.record(s);
+    const auto r = tracker.track(s, pre, model, pose, pose, count_valid(f.depth));
+    const Eigen::Isometry3d err = pose.inverse() * r.pose;
+    EXPECT_LT(err.translation().norm(), 0.5e-3) << "level " << level;
+    EXPECT_LT(angle_deg(err), 0.02) << "level " << level;
+  }
+}
+
+// Chained poses stay rigid: a static camera tracked frame after frame, each time from the
+// previous result, stays put. (Without re-orthonormalising, rounding in the rotation tripled per
+// frame and the chain broke down after ~25 frames on every sequence.)
+TEST_F(GpuTest, ChainedTrackingOfAStaticCameraStaysRigid) {
+  const ImageSize size{160, 120};
+  const glm::vec4 k{131.25f, 131.25f, 79.5f, 59.5f};
+  const Eigen::Isometry3d truth = test::synthetic_pose(0.1, -0.1, 0.2, 25, -13);  // a rotation far from identity
+  const auto f = test::render_synthetic(size.width, size.height, k, truth);
+  PreprocessConfig pc;
+  pc.bilateral = false;
+  Preprocess pre(ctx(), size, k, pc);
+  RenderTarget model(ctx(), size, k);
+  fill_model(model, f);
+  TrackerConfig tc;
+  tc.iterations = {2, 1, 1};
+  Tracker tracker(ctx(), tc);
+  pre.upload(f.depth, f.rgba);
+  Eigen::Isometry3d pose = truth;
+  for (int frame = 0; frame < 40; ++frame) {
+    gpu::CommandStream s(ctx());
+    s.begin();
+    pre.record(s);
+    pose = tracker.track(s, pre, model, pose, pose, count_valid(f.depth)).pose;
+  }
+  const Eigen::Isometry3d err = truth.inverse() * pose;
+  EXPECT_LT(err.translation().norm(), 0.5e-3);
+  EXPECT_LT(angle_deg(err), 0.02);
+  EXPECT_LT((pose.linear().transpose() * pose.linear() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+}
+
+TEST(Orthonormalized, ReturnsTheNearestRotation) {
+  Eigen::Isometry3d p = test::synthetic_pose(0.3, 0.1, -0.2, 40, 20);
+  const Eigen::Isometry3d clean = p;
+  p.linear() *= 1.0 + 1e-5;
+  p.linear()(0, 1) += 1e-6;
+  const Eigen::Isometry3d q = orthonormalized(p);
+  EXPECT_LT((q.linear().transpose() * q.linear() - Eigen::Matrix3d::Identity()).norm(), 1e-14);
+  EXPECT_LT((q.linear() - clean.linear()).norm(), 1e-5);
+  EXPECT_EQ(q.translation(), clean.translation());
+}
+
 Eigen::Isometry3d read_tum_pose(const std::filesystem::path& file) {
   std::ifstream in(file);
   double tx, ty, tz, qx, qy, qz, qw;
