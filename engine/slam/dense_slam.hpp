@@ -24,7 +24,12 @@ struct SlamConfig {
   TrackerConfig tracker{};
   SurfelMapConfig map{};
   bool constant_velocity = true;
-  float render_footprint_px = 2.0f;  // model maps: splat disc radius cap
+  // Model maps for tracking: splat disc radius cap in pixels, 0 = each surfel on its own pixel.
+  // Discs make the nearest of several noisy surfels win every pixel they cover, which pulls the
+  // model towards the camera (12.7 mm mean point-to-plane offset and 26° median normal error at
+  // 2 px on a noisy synthetic frame, 1.3 mm and 0.02° at 0; a 24 mm tracking error one frame
+  // later instead of 1.3 mm). The gaps single pixels leave only cost associations.
+  float render_footprint_px = 0.0f;
   // Model maps for tracking draw surfels of at least this confidence (α ≈ 1 per observation
   // near the image centre), so single noisy observations do not bias the closest-surfel-wins
   // rendering towards the camera; the first bootstrap_frames draw every surfel.
