@@ -1,5 +1,7 @@
 #include "sequences.hpp"
 
+#include "io/synth_source.hpp"
+
 #include "slam/preprocess.hpp"
 #include "synthetic_scene.hpp"
 
@@ -143,7 +145,45 @@ private:
   std::uint32_t seed_;
 };
 
+// A project room (engine/io synth: furniture, materials, the Kinect-like noise model with 2x2
+// sensor-pixel averaging and correlated axial noise) along its handheld trajectory.
+class SynthRoom final : public Sequence {
+public:
+  SynthRoom(std::size_t frames, std::uint64_t seed) : source_(options(frames, seed)) {
+    name = "synth-room-" + std::to_string(seed);
+    const auto& k = source_.intrinsics();
+    intrinsics = glm::vec4(k.fx, k.fy, k.cx, k.cy);
+    frames_ = frames;
+  }
+  std::size_t size() const override { return frames_; }
+  BenchFrame frame(std::size_t i) const override {
+    const io::Frame f = source_.frame(i);
+    BenchFrame b;
+    b.timestamp = f.timestamp;
+    b.gt = f.gt_pose;
+    b.depth.assign(f.depth.begin<float>(), f.depth.end<float>());
+    b.rgb.assign(f.rgb.data, f.rgb.data + f.rgb.total() * 3);
+    b.rgba = slam::pack_rgba(b.rgb);
+    return b;
+  }
+
+private:
+  static io::SynthOptions options(std::size_t frames, std::uint64_t seed) {
+    io::SynthOptions o;
+    o.seed = seed;
+    o.frames = frames;
+    o.prefetch = false;
+    return o;
+  }
+  io::SyntheticSource source_;
+  std::size_t frames_ = 0;
+};
+
 }  // namespace
+
+std::unique_ptr<Sequence> synthetic_room(std::size_t frames, std::uint64_t seed) {
+  return std::make_unique<SynthRoom>(frames, seed);
+}
 
 std::unique_ptr<Sequence> open_tum_layout(const std::filesystem::path& dir, std::size_t max_frames) {
   return std::make_unique<TumLayout>(dir, max_frames);

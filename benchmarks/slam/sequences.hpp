@@ -1,6 +1,7 @@
 // Frame sequences for the SLAM benchmark: a private reader of TUM-layout folders (rgb.txt,
 // depth.txt, groundtruth.txt, camera.txt; the 7-Scenes sample in ../shared/data/7scenes-a) and a
-// synthetic handheld sequence through the analytic test scene with a Kinect-like noise model.
+// synthetic handheld sequence through the analytic test scene with a Kinect-like noise model,
+// and the project's own synthetic rooms (engine/io synth).
 #pragma once
 
 #include "slam/image_size.hpp"
@@ -38,5 +39,8 @@ public:
 std::unique_ptr<Sequence> open_tum_layout(const std::filesystem::path& dir, std::size_t max_frames);
 // Analytic room, handheld-like motion, axial noise σ(z) = 0.0012 + 0.0019 (z - 0.4)² and 2% dropouts.
 std::unique_ptr<Sequence> synthetic_handheld(std::size_t frames, std::uint32_t seed = 1);
+
+// A project synthetic room (engine/io synth, seed `seed`) with its Kinect-like noise model.
+std::unique_ptr<Sequence> synthetic_room(std::size_t frames, std::uint64_t seed);
 
 }  // namespace semap::bench

@@ -149,6 +149,9 @@ int main(int argc, char** argv) {
   static auto synthetic = synthetic_handheld(frame_limit(300));
   benchmark::RegisterBenchmark("slam/synthetic-handheld", [](benchmark::State& s) { run_sequence(s, *synthetic, false); })
       ->Iterations(1)->Unit(benchmark::kSecond);
+  static auto room = synthetic_room(frame_limit(300), 101);
+  benchmark::RegisterBenchmark("slam/synth-room", [](benchmark::State& s) { run_sequence(s, *room, false); })
+      ->Iterations(1)->Unit(benchmark::kSecond);
   const auto scenes = data_dir() / "7scenes-a";
   static std::unique_ptr<Sequence> seven;
   if (std::filesystem::is_directory(scenes)) {
