@@ -3,5 +3,6 @@ file(GLOB semap_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/semap/
 add_executable(semap_cli ${semap_cli_sources})
 set_target_properties(semap_cli PROPERTIES OUTPUT_NAME semap RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(semap_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(semap_cli PRIVATE semap)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(semap_cli PRIVATE semap nlohmann_json::nlohmann_json)
 semap_target_options(semap_cli)

@@ -1,4 +1,11 @@
 target_sources(semap PRIVATE
+  colours.cpp
   image.cpp
+  overview_pose.cpp
   ply.cpp
+  semantic_ply.cpp
+  stats_json.cpp
   trajectory.cpp)
+# nlohmann/json is header-only and used only inside the library: not part of the installed interface.
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(semap PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

@@ -12,6 +12,12 @@ std::size_t choose_cnn_queue(const gpu::Context& ctx, bool separate) {
   return separate && ctx.queues().size() > 1 ? 1 : 0;
 }
 
+// The semantic stages' medians leave out the same warm-up frames as SLAM's and the CNN's.
+SemanticConfig with_warmup(SemanticConfig semantic, const slam::SlamConfig& slam) {
+  semantic.warmup_frames = slam.warmup_frames;
+  return semantic;
+}
+
 }  // namespace
 
 Pipeline::Pipeline(gpu::Context& ctx, const io::Intrinsics& k, PipelineConfig config,
@@ -20,7 +26,7 @@ Pipeline::Pipeline(gpu::Context& ctx, const io::Intrinsics& k, PipelineConfig co
       intrinsics_(as_vec4(k)),
       slam_(ctx, size_, intrinsics_, config.slam, initial_pose),
       network_(ctx, cnn::load_model(config.model)),
-      semantic_(ctx, size_, intrinsics_, config.slam.map.capacity, config.semantic),
+      semantic_(ctx, size_, intrinsics_, config.slam.map.capacity, with_warmup(config.semantic, config.slam)),
       cnn_queue_(choose_cnn_queue(ctx, config.separate_queues)),
       cnn_stream_(ctx, cnn_queue_),
       cnn_stats_(config.slam.warmup_frames) {
@@ -66,6 +72,7 @@ FrameReport Pipeline::process(const io::Frame& frame, const std::optional<Eigen:
   report.pose = result.pose;
   report.tracked = result.tracked;
   report.fused = result.fused;
+  report.tracking_failure = result.tracking.failure;
   report.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   reports_.push_back(report);
   return report;

@@ -32,6 +32,7 @@ struct FrameReport {
   std::size_t frame = 0;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // camera-to-world
   bool tracked = false, fused = false;
+  std::string tracking_failure;  // why tracking was rejected, empty when tracked
   double wall_ms = 0;
 };
 
@@ -48,9 +49,11 @@ public:
   std::vector<std::uint8_t> class_map(const Eigen::Isometry3d& camera_to_world);
 
   slam::DenseSlam& slam() { return slam_; }
+  const slam::DenseSlam& slam() const { return slam_; }
   cnn::Network& network() { return network_; }
   SemanticMapping& semantic() { return semantic_; }
   ImageSize size() const { return size_; }
+  glm::vec4 intrinsics() const { return intrinsics_; }  // fx, fy, cx, cy
   bool two_queues() const { return cnn_queue_ != 0; }
   // Median GPU ms per stage over frames (SLAM, CNN and semantic stages, after warm-up).
   std::map<std::string, double> stage_medians() const;

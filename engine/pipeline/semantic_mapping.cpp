@@ -70,7 +70,8 @@ SemanticMapping::SemanticMapping(gpu::Context& ctx, ImageSize size, glm::vec4 in
       holders_(ctx, config.label_capacity, "label holders", gpu::MemoryUse::readback),
       classes_(ctx, size.pixels(), "class map", gpu::MemoryUse::readback),
       class_prob_(ctx, size.pixels(), "class probability", gpu::MemoryUse::readback),
-      stream_(ctx) {
+      stream_(ctx),
+      stats_(config.warmup_frames) {
   if (size.width % config.cell || size.height % config.cell)
     throw std::invalid_argument("semantic mapping: image " + std::to_string(size.width) + "x" +
                                 std::to_string(size.height) + " is not a whole number of CNN cells");
@@ -258,29 +259,40 @@ std::vector<std::uint32_t> SemanticMapping::label_map(slam::SurfelMap& map, cons
 }
 
 std::pair<std::vector<std::uint8_t>, std::vector<float>> SemanticMapping::surfel_classes(slam::SurfelMap& map) {
-  const auto surfels = map.download();
-  std::vector<std::uint8_t> cls(surfels.size(), 0);
-  std::vector<float> conf(surfels.size(), 0.0f);
+  auto s = surfel_semantics(map);
+  return {std::move(s.classes), std::move(s.confidence)};
+}
+
+SurfelSemantics SemanticMapping::surfel_semantics(slam::SurfelMap& map) {
+  SurfelSemantics out;
+  out.surfels = map.download();
+  const std::size_t count = out.surfels.size();
+  out.labels.assign(count, kNone);
+  out.classes.assign(count, 0);
+  out.confidence.assign(count, 0.0f);
   const std::uint32_t n = config_.classes;
   auto argmax = [&](std::span<const float> p, std::size_t i) {
     for (std::uint32_t c = 0; c < n; ++c)
-      if (p[c] > conf[i]) conf[i] = p[c], cls[i] = static_cast<std::uint8_t>(c);
+      if (p[c] > out.confidence[i]) out.confidence[i] = p[c], out.classes[i] = static_cast<std::uint8_t>(c);
   };
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t held = shader::surfel_label_decode(out.surfels[i].label_created.x);
+    if (held != kNone && table_.in_use(held)) out.labels[i] = table_.find(held);
+  }
   if (config_.mode == SemanticMode::surfel) {
     const auto P = surfel_fusion_->probabilities().download();
     const auto stamps = surfel_fusion_->stamps().download();
-    for (std::size_t i = 0; i < surfels.size(); ++i)
-      if (stamps[i] == surfels[i].label_created.y + 1) argmax(std::span(P).subspan(i * n, n), i);
+    for (std::size_t i = 0; i < count; ++i)
+      if (stamps[i] == out.surfels[i].label_created.y + 1) argmax(std::span(P).subspan(i * n, n), i);
   } else if (config_.mode != SemanticMode::frame) {
     const auto P = probabilities_.probabilities().download();
     const auto gamma = probabilities_.confidence().download();
-    for (std::size_t i = 0; i < surfels.size(); ++i) {
-      const std::uint32_t held = shader::surfel_label_decode(surfels[i].label_created.x);
-      const std::uint32_t l = held == kNone ? kNone : table_.find(held);
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::uint32_t l = out.labels[i];
       if (l != kNone && gamma[l] > 0.0f) argmax(std::span(P).subspan(std::size_t{l} * n, n), i);
     }
   }
-  return {cls, conf};
+  return out;
 }
 
 std::size_t SemanticMapping::prob_bytes_segment() const {

@@ -43,6 +43,7 @@ struct SemanticConfig {
   segment::PropagationConfig propagation{};
   std::uint32_t max_label_confidence = 10;
   std::uint32_t recycle_interval = 30;  // frames between label recycling passes (0: never)
+  std::size_t warmup_frames = 0;        // left out of the stage medians (Pipeline uses SLAM's)
   float render_footprint_px = 1.5f;     // splat radius cap of the label rendering
 };
 
@@ -52,6 +53,14 @@ struct SemanticCounts {
   std::uint64_t merges = 0;
   std::uint64_t recycled = 0;
   std::uint32_t frame_segments = 0;  // last frame
+};
+
+// The map's live surfels with what the semantic mapping knows of each, for the labelled PLYs.
+struct SurfelSemantics {
+  std::vector<slam::Surfel> surfels;
+  std::vector<std::uint32_t> labels;  // segment label resolved through merges; LabelTable::kNone where none
+  std::vector<std::uint8_t> classes;  // the label's argmax (the surfel's own in surfel mode), 0 unknown
+  std::vector<float> confidence;      // that class's probability, 0 where unknown
 };
 
 class SemanticMapping {
@@ -70,9 +79,11 @@ public:
   std::vector<std::uint8_t> class_map(slam::SurfelMap& map, const glm::mat4& world_to_camera);
   // The segment label per pixel (LabelTable::kNone where none) from world_to_camera.
   std::vector<std::uint32_t> label_map(slam::SurfelMap& map, const glm::mat4& world_to_camera);
-  // Each surfel's class (its label's argmax, or its own in surfel mode) and class probability,
-  // for the semantic PLY: the map's live surfels in order.
+  // Each surfel's class (its label's argmax, or its own in surfel mode) and class probability:
+  // the map's live surfels in order.
   std::pair<std::vector<std::uint8_t>, std::vector<float>> surfel_classes(slam::SurfelMap& map);
+  // The live surfels with their labels, classes and class probabilities (one download of each).
+  SurfelSemantics surfel_semantics(slam::SurfelMap& map);
 
   // Bytes held for class probabilities: segment-wise (labels in use × (N + 1) floats) and what
   // the per-surfel baseline holds or would hold for `surfels` surfels (N floats each).

@@ -1,5 +1,9 @@
 #include "semap/args.hpp"
 
+#include "semap/config_file.hpp"
+
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <sstream>
 
@@ -28,6 +32,30 @@ Args::Args(std::string command, std::string usage, std::span<const std::string> 
   used_.assign(options_.size(), false);
 }
 
+void Args::load_config(const std::filesystem::path& file) {
+  config_file_ = file.string();
+  config_.clear();
+  for (auto& e : read_config_file(file)) {
+    if (e.key == "config") throw UsageError(command_ + ": config " + config_file_ + ": a config file cannot name another");
+    config_.push_back({std::move(e.key), std::move(e.value), e.line, false});
+  }
+}
+
+Args::ConfigValue* Args::config_value(const std::string& name) {
+  for (auto& c : config_)
+    if (c.key == name) return &c;
+  return nullptr;
+}
+
+std::string Args::where(const std::string& name) const {
+  for (std::size_t i = 0; i < options_.size(); ++i)
+    if (options_[i].first == name) return "--" + name;
+  for (const auto& c : config_)
+    if (c.key == name)
+      return "'" + name + "' in " + config_file_ + (c.line ? ":" + std::to_string(c.line) : "");
+  return "--" + name;
+}
+
 std::optional<std::string> Args::take(const std::string& name) {
   std::optional<std::string> value;
   bool found = false;
@@ -38,6 +66,10 @@ std::optional<std::string> Args::take(const std::string& name) {
       value = options_[i].second;
     }
   if (found && !value) throw UsageError(command_ + ": --" + name + " needs a value");
+  if (ConfigValue* c = config_value(name)) {
+    c->used = true;  // overridden or not, the key names a real option
+    if (!found) return c->value;
+  }
   return value;
 }
 
@@ -57,10 +89,10 @@ long Args::integer(const std::string& name, long fallback, const std::string& he
   if (!v) return fallback;
   long out = 0;
   const auto [end, ec] = std::from_chars(v->data(), v->data() + v->size(), out);
-  if (ec != std::errc() || end != v->data() + v->size())
-    throw UsageError(command_ + ": --" + name + " expects an integer, got '" + *v + "'");
+  if (ec != std::errc() || end != v->data() + v->size() || v->empty())
+    throw UsageError(command_ + ": " + where(name) + " expects an integer, got '" + *v + "'");
   if (out < min || out > max)
-    throw UsageError(command_ + ": --" + name + "=" + *v + " is outside [" + std::to_string(min) + ", " +
+    throw UsageError(command_ + ": " + where(name) + "=" + *v + " is outside [" + std::to_string(min) + ", " +
                      std::to_string(max) + "]");
   return out;
 }
@@ -79,9 +111,9 @@ double Args::real(const std::string& name, double fallback, const std::string& h
     used = 0;
   }
   if (used != v->size() || v->empty())
-    throw UsageError(command_ + ": --" + name + " expects a number, got '" + *v + "'");
+    throw UsageError(command_ + ": " + where(name) + " expects a number, got '" + *v + "'");
   if (!(out >= min && out <= max))
-    throw UsageError(command_ + ": --" + name + "=" + *v + " is outside [" + std::to_string(min) + ", " +
+    throw UsageError(command_ + ": " + where(name) + "=" + *v + " is outside [" + std::to_string(min) + ", " +
                      std::to_string(max) + "]");
   return out;
 }
@@ -99,12 +131,43 @@ bool Args::flag(const std::string& name, const std::string& help) {
         options_[i].second.reset();
       }
     }
+  if (ConfigValue* c = config_value(name)) {
+    c->used = true;
+    if (!found) {
+      std::string v = c->value;
+      std::transform(v.begin(), v.end(), v.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+      if (v == "true" || v == "1" || v == "yes" || v == "on") return true;
+      if (v == "false" || v == "0" || v == "no" || v == "off") return false;
+      throw UsageError(command_ + ": " + where(name) + " is a flag: expected true or false, got '" + c->value + "'");
+    }
+  }
   return found;
+}
+
+std::optional<std::string> Args::optional_value(const std::string& name, const std::string& help) {
+  declared_.push_back({name, help, ""});
+  std::optional<std::string> value;
+  for (std::size_t i = 0; i < options_.size(); ++i)
+    if (options_[i].first == name) {
+      used_[i] = true;
+      value = options_[i].second.value_or("");
+    }
+  if (ConfigValue* c = config_value(name)) {
+    c->used = true;
+    if (!value) value = c->value;
+  }
+  return value;
 }
 
 std::optional<std::string> Args::positional(const std::string& name, const std::string& help, bool required) {
   declared_.push_back({name, help, "", false, true});
   if (positional_used_ < positionals_.size()) return positionals_[positional_used_++];
+  std::string key = name;
+  std::transform(key.begin(), key.end(), key.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+  if (ConfigValue* c = config_value(key)) {
+    c->used = true;
+    return c->value;
+  }
   if (required && !help_) throw UsageError(command_ + ": missing " + name + " (see semap " + command_ + " --help)");
   return std::nullopt;
 }
@@ -124,6 +187,11 @@ std::string Args::help() const {
 void Args::finish() const {
   for (std::size_t i = 0; i < options_.size(); ++i)
     if (!used_[i]) throw UsageError(command_ + ": unknown option --" + options_[i].first + " (see semap " + command_ + " --help)");
+  for (const auto& c : config_)
+    if (!c.used)
+      throw UsageError(command_ + ": unknown key '" + c.key + "' in config " + config_file_ +
+                       (c.line ? ":" + std::to_string(c.line) : "") + " (the keys are the options of semap " +
+                       command_ + " --help)");
   if (positional_used_ < positionals_.size())
     throw UsageError(command_ + ": unexpected argument '" + positionals_[positional_used_] + "'");
 }

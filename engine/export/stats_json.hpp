@@ -1,0 +1,18 @@
+// stats.json, the machine-readable results of DESIGN.md ("a contract for scripts and CI"):
+// frames, fps, stages_ms, tracking_failures, surfels, labels, ate_rmse_m / rpe_trans_m /
+// rpe_rot_deg (with ground-truth poses), semantic (with labels), memory, device, mode, plus
+// semap's own additions (stop_reason, skipped_frames, capacities, warnings, outputs...).
+// Figures that do not exist (NaN) are written as null.
+#pragma once
+
+#include "pipeline/run_stats.hpp"
+
+#include <filesystem>
+#include <string>
+
+namespace semap::exporter {
+
+std::string stats_json(const pipeline::RunStats& stats);
+void write_stats_json(const std::filesystem::path& file, const pipeline::RunStats& stats);
+
+}  // namespace semap::exporter

@@ -1,0 +1,68 @@
+#include "pipeline/results.hpp"
+
+#include "export/ply.hpp"
+#include "export/semantic_ply.hpp"
+#include "export/stats_json.hpp"
+#include "pipeline/map_views.hpp"
+
+namespace semap::pipeline {
+
+RunStats write_results(const std::filesystem::path& dir, Runner& runner, const ResultsOptions& options) {
+  std::filesystem::create_directories(dir);
+  std::vector<std::string> outputs;
+  const auto attempt = [&](const std::string& what, const auto& write) {
+    try {
+      write();
+    } catch (const std::exception& e) {
+      runner.warn("could not write " + what + ": " + e.what());
+    }
+  };
+  const auto written = [&](const std::filesystem::path& file) {
+    outputs.push_back(file.lexically_relative(dir).generic_string());
+  };
+
+  attempt("trajectory.txt", [&] {
+    exporter::write_tum_trajectory(dir / "trajectory.txt", runner.trajectory());
+    written(dir / "trajectory.txt");
+  });
+
+  Pipeline* pipeline = runner.pipeline();
+  if (pipeline && !runner.device_usable() && (options.maps || options.views))
+    runner.warn("the device is unusable: the maps and pictures cannot be read back and are not written");
+  if (pipeline && runner.device_usable()) {
+    SurfelSemantics map;
+    attempt("the map (download from the device)", [&] { map = pipeline->semantic().surfel_semantics(pipeline->slam().map()); });
+    if (options.maps) {
+      const exporter::LabelledSurfels labelled{map.surfels, map.labels, map.classes, map.confidence};
+      attempt("semantic_map.ply", [&] {
+        exporter::write_labelled_ply(dir / "semantic_map.ply", labelled, exporter::PlyColouring::by_class);
+        written(dir / "semantic_map.ply");
+      });
+      attempt("segment_map.ply", [&] {
+        exporter::write_labelled_ply(dir / "segment_map.ply", labelled, exporter::PlyColouring::by_label);
+        written(dir / "segment_map.ply");
+      });
+      attempt("map.ply", [&] {
+        exporter::write_surfel_ply(dir / "map.ply", map.surfels);
+        written(dir / "map.ply");
+      });
+    }
+    if (options.views && !runner.poses().empty()) {
+      attempt("the views from the last pose", [&] {
+        for (const auto& f : write_map_views(dir, "final", *pipeline, runner.poses().back())) written(f);
+      });
+      attempt("the overview pictures", [&] {
+        const auto pose = overview_pose(*pipeline, runner.poses(), map.surfels);
+        for (const auto& f : write_map_views(dir, "overview", *pipeline, pose)) written(f);
+      });
+    }
+  }
+
+  RunStats stats = runner.stats();
+  outputs.push_back("stats.json");
+  stats.outputs = outputs;
+  exporter::write_stats_json(dir / "stats.json", stats);  // a failure here is the caller's error
+  return stats;
+}
+
+}  // namespace semap::pipeline

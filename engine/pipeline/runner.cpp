@@ -1,0 +1,240 @@
+#include "pipeline/runner.hpp"
+
+#include "gpu/vk_check.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+namespace semap::pipeline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string frame_text(const io::Frame& f) {
+  return "frame " + std::to_string(f.index) + (f.name.empty() ? "" : " (" + f.name + ")");
+}
+
+}  // namespace
+
+const char* stop_reason_name(StopReason reason) {
+  switch (reason) {
+    case StopReason::completed: return "completed";
+    case StopReason::interrupted: return "interrupted";
+    case StopReason::unreadable_input: return "unreadable input";
+    case StopReason::tracking_lost: return "tracking lost";
+    case StopReason::map_full: return "map full";
+    case StopReason::error: return "error";
+  }
+  return "?";
+}
+
+Runner::Runner(gpu::Context& ctx, io::FrameSource& source, RunnerConfig config)
+    : ctx_(ctx), source_(source), config_(std::move(config)),
+      evaluation_(config_.eval_every, config_.pipeline.semantic.classes) {}
+
+void Runner::warn(const std::string& message) {
+  ++warnings_total_;
+  if (warnings_.size() < config_.max_kept_warnings) warnings_.push_back(message);
+  if (on_warning) on_warning(message);
+  else std::cerr << "semap: warning: " << message << "\n";
+}
+
+StopReason Runner::run(const std::atomic<bool>* stop) {
+  const auto t_run = Clock::now();
+  reason_ = StopReason::completed;
+  while (true) {
+    if (stop && stop->load()) {
+      reason_ = StopReason::interrupted;
+      break;
+    }
+    const auto t0 = Clock::now();
+    std::optional<io::Frame> frame;
+    try {
+      frame = source_.next();
+    } catch (const io::IoError& e) {
+      ++skipped_;
+      warn(std::string("skipping an unreadable frame: ") + e.what());
+      if (++bad_streak_ >= config_.max_bad_frames) {
+        warn(std::to_string(bad_streak_) + " unreadable frames in a row: stopping");
+        reason_ = StopReason::unreadable_input;
+        break;
+      }
+      continue;
+    } catch (const std::exception& e) {
+      warn(std::string("reading the input failed: ") + e.what() + ": stopping");
+      reason_ = StopReason::error;
+      break;
+    }
+    if (!frame) break;
+    bad_streak_ = 0;
+    if (!pipeline_) {
+      const Eigen::Isometry3d first =
+          config_.gt_start && frame->gt_pose ? *frame->gt_pose : Eigen::Isometry3d::Identity();
+      pipeline_ = std::make_unique<Pipeline>(ctx_, source_.intrinsics(), config_.pipeline, first);
+    }
+    if (!process(*frame, t0)) break;
+  }
+  wall_s_ += seconds_since(t_run);
+  return reason_;
+}
+
+bool Runner::process(const io::Frame& frame, Clock::time_point started) {
+  std::optional<Eigen::Isometry3d> known;
+  if (config_.gt_poses) {
+    known = frame.gt_pose;
+    if (!known && !warned_no_gt_pose_) {
+      warn(frame_text(frame) + " has no ground-truth pose: tracking such frames instead of fusing at known poses");
+      warned_no_gt_pose_ = true;
+    }
+  }
+  FrameReport report;
+  try {
+    report = pipeline_->process(frame, known);
+  } catch (const std::invalid_argument& e) {
+    // Refused before anything was recorded (a frame of the wrong size or type): skip it.
+    ++skipped_;
+    warn(std::string("skipping ") + frame_text(frame) + ": " + e.what());
+    return true;
+  } catch (const gpu::DeviceLostError& e) {
+    device_usable_ = false;
+    warn("the Vulkan device was lost at " + frame_text(frame) + ": " + e.what() + ": stopping");
+    reason_ = StopReason::error;
+    return false;
+  } catch (const std::exception& e) {
+    warn("error at " + frame_text(frame) + ": " + e.what() + ": stopping");
+    reason_ = StopReason::error;
+    return false;
+  }
+  ++processed_;
+  trajectory_.push_back({frame.timestamp, report.pose});
+  poses_.push_back(report.pose);
+  if (frame.gt_pose) ground_truth_.push_back({frame.timestamp, *frame.gt_pose});
+
+  bool go_on = true;
+  if (!report.tracked) {
+    if (lost_streak_ == 0)
+      warn("tracking lost at " + frame_text(frame) +
+           (report.tracking_failure.empty() ? "" : " (" + report.tracking_failure + ")") +
+           ": keeping the last good pose, not fusing until it recovers");
+    ++lost_streak_;
+    if (config_.max_lost_frames > 0 && lost_streak_ >= config_.max_lost_frames) {
+      warn("tracking lost for " + std::to_string(lost_streak_) + " frames in a row: stopping");
+      reason_ = StopReason::tracking_lost;
+      go_on = false;
+    }
+  } else if (lost_streak_ > 0) {
+    warn("tracking recovered at " + frame_text(frame) + " after " + std::to_string(lost_streak_) + " lost frames");
+    lost_streak_ = 0;
+  }
+  check_capacity(frame.index);
+  if (config_.stop_when_full && go_on && (warned_surfels_full_ || warned_labels_full_)) {
+    warn("the map is full: stopping (as asked)");
+    reason_ = StopReason::map_full;
+    go_on = false;
+  }
+
+  try {
+    evaluation_.add(*pipeline_, frame, report);
+  } catch (const gpu::DeviceLostError& e) {
+    device_usable_ = false;
+    warn("the Vulkan device was lost evaluating " + frame_text(frame) + ": " + e.what() + ": stopping");
+    reason_ = StopReason::error;
+    return false;
+  } catch (const std::exception& e) {
+    warn("evaluating " + frame_text(frame) + " failed: " + e.what() + ": stopping");
+    reason_ = StopReason::error;
+    return false;
+  }
+  if (on_frame) {
+    try {
+      on_frame(*pipeline_, frame, report);
+    } catch (const std::exception& e) {
+      warn("after " + frame_text(frame) + ": " + e.what());
+    }
+  }
+  // Recent frames per second of the whole loop; the first frame (which built the pipeline) is left out.
+  if (processed_ > 1) {
+    const double dt = seconds_since(started);
+    recent_frame_s_ = recent_frame_s_ == 0 ? dt : 0.8 * recent_frame_s_ + 0.2 * dt;
+  }
+  if (on_progress) {
+    Progress p;
+    p.frame = frame.index;
+    p.processed = processed_;
+    p.skipped = skipped_;
+    p.remaining = source_.size();
+    p.fps = recent_frame_s_ > 0 ? 1.0 / recent_frame_s_ : 0.0;
+    p.tracked = report.tracked;
+    p.tracking_failures = pipeline_->slam().failures();
+    p.surfels = pipeline_->slam().map().counts().surfels;
+    p.labels = pipeline_->semantic().counts().labels;
+    on_progress(p);
+  }
+  return go_on;
+}
+
+void Runner::check_capacity(std::size_t frame) {
+  const auto& map = pipeline_->slam().map();
+  if (!warned_surfels_full_ && map.counts().refused > 0) {
+    warned_surfels_full_ = true;
+    warn("the surfel map is full (capacity " + std::to_string(map.config().capacity) +
+         "): new surfels are refused from frame " + std::to_string(frame) + " on");
+  }
+  const auto& sem = pipeline_->semantic();
+  if (!warned_labels_full_ && sem.counts().labels_refused > 0) {
+    warned_labels_full_ = true;
+    warn("the label table is full (capacity " + std::to_string(sem.config().label_capacity) +
+         "): new segments get no label from frame " + std::to_string(frame) + " on");
+  }
+}
+
+RunStats Runner::stats() const {
+  RunStats s;
+  s.source = source_.description();
+  s.device = ctx_.info().name;
+  s.mode = mode_name(config_.pipeline.semantic.mode);
+  s.stop_reason = stop_reason_name(reason_);
+  s.frames = processed_;
+  s.skipped_frames = skipped_;
+  s.wall_s = wall_s_;
+  s.surfel_capacity = config_.pipeline.slam.map.capacity;
+  s.label_capacity = config_.pipeline.semantic.label_capacity;
+  s.warnings = warnings_;
+  s.warnings_total = warnings_total_;
+  s.device_bytes = ctx_.allocated_bytes();
+  if (pipeline_) {
+    // fps over the frames after warm-up; a run shorter than that uses all of its frames.
+    const auto& reports = pipeline_->reports();
+    std::size_t first = config_.pipeline.slam.warmup_frames;
+    if (first >= reports.size()) first = 0;
+    double ms = 0;
+    for (std::size_t i = first; i < reports.size(); ++i) ms += reports[i].wall_ms;
+    s.timed_frames = reports.size() - first;
+    s.fps = ms > 0 ? 1000.0 * double(s.timed_frames) / ms : 0.0;
+    s.stages_ms = pipeline_->stage_medians();
+    s.tracking_failures = pipeline_->slam().failures();
+    const auto& map = pipeline_->slam().map();
+    s.surfels = map.counts().surfels;
+    s.surfels_refused = map.counts().refused;
+    const auto& sem = pipeline_->semantic();
+    s.labels = sem.counts().labels;
+    s.labels_refused = sem.counts().labels_refused;
+    s.prob_bytes_segment = sem.prob_bytes_segment();
+    s.prob_bytes_surfel = sem.prob_bytes_surfel(s.surfels);
+  }
+  if (ground_truth_.size() >= 3 && trajectory_.size() >= 3) {
+    try {
+      const auto e = exporter::evaluate(ground_truth_, trajectory_);
+      if (e.pairs >= 3 && std::isfinite(e.ate_rmse_m)) s.trajectory = e;
+    } catch (const std::exception&) {
+      // Too few associated stamps for an alignment: no trajectory figures.
+    }
+  }
+  if (!evaluation_.empty()) s.semantic = evaluation_.summary();
+  return s;
+}
+
+}  // namespace semap::pipeline

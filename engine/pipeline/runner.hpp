@@ -1,0 +1,99 @@
+// A run of the whole pipeline over a frame source, as a program runs it: every frame through
+// pipeline::Pipeline (every stage on every frame), the semantic evaluation of labelled frames,
+// and robustness: an unreadable frame is skipped with a warning (the run stops after too many
+// in a row), tracking loss and a full surfel map or label table are warned about once (and
+// stop the run where the configuration asks), and any other error, device loss included, ends
+// the run with a warning instead of an exception, so that what was built so far can still be
+// written (pipeline/results.hpp). A stop flag (set by a signal handler) ends the run between frames.
+#pragma once
+
+#include "export/trajectory.hpp"
+#include "pipeline/evaluation.hpp"
+#include "pipeline/pipeline.hpp"
+#include "pipeline/run_stats.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+
+namespace semap::pipeline {
+
+struct RunnerConfig {
+  PipelineConfig pipeline{};
+  bool gt_start = true;              // start at the first frame's ground-truth pose when it has one
+  bool gt_poses = false;             // fuse at ground-truth poses (mapping with known poses)
+  std::size_t eval_every = 1;        // evaluate every n-th labelled frame (0: never)
+  std::size_t max_bad_frames = 10;   // unreadable frames in a row before the run stops
+  std::size_t max_lost_frames = 0;   // tracking failures in a row before the run stops (0: never)
+  bool stop_when_full = false;       // stop once the surfel map or the label table refuses entries
+  std::size_t max_kept_warnings = 200;
+};
+
+enum class StopReason { completed, interrupted, unreadable_input, tracking_lost, map_full, error };
+const char* stop_reason_name(StopReason reason);
+
+// After each processed frame, for progress lines.
+struct Progress {
+  std::size_t frame = 0;       // the source's frame index
+  std::size_t processed = 0, skipped = 0;
+  std::optional<std::size_t> remaining;  // frames left in the source, when known
+  double fps = 0;              // recent frames per second of the whole loop
+  bool tracked = false;
+  std::uint32_t tracking_failures = 0, surfels = 0, labels = 0;
+};
+
+class Runner {
+public:
+  Runner(gpu::Context& ctx, io::FrameSource& source, RunnerConfig config = {});
+
+  // Warnings (also kept for the stats); default: "semap: warning: ..." on stderr.
+  std::function<void(const std::string&)> on_warning;
+  std::function<void(const Progress&)> on_progress;
+  // After every processed frame (intermediate views, per-frame logs); an exception it throws is
+  // turned into a warning.
+  std::function<void(Pipeline&, const io::Frame&, const FrameReport&)> on_frame;
+
+  // Runs to the end of the source, until *stop becomes true (checked before each frame) or a
+  // stop condition. Throws only when the pipeline cannot be built for the first frame.
+  StopReason run(const std::atomic<bool>* stop = nullptr);
+
+  void warn(const std::string& message);
+
+  Pipeline* pipeline() { return pipeline_.get(); }  // null until the first frame arrived
+  // False after an error that may have left the device unusable (device loss).
+  bool device_usable() const { return device_usable_; }
+  const exporter::Trajectory& trajectory() const { return trajectory_; }      // one pose per processed frame
+  const exporter::Trajectory& ground_truth() const { return ground_truth_; }  // frames with a known pose
+  const std::vector<Eigen::Isometry3d>& poses() const { return poses_; }
+  const SemanticEvaluation& evaluation() const { return evaluation_; }
+  StopReason stop_reason() const { return reason_; }
+  gpu::Context& context() { return ctx_; }
+  const RunnerConfig& config() const { return config_; }
+
+  // The figures so far (host-side only: safe after device loss).
+  RunStats stats() const;
+
+private:
+  // One frame through the pipeline; false when the run must stop.
+  bool process(const io::Frame& frame, std::chrono::steady_clock::time_point started);
+  void check_capacity(std::size_t frame);
+
+  gpu::Context& ctx_;
+  io::FrameSource& source_;
+  RunnerConfig config_;
+  std::unique_ptr<Pipeline> pipeline_;
+  SemanticEvaluation evaluation_;
+  exporter::Trajectory trajectory_, ground_truth_;
+  std::vector<Eigen::Isometry3d> poses_;
+  StopReason reason_ = StopReason::completed;
+  bool device_usable_ = true;
+  std::size_t processed_ = 0, skipped_ = 0, bad_streak_ = 0, lost_streak_ = 0;
+  bool warned_surfels_full_ = false, warned_labels_full_ = false, warned_no_gt_pose_ = false;
+  double wall_s_ = 0, recent_frame_s_ = 0;
+  std::vector<std::string> warnings_;
+  std::size_t warnings_total_ = 0;
+};
+
+}  // namespace semap::pipeline

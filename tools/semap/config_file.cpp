@@ -1,0 +1,87 @@
+#include "semap/config_file.hpp"
+
+#include "semap/args.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace semap::cli {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+std::string normalise_key(std::string key) {
+  std::replace(key.begin(), key.end(), '_', '-');
+  return key;
+}
+
+std::vector<ConfigEntry> parse_json(const std::string& text, const std::string& file) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw UsageError("config " + file + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object()) throw UsageError("config " + file + ": expected a JSON object of option names and values");
+  std::vector<ConfigEntry> out;
+  for (const auto& [key, value] : j.items()) {
+    ConfigEntry e{normalise_key(key), "", 0};
+    if (value.is_string()) e.value = value.get<std::string>();
+    else if (value.is_boolean()) e.value = value.get<bool>() ? "true" : "false";
+    else if (value.is_number()) e.value = value.dump();
+    else throw UsageError("config " + file + ": key '" + key + "' must be a string, number or boolean");
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+std::vector<ConfigEntry> parse_lines(const std::string& text, const std::string& file) {
+  std::vector<ConfigEntry> out;
+  std::istringstream in(text);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++n;
+    const std::string t = trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    const auto eq = t.find('=');
+    if (eq == std::string::npos)
+      throw UsageError("config " + file + ":" + std::to_string(n) + ": expected 'key = value', got '" + t + "'");
+    ConfigEntry e{normalise_key(trim(t.substr(0, eq))), trim(t.substr(eq + 1)), n};
+    if (e.key.empty()) throw UsageError("config " + file + ":" + std::to_string(n) + ": no key before '='");
+    if (e.value.size() >= 2 && (e.value.front() == '"' || e.value.front() == '\'') && e.value.back() == e.value.front())
+      e.value = e.value.substr(1, e.value.size() - 2);
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<ConfigEntry> read_config_file(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in(path);
+  if (!in) throw UsageError("config " + file + ": cannot read the file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  const auto first = text.find_first_not_of(" \t\r\n");
+  auto entries = first != std::string::npos && text[first] == '{' ? parse_json(text, file) : parse_lines(text, file);
+  std::map<std::string, int> seen;
+  for (const auto& e : entries) {
+    if (const auto it = seen.find(e.key); it != seen.end())
+      throw UsageError("config " + file + ": key '" + e.key + "' is given twice" +
+                       (e.line ? " (lines " + std::to_string(it->second) + " and " + std::to_string(e.line) + ")" : ""));
+    seen[e.key] = e.line;
+  }
+  return entries;
+}
+
+}  // namespace semap::cli

@@ -1,0 +1,40 @@
+#include "semap/stop_signals.hpp"
+
+#include <csignal>
+
+namespace semap::cli {
+namespace {
+
+std::atomic<bool> stop_requested{false};
+volatile std::sig_atomic_t received = 0;
+struct sigaction previous_int, previous_term;
+
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void on_stop_signal(int sig) {
+  received = sig;
+  stop_requested.store(true);
+}
+
+}  // namespace
+
+StopSignals::StopSignals() {
+  stop_requested.store(false);
+  received = 0;
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART | SA_RESETHAND;  // the second signal gets the default action
+  sigaction(SIGINT, &sa, &previous_int);
+  sigaction(SIGTERM, &sa, &previous_term);
+}
+
+StopSignals::~StopSignals() {
+  sigaction(SIGINT, &previous_int, nullptr);
+  sigaction(SIGTERM, &previous_term, nullptr);
+}
+
+const std::atomic<bool>& StopSignals::flag() const { return stop_requested; }
+int StopSignals::signal() const { return received; }
+
+}  // namespace semap::cli
