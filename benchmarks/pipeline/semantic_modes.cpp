@@ -4,16 +4,16 @@
 // model, evaluated as DESIGN.md's protocol says (the map's class at each labelled frame's pose
 // right after processing it; ground truth 0 ignored; no prediction counts as wrong). Also the
 // memory figure's data (class-probability bytes per frame, segment-wise vs per-surfel) and the
-// Table 3 stage medians. Run:
+// Table 3 stage medians; frames/s is the wall clock of Pipeline::process after the warm-up (the
+// evaluation renders and the memory log are left out). Run:
 //   build/benchmarks/semantic_modes --seeds 101,102 --frames 150 --eval-every 10 --out results/modes
 // Rooms come from `--seeds` (sequence seeds); the training set (tools/train) uses rooms derived
 // from its own seed, so these rooms are held out.
 #include "io/classes.hpp"
 #include "io/synth_source.hpp"
-#include "pipeline/pipeline.hpp"
+#include "pipeline/runner.hpp"
 #include "semantic/semantic_metrics.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -86,34 +86,33 @@ void run_room(pipeline::SemanticMode mode, std::uint64_t seed, const Options& o,
     static gpu::Context c;
     return &c;
   }();
-  pipeline::PipelineConfig config;
-  config.semantic.mode = mode;
-  pipeline::Pipeline pipe(ctx, source.intrinsics(), config, source.pose_at(0));
-  const auto t0 = std::chrono::steady_clock::now();
-  std::size_t n = 0;
-  while (auto frame = source.next()) {
-    const auto report = pipe.process(*frame);
-    ++n;
+  // The run and the evaluation protocol are the engine's (pipeline::Runner, SemanticEvaluation),
+  // as `semap run` and `semap eval` use them; this only adds the per-frame memory log.
+  pipeline::RunnerConfig config;
+  config.pipeline.semantic.mode = mode;
+  config.eval_every = o.eval_every;
+  pipeline::Runner runner(ctx, source, config);
+  runner.on_frame = [&](pipeline::Pipeline& pipe, const io::Frame& frame, const pipeline::FrameReport&) {
     const auto& sem = pipe.semantic();
     const std::uint32_t surfels = pipe.slam().map().counts().surfels;
-    memory_csv << pipeline::mode_name(mode) << "," << seed << "," << frame->index << "," << surfels << ","
+    memory_csv << pipeline::mode_name(mode) << "," << seed << "," << frame.index << "," << surfels << ","
                << sem.counts().labels << "," << sem.prob_bytes_segment() << "," << sem.prob_bytes_surfel(surfels) << "\n";
-    if ((frame->index + 1) % o.eval_every == 0 && !frame->labels.empty()) {
-      const auto classes = pipe.class_map(report.pose);
-      result.metrics.add(std::span<const std::uint8_t>(classes), {frame->labels.data, frame->labels.total()});
-    }
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  result.fps += double(n) / seconds;  // averaged over rooms below
-  result.frames += n;
-  result.labels = pipe.semantic().counts().labels;
-  result.surfels = pipe.slam().map().counts().surfels;
-  result.prob_segment = pipe.semantic().prob_bytes_segment();
-  result.prob_surfel = pipe.semantic().prob_bytes_surfel(result.surfels);
-  for (const auto& [stage, ms] : pipe.stage_medians()) result.stage_ms[stage].push_back(ms);
+  };
+  if (runner.run() != pipeline::StopReason::completed)
+    throw std::runtime_error(std::string("room ") + std::to_string(seed) + ": " +
+                             pipeline::stop_reason_name(runner.stop_reason()));
+  const pipeline::RunStats stats = runner.stats();
+  result.metrics.merge(runner.evaluation().metrics());
+  result.fps += stats.fps;  // averaged over rooms below
+  result.frames += stats.frames;
+  result.labels = stats.labels;
+  result.surfels = stats.surfels;
+  result.prob_segment = stats.prob_bytes_segment;
+  result.prob_surfel = stats.prob_bytes_surfel;
+  for (const auto& [stage, ms] : stats.stages_ms) result.stage_ms[stage].push_back(ms);
   std::fprintf(stderr, "  %s seed %llu: %zu frames, %.2f frames/s, %u surfels, %u labels, tracking failures %u\n",
-               pipeline::mode_name(mode), static_cast<unsigned long long>(seed), n, double(n) / seconds,
-               result.surfels, result.labels, pipe.slam().failures());
+               pipeline::mode_name(mode), static_cast<unsigned long long>(seed), stats.frames, stats.fps,
+               result.surfels, result.labels, stats.tracking_failures);
 }
 
 std::string pct(double v) {

@@ -31,6 +31,14 @@ void SemanticMetrics::add(std::span<const std::uint32_t> predicted, std::span<co
   add_frame(predicted, truth);
 }
 
+void SemanticMetrics::merge(const SemanticMetrics& other) {
+  if (other.classes_ != classes_)
+    throw std::invalid_argument("semantic metrics: cannot merge " + std::to_string(other.classes_) + " classes into " +
+                                std::to_string(classes_));
+  for (std::size_t i = 0; i < confusion_.size(); ++i) confusion_[i] += other.confusion_[i];
+  frames_ += other.frames_;
+}
+
 SemanticSummary SemanticMetrics::summary() const {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   SemanticSummary s;

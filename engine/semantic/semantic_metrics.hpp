@@ -30,6 +30,8 @@ public:
   // ground truth are ignored like 0, in the prediction they count as "no prediction").
   void add(std::span<const std::uint8_t> predicted, std::span<const std::uint8_t> truth);
   void add(std::span<const std::uint32_t> predicted, std::span<const std::uint8_t> truth);
+  // Adds every frame of another evaluation (same class count), e.g. of another sequence.
+  void merge(const SemanticMetrics& other);
 
   SemanticSummary summary() const;
   const std::vector<std::uint64_t>& confusion() const { return confusion_; }  // [truth][predicted]
