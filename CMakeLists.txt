@@ -29,6 +29,7 @@ find_package(Threads REQUIRED)
 add_subdirectory(shaders)
 add_subdirectory(engine)
 add_subdirectory(tools)
+include(semap_install)
 
 if(SEMAP_BUILD_TESTS)
   enable_testing()

@@ -23,3 +23,9 @@ if(SEMAP_DEBIAN_PYTHON)
            COMMAND ${SEMAP_DEBIAN_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/tools/train -p test_*.py
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+
+# The CMake package: install into a temporary prefix, build tools/example with find_package(semap), run it.
+add_test(NAME install_example
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install_example -DGENERATOR=${CMAKE_GENERATOR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_example.cmake)
