@@ -29,3 +29,28 @@ add_test(NAME install_example
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
                  -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install_example -DGENERATOR=${CMAKE_GENERATOR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_example.cmake)
+
+# `semap run`, `eval` and `bench` end to end, each run in its own process with --validation.
+semap_add_test(test_cli_run cli_run_test.cpp cli_process.cpp ply_reader.cpp)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(test_cli_run PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_run PRIVATE SEMAP_CLI_PATH="$<TARGET_FILE:semap_cli>")
+add_dependencies(test_cli_run semap_cli)
+
+# Option errors name the option (no device needed: they come before any Vulkan call).
+semap_cli_test(cli_run_help ARGS run --help EXPECT "usage: semap run.*results/run-default.*--save-every.*--openni")
+semap_cli_test(cli_eval_help ARGS eval --help EXPECT "usage: semap eval.*--results.*--json")
+semap_cli_test(cli_bench_help ARGS bench --help EXPECT "usage: semap bench.*--frames")
+semap_cli_test(cli_run_bad_integer ARGS run --frames ten EXPECT "run: --frames expects an integer, got 'ten'")
+semap_cli_test(cli_run_bad_mode ARGS run --mode fancy EXPECT "run: --mode: unknown semantic mode 'fancy'")
+semap_cli_test(cli_run_negative_save_every ARGS run --save-every -2 EXPECT "run: --save-every=-2 is outside \\[0, ")
+semap_cli_test(cli_run_unknown_option ARGS run --colour red EXPECT "run: unknown option --colour")
+semap_cli_test(cli_run_sequence_and_openni ARGS run synth --openni EXPECT "run: give either SEQUENCE or --openni")
+semap_cli_test(cli_run_missing_sequence ARGS run /nonexistent/sequence
+               EXPECT "error: /nonexistent/sequence: no such file or folder")
+semap_cli_test(cli_run_unwritable_out ARGS run --out ${CMAKE_CURRENT_LIST_FILE}/results
+               EXPECT "run: cannot write the results to .*CMakeLists.txt/results .*is not a folder")
+semap_cli_test(cli_run_missing_config ARGS run --config /nonexistent.json EXPECT "config /nonexistent.json: cannot read")
+semap_cli_test(cli_bench_frames_within_warmup ARGS bench --frames 3 --warmup 5
+               EXPECT "bench: --frames 3 leaves no frame after --warmup 5")
+semap_cli_test(cli_eval_every_zero ARGS eval --eval-every 0 EXPECT "eval: --eval-every 0 would evaluate nothing")

@@ -32,7 +32,7 @@ int eval(std::span<const std::string> argv) {
   args.finish();
   cli::check_session_options("eval", options);
   if (options.runner.eval_every == 0) throw cli::UsageError("eval: --eval-every 0 would evaluate nothing");
-  if (results) std::filesystem::create_directories(*results);
+  if (results) cli::check_writable("eval", *results);
 
   cli::SessionHooks hooks;
   hooks.after = [&](pipeline::Runner& runner, cli::ProgressLine& progress) {

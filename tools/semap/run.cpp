@@ -45,7 +45,7 @@ int run(std::span<const std::string> argv) {
   args.finish();
   cli::check_session_options("run", options);
   const std::filesystem::path dir = out ? std::filesystem::path(*out) : std::filesystem::path("results") / options.input_name();
-  std::filesystem::create_directories(dir);
+  cli::check_writable("run", dir);
 
   cli::SessionHooks hooks;
   hooks.before = [&](pipeline::Runner& runner, cli::ProgressLine&) {

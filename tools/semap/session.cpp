@@ -4,6 +4,8 @@
 #include "io/frame_source.hpp"
 #include "semap/stop_signals.hpp"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -97,6 +99,14 @@ void check_session_options(const std::string& command, const SessionOptions& o) 
   if (o.sequence && o.openni) throw UsageError(command + ": give either SEQUENCE or --openni, not both");
   if (o.runner.pipeline.model.extension() != ".onnx" && !o.runner.pipeline.model.empty())
     throw UsageError(command + ": --model expects an .onnx file, got '" + o.runner.pipeline.model.string() + "'");
+}
+
+void check_writable(const std::string& command, const std::filesystem::path& dir) {
+  std::filesystem::path p = std::filesystem::absolute(dir);
+  while (!p.empty() && !std::filesystem::exists(p) && p != p.parent_path()) p = p.parent_path();
+  if (!std::filesystem::is_directory(p) || access(p.c_str(), W_OK) != 0)
+    throw UsageError(command + ": cannot write the results to " + dir.string() + " (" + p.string() +
+                     (std::filesystem::is_directory(p) ? " is not writable)" : " is not a folder)"));
 }
 
 std::string percent(double fraction) {

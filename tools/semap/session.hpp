@@ -8,6 +8,7 @@
 #include "semap/args.hpp"
 #include "semap/progress.hpp"
 
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -56,6 +57,10 @@ struct SessionHooks {
 // what `after` returned when not 0; else 1 when the run stopped on an error (outputs written)
 // or the validation layer reported anything; else 0.
 int run_session(const std::string& command, const SessionOptions& options, const SessionHooks& hooks);
+
+// Throws UsageError unless `dir` exists as a writable folder or could be created (checked
+// before a long run, without creating anything).
+void check_writable(const std::string& command, const std::filesystem::path& dir);
 
 // "12.3%" (or "-" for NaN).
 std::string percent(double fraction);
