@@ -47,5 +47,20 @@ TEST(SemanticMetrics, AccumulatesFramesAndRejectsSizeMismatch) {
   EXPECT_THROW(m.add(std::vector<std::uint32_t>(3), truth), std::invalid_argument);
 }
 
+TEST(SemanticMetrics, MergeEqualsAddingEveryFrameToOne) {
+  const std::vector<std::uint8_t> truth_a{1, 1, 2, 0}, truth_b{2, 3, 3, 1};
+  const std::vector<std::uint8_t> pred_a{1, 2, 2, 5}, pred_b{0, 3, 1, 1};
+  SemanticMetrics a(14), b(14), both(14);
+  a.add(pred_a, truth_a);
+  b.add(pred_b, truth_b);
+  both.add(pred_a, truth_a);
+  both.add(pred_b, truth_b);
+  a.merge(b);
+  EXPECT_EQ(a.confusion(), both.confusion());
+  EXPECT_EQ(a.summary().frames, 2u);
+  EXPECT_DOUBLE_EQ(a.summary().miou, both.summary().miou);
+  EXPECT_THROW(a.merge(SemanticMetrics(5)), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace semap::semantic

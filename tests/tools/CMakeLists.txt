@@ -31,7 +31,7 @@ add_test(NAME install_example
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_example.cmake)
 
 # `semap run`, `eval` and `bench` end to end, each run in its own process with --validation.
-semap_add_test(test_cli_run cli_run_test.cpp cli_process.cpp ply_reader.cpp)
+semap_add_test(test_cli_run cli_run_test.cpp cli_process.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(test_cli_run PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_run PRIVATE SEMAP_CLI_PATH="$<TARGET_FILE:semap_cli>")

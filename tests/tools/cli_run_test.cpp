@@ -4,7 +4,7 @@
 #include "cli_process.hpp"
 #include "io/classes.hpp"
 #include "io/synth_source.hpp"
-#include "ply_reader.hpp"
+#include "support/ply_reader.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

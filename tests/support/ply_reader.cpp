@@ -1,4 +1,4 @@
-#include "ply_reader.hpp"
+#include "support/ply_reader.hpp"
 
 #include <cstdint>
 #include <cstring>
