@@ -38,7 +38,7 @@ std::string stats_json(const pipeline::RunStats& s) {
   j["frames"] = s.frames;
   j["fps"] = number(s.fps);
   Json stages = Json::object();
-  for (const auto& [name, ms] : s.stages_ms) stages[name] = number(ms);
+  for (const auto& [name, ms] : s.stages_ms) stages[name] = number(std::round(ms * 1000.0) / 1000.0);  // to 1 µs
   j["stages_ms"] = stages;
   j["tracking_failures"] = s.tracking_failures;
   j["surfels"] = s.surfels;

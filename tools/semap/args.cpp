@@ -145,7 +145,7 @@ bool Args::flag(const std::string& name, const std::string& help) {
 }
 
 std::optional<std::string> Args::optional_value(const std::string& name, const std::string& help) {
-  declared_.push_back({name, help, ""});
+  declared_.push_back({name, help, "", false, false, true});
   std::optional<std::string> value;
   for (std::size_t i = 0; i < options_.size(); ++i)
     if (options_[i].first == name) {
@@ -176,7 +176,7 @@ std::string Args::help() const {
   std::ostringstream out;
   out << "usage: semap " << command_ << " " << usage_ << "\n";
   for (const auto& d : declared_) {
-    out << "  " << (d.is_positional ? d.name : "--" + d.name + (d.is_flag ? "" : " VALUE"));
+    out << "  " << (d.is_positional ? d.name : "--" + d.name + (d.is_flag ? "" : d.value_optional ? " [VALUE]" : " VALUE"));
     out << "\n      " << d.help;
     if (!d.is_flag && !d.is_positional && !d.fallback.empty()) out << " (default: " << d.fallback << ")";
     out << "\n";

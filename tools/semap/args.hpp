@@ -50,7 +50,7 @@ public:
 private:
   struct Declared {
     std::string name, help, fallback;
-    bool is_flag = false, is_positional = false;
+    bool is_flag = false, is_positional = false, value_optional = false;
   };
   struct ConfigValue {
     std::string key, value;
