@@ -11,6 +11,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Tracking that breaks down again and again would flood the warnings: the first losses are told.
+constexpr std::size_t kReportedEpisodes = 5;
+
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::string frame_text(const io::Frame& f) {
@@ -115,10 +118,11 @@ bool Runner::process(const io::Frame& frame, Clock::time_point started) {
 
   bool go_on = true;
   if (!report.tracked) {
-    if (lost_streak_ == 0)
+    if (lost_streak_ == 0 && ++lost_episodes_ <= kReportedEpisodes)
       warn("tracking lost at " + frame_text(frame) +
            (report.tracking_failure.empty() ? "" : " (" + report.tracking_failure + ")") +
-           ": keeping the last good pose, not fusing until it recovers");
+           ": keeping the last good pose, not fusing until it recovers" +
+           (lost_episodes_ == kReportedEpisodes ? " (later losses are only counted in the stats)" : ""));
     ++lost_streak_;
     if (config_.max_lost_frames > 0 && lost_streak_ >= config_.max_lost_frames) {
       warn("tracking lost for " + std::to_string(lost_streak_) + " frames in a row: stopping");
@@ -126,7 +130,8 @@ bool Runner::process(const io::Frame& frame, Clock::time_point started) {
       go_on = false;
     }
   } else if (lost_streak_ > 0) {
-    warn("tracking recovered at " + frame_text(frame) + " after " + std::to_string(lost_streak_) + " lost frames");
+    if (lost_episodes_ <= kReportedEpisodes)
+      warn("tracking recovered at " + frame_text(frame) + " after " + std::to_string(lost_streak_) + " lost frames");
     lost_streak_ = 0;
   }
   check_capacity(frame.index);

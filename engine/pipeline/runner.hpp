@@ -89,7 +89,7 @@ private:
   std::vector<Eigen::Isometry3d> poses_;
   StopReason reason_ = StopReason::completed;
   bool device_usable_ = true;
-  std::size_t processed_ = 0, skipped_ = 0, bad_streak_ = 0, lost_streak_ = 0;
+  std::size_t processed_ = 0, skipped_ = 0, bad_streak_ = 0, lost_streak_ = 0, lost_episodes_ = 0;
   bool warned_surfels_full_ = false, warned_labels_full_ = false, warned_no_gt_pose_ = false;
   double wall_s_ = 0, recent_frame_s_ = 0;
   std::vector<std::string> warnings_;
