@@ -54,3 +54,4 @@ semap_cli_test(cli_run_missing_config ARGS run --config /nonexistent.json EXPECT
 semap_cli_test(cli_bench_frames_within_warmup ARGS bench --frames 3 --warmup 5
                EXPECT "bench: --frames 3 leaves no frame after --warmup 5")
 semap_cli_test(cli_eval_every_zero ARGS eval --eval-every 0 EXPECT "eval: --eval-every 0 would evaluate nothing")
+semap_cli_test(cli_run_flag_with_a_value ARGS run --quiet=maybe EXPECT "run: --quiet is a flag: expected true or false, got 'maybe'")

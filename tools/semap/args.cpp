@@ -17,6 +17,7 @@ Args::Args(std::string command, std::string usage, std::span<const std::string> 
       help_ = true;
     } else if (a.rfind("--", 0) == 0 && a.size() > 2) {
       const auto eq = a.find('=');
+      with_equals_.push_back(eq != std::string::npos);
       if (eq != std::string::npos) {
         options_.emplace_back(a.substr(2, eq - 2), a.substr(eq + 1));
       } else if (i + 1 < argv.size() && argv[i + 1].rfind("--", 0) != 0) {
@@ -118,30 +119,42 @@ double Args::real(const std::string& name, double fallback, const std::string& h
   return out;
 }
 
+namespace {
+
+std::optional<bool> parse_bool(std::string v) {
+  std::transform(v.begin(), v.end(), v.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+  if (v == "true" || v == "1" || v == "yes" || v == "on") return true;
+  if (v == "false" || v == "0" || v == "no" || v == "off") return false;
+  return std::nullopt;
+}
+
+}  // namespace
+
 bool Args::flag(const std::string& name, const std::string& help) {
   declared_.push_back({name, help, "", true});
-  bool found = false;
+  std::optional<bool> value;
   for (std::size_t i = 0; i < options_.size(); ++i)
     if (options_[i].first == name) {
       used_[i] = true;
-      found = true;
-      // "--flag value" was split greedily: give the value back as a positional.
-      if (options_[i].second) {
+      value = true;
+      if (!options_[i].second) continue;
+      if (with_equals_[i]) {  // --flag=false
+        value = parse_bool(*options_[i].second);
+        if (!value)
+          throw UsageError(command_ + ": --" + name + " is a flag: expected true or false, got '" + *options_[i].second + "'");
+      } else {  // "--flag value" was split greedily: give the value back as a positional
         positionals_.insert(positionals_.begin() + static_cast<std::ptrdiff_t>(positional_used_), *options_[i].second);
-        options_[i].second.reset();
       }
+      options_[i].second.reset();
     }
   if (ConfigValue* c = config_value(name)) {
     c->used = true;
-    if (!found) {
-      std::string v = c->value;
-      std::transform(v.begin(), v.end(), v.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
-      if (v == "true" || v == "1" || v == "yes" || v == "on") return true;
-      if (v == "false" || v == "0" || v == "no" || v == "off") return false;
-      throw UsageError(command_ + ": " + where(name) + " is a flag: expected true or false, got '" + c->value + "'");
+    if (!value) {
+      value = parse_bool(c->value);
+      if (!value) throw UsageError(command_ + ": " + where(name) + " is a flag: expected true or false, got '" + c->value + "'");
     }
   }
-  return found;
+  return value.value_or(false);
 }
 
 std::optional<std::string> Args::optional_value(const std::string& name, const std::string& help) {

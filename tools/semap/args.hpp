@@ -63,6 +63,7 @@ private:
 
   std::string command_, usage_;
   std::vector<std::pair<std::string, std::optional<std::string>>> options_;  // name, value
+  std::vector<bool> with_equals_;  // the value was given as --name=value
   std::vector<bool> used_;
   std::vector<std::string> positionals_;
   std::size_t positional_used_ = 0;

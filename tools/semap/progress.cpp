@@ -16,9 +16,11 @@ std::string format_progress(const pipeline::Progress& p) {
   } else if (p.remaining && *p.remaining == 0) {
     std::snprintf(eta, sizeof eta, "0:00:00");
   }
+  char fps[16] = "-";
+  if (p.fps > 0) std::snprintf(fps, sizeof fps, "%.2f", p.fps);
   char line[256];
-  std::snprintf(line, sizeof line, "frame %zu%s  %.2f fps  ETA %s  tracking %s (%u failed)  surfels %u  labels %u%s",
-                p.frame, p.remaining ? (" (" + std::to_string(*p.remaining) + " left)").c_str() : "", p.fps, eta,
+  std::snprintf(line, sizeof line, "frame %zu%s  %s fps  ETA %s  tracking %s (%u failed)  surfels %u  labels %u%s",
+                p.frame, p.remaining ? (" (" + std::to_string(*p.remaining) + " left)").c_str() : "", fps, eta,
                 p.tracked ? "ok" : "LOST", p.tracking_failures, p.surfels, p.labels,
                 p.skipped ? ("  skipped " + std::to_string(p.skipped)).c_str() : "");
   return line;
