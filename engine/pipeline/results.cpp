@@ -31,8 +31,12 @@ RunStats write_results(const std::filesystem::path& dir, Runner& runner, const R
     runner.warn("the device is unusable: the maps and pictures cannot be read back and are not written");
   if (pipeline && runner.device_usable()) {
     SurfelSemantics map;
-    attempt("the map (download from the device)", [&] { map = pipeline->semantic().surfel_semantics(pipeline->slam().map()); });
-    if (options.maps) {
+    bool have_map = false;
+    attempt("the map (download from the device)", [&] {
+      map = pipeline->semantic().surfel_semantics(pipeline->slam().map());
+      have_map = true;
+    });
+    if (options.maps && have_map) {
       const exporter::LabelledSurfels labelled{map.surfels, map.labels, map.classes, map.confidence};
       attempt("semantic_map.ply", [&] {
         exporter::write_labelled_ply(dir / "semantic_map.ply", labelled, exporter::PlyColouring::by_class);

@@ -72,7 +72,6 @@ StopReason Runner::run(const std::atomic<bool>* stop) {
       break;
     }
     if (!frame) break;
-    bad_streak_ = 0;
     if (!pipeline_) {
       const Eigen::Isometry3d first =
           config_.gt_start && frame->gt_pose ? *frame->gt_pose : Eigen::Isometry3d::Identity();
@@ -100,6 +99,11 @@ bool Runner::process(const io::Frame& frame, Clock::time_point started) {
     // Refused before anything was recorded (a frame of the wrong size or type): skip it.
     ++skipped_;
     warn(std::string("skipping ") + frame_text(frame) + ": " + e.what());
+    if (++bad_streak_ >= config_.max_bad_frames) {
+      warn(std::to_string(bad_streak_) + " unusable frames in a row: stopping");
+      reason_ = StopReason::unreadable_input;
+      return false;
+    }
     return true;
   } catch (const gpu::DeviceLostError& e) {
     device_usable_ = false;
@@ -112,6 +116,7 @@ bool Runner::process(const io::Frame& frame, Clock::time_point started) {
     return false;
   }
   ++processed_;
+  bad_streak_ = 0;
   trajectory_.push_back({frame.timestamp, report.pose});
   poses_.push_back(report.pose);
   if (frame.gt_pose) ground_truth_.push_back({frame.timestamp, *frame.gt_pose});

@@ -64,7 +64,7 @@ SessionOptions read_session_options(Args& args, const SessionDefaults& defaults)
   const long warmup = args.integer("warmup", defaults.warmup, "frames left out of the timings", 0, kMany);
   const long eval_every = args.integer("eval-every", long(defaults.eval_every),
                                        "evaluate the map against the labels every N-th labelled frame (0: never)", 0, kMany);
-  const long max_bad = args.integer("max-bad-frames", 10, "stop after this many unreadable frames in a row", 1, kMany);
+  const long max_bad = args.integer("max-bad-frames", 10, "stop after this many unreadable or unusable frames in a row", 1, kMany);
   const long max_lost = args.integer("max-lost", 0, "stop after tracking failed this many frames in a row (0: never)", 0, kMany);
   o.progress_every = std::size_t(args.integer("progress-every", long(defaults.progress_every),
                                               "progress line every N frames when stderr is not a terminal (0: none)", 0, kMany));
