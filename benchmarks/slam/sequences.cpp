@@ -77,15 +77,17 @@ public:
     const cv::Mat bgr = cv::imread((dir_ / rgb_[i].second).string(), cv::IMREAD_COLOR);
     if (raw.empty() || bgr.empty()) throw std::runtime_error("cannot read frame " + std::to_string(i));
     const cv::Size size(int(image_size.width), int(image_size.height));
-    cv::Mat d, c, rgb;
-    cv::resize(raw, d, size, 0, 0, cv::INTER_NEAREST);
+    // Depth halved as engine/io does for `semap run` (block mean around the block's median,
+    // invalid-aware), so the benchmark measures what users get; colour by area.
+    cv::Mat metres(raw.size(), CV_32FC1), c, rgb;
+    for (int k = 0; k < int(raw.total()); ++k) {
+      const std::uint16_t v = raw.at<std::uint16_t>(k);
+      metres.at<float>(k) = (v == 0 || v == 65535) ? 0.0f : float(v / scale_);
+    }
+    const cv::Mat d = io::downsample_depth(metres, raw.cols / size.width);
     cv::resize(bgr, c, size, 0, 0, cv::INTER_AREA);
     cv::cvtColor(c, rgb, cv::COLOR_BGR2RGB);
-    f.depth.resize(d.total());
-    for (std::size_t k = 0; k < d.total(); ++k) {
-      const std::uint16_t v = d.at<std::uint16_t>(int(k));
-      f.depth[k] = (v == 0 || v == 65535) ? 0.0f : float(v / scale_);
-    }
+    f.depth.assign(d.begin<float>(), d.end<float>());
     f.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
     f.rgba = slam::pack_rgba(f.rgb);
     const auto it = gt_.lower_bound(f.timestamp - 0.02);

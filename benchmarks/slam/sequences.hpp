@@ -35,7 +35,7 @@ public:
   std::string name;
 };
 
-// TUM layout at `dir`, resampled to 320×240 (depth nearest, colour area), first `max_frames`.
+// TUM layout at `dir`, resampled to 320×240 (depth as engine/io halves it, colour area), first `max_frames`.
 std::unique_ptr<Sequence> open_tum_layout(const std::filesystem::path& dir, std::size_t max_frames);
 // Analytic room, handheld-like motion, axial noise σ(z) = 0.0012 + 0.0019 (z - 0.4)² and 2% dropouts.
 std::unique_ptr<Sequence> synthetic_handheld(std::size_t frames, std::uint32_t seed = 1);
