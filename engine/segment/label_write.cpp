@@ -53,8 +53,21 @@ void label_write_cpu(std::span<shader::Surfel> surfels, std::span<const std::uin
     if (!shader::visible_at(q.z, depth[i], visibility.abs, visibility.rel)) continue;
     std::uint32_t seen = frame_labels[i];
     if (seen >= label_capacity) seen = SEMAP_NO_LABEL;
-    const glm::uvec2 next = shader::label_observe(shader::surfel_label_decode(surfel.label_created.x),
-                                                  surfel.label_created.z, seen, max_confidence);
+    const std::uint32_t held = shader::surfel_label_decode(surfel.label_created.x);
+    if (seen == SEMAP_NO_LABEL && shader::label_may_borrow(held, surfel.label_created.z)) {
+      int best = 1 << 30;
+      for (int dy = -SEMAP_LABEL_FILL_RADIUS; dy <= SEMAP_LABEL_FILL_RADIUS; ++dy)
+        for (int dx = -SEMAP_LABEL_FILL_RADIUS; dx <= SEMAP_LABEL_FILL_RADIUS; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= int(size.width) || ny >= int(size.height) || dx * dx + dy * dy >= best) continue;
+          const std::size_t j = std::size_t(ny) * size.width + nx;
+          const std::uint32_t l = frame_labels[j];
+          if (l >= label_capacity || !shader::on_rendered_surface(q.z, depth[j], visibility.abs, visibility.rel)) continue;
+          best = dx * dx + dy * dy;
+          seen = l;
+        }
+    }
+    const glm::uvec2 next = shader::label_observe(held, surfel.label_created.z, seen, max_confidence);
     surfel.label_created.x = shader::surfel_label_encode(next.x);
     surfel.label_created.z = next.y;
   }

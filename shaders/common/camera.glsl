@@ -20,6 +20,13 @@ SEMAP_FN bool visible_at(float z, uint rendered_bits, float tol_abs, float tol_r
   return z <= uintBitsToFloat(rendered_bits) + tol_abs + tol_rel * z;
 }
 
+// Whether a point at camera depth z lies on the surface rendered at a pixel: within
+// tol_abs + tol_rel · z of it, in front or behind. rendered_bits as for visible_at.
+SEMAP_FN bool on_rendered_surface(float z, uint rendered_bits, float tol_abs, float tol_rel) {
+  if (rendered_bits == 0xFFFFFFFFu) return false;
+  return abs(z - uintBitsToFloat(rendered_bits)) <= tol_abs + tol_rel * z;
+}
+
 // Intrinsics of the next pyramid level (half resolution, pixel centres at integer coordinates).
 SEMAP_FN vec4 half_intrinsics(vec4 k) {
   return vec4(0.5f * k.x, 0.5f * k.y, 0.5f * (k.z + 0.5f) - 0.5f, 0.5f * (k.w + 0.5f) - 0.5f);

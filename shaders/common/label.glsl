@@ -15,6 +15,15 @@ SEMAP_FN uvec2 label_observe(uint label, uint confidence, uint seen, uint max_co
   return uvec2(label, confidence - 1u);
 }
 
+// Pixels searched around an unlabelled surfel's projection when its own pixel has no frame
+// label (an edge pixel of B, or a dropped small segment): without it, surfels that are only ever
+// seen on edges never take a label, and the class map leaves them blank (~10% of the pixels of
+// the held-out rooms).
+#define SEMAP_LABEL_FILL_RADIUS 2
+
+// Whether a surfel holding (label, confidence) may borrow a neighbouring pixel's label.
+SEMAP_FN bool label_may_borrow(uint label, uint confidence) { return label == SEMAP_NO_LABEL || confidence == 0u; }
+
 // Surfels store label + 1 in label_created.x so that 0 (zeroed memory, a new surfel) means
 // "no label"; these convert between that field and label ids.
 SEMAP_FN uint surfel_label_decode(uint stored) { return stored == 0u ? SEMAP_NO_LABEL : stored - 1u; }

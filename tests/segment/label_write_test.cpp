@@ -72,5 +72,55 @@ TEST_F(GpuTest, LabelWriteAndHistogramMatchReference) {
   EXPECT_GT(label_histogram_cpu(surfels, capacity)[3], count / 4);
 }
 
+// A surfel on an unlabelled (edge) pixel borrows the nearest labelled pixel of its own surface:
+// only when it holds no label, never from a pixel of another surface, never beyond the radius.
+TEST_F(GpuTest, UnlabelledSurfelsOnEdgePixelsBorrowTheNearestLabelOfTheirSurface) {
+  const ImageSize size{16, 8};
+  const glm::vec4 k{20.0f, 20.0f, 7.5f, 3.5f};
+  const std::uint32_t capacity = 10, none = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> depth(size.pixels()), labels(size.pixels(), none);
+  for (std::uint32_t i = 0; i < size.pixels(); ++i) depth[i] = std::bit_cast<std::uint32_t>(i % size.width < 8 ? 2.0f : 3.0f);
+  auto at = [&](int x, int y) { return std::size_t(y) * size.width + x; };
+  labels[at(2, 4)] = 4;   // two pixels left of surfel A, same surface
+  labels[at(5, 3)] = 6;   // one pixel from A: the nearest
+  labels[at(9, 6)] = 7;   // the far surface, two pixels from surfel C, which lies on the near one
+  auto surfel_at = [&](int x, int y, float z, std::uint32_t label, std::uint32_t conf) {
+    shader::Surfel s{};
+    s.pos_conf = glm::vec4(shader::back_project(k, float(x), float(y), z), 1.0f);
+    s.label_created.x = shader::surfel_label_encode(label);
+    s.label_created.z = conf;
+    return s;
+  };
+  std::vector<shader::Surfel> surfels = {
+      surfel_at(4, 3, 2.0f, none, 0),  // A: borrows 6 (distance 1) over 4 (distance 2.2)
+      surfel_at(4, 4, 2.0f, 2, 3),     // B: holds a label: keeps it
+      surfel_at(7, 6, 2.0f, none, 0),  // C: (9, 6) is two pixels away but 1 m behind: nothing to borrow
+      surfel_at(13, 6, 3.0f, none, 0), // D: no labelled pixel within the radius
+  };
+  std::vector<shader::Surfel> expected = surfels;
+  label_write_cpu(expected, depth, labels, glm::mat4(1.0f), k, size, capacity, 5);
+  EXPECT_EQ(shader::surfel_label_decode(expected[0].label_created.x), 6u);
+  EXPECT_EQ(expected[0].label_created.z, 1u);
+  EXPECT_EQ(shader::surfel_label_decode(expected[1].label_created.x), 2u);
+  EXPECT_EQ(expected[1].label_created.z, 3u);
+  EXPECT_EQ(shader::surfel_label_decode(expected[2].label_created.x), none);
+  EXPECT_EQ(shader::surfel_label_decode(expected[3].label_created.x), none);
+
+  TypedBuffer<shader::Surfel> sb(ctx(), surfels.size(), "surfels");
+  TypedBuffer<std::uint32_t> db(ctx(), depth.size(), "depth"), fl(ctx(), labels.size(), "frame labels");
+  sb.upload(surfels);
+  db.upload(depth);
+  fl.upload(labels);
+  LabelWrite k_write(ctx(), 5);
+  test::run_once(ctx(), [&](auto& s) {
+    k_write.record_write(s, sb, std::uint32_t(surfels.size()), db, fl, glm::mat4(1.0f), k, size, capacity);
+  });
+  const auto gpu = sb.download();
+  for (std::size_t i = 0; i < surfels.size(); ++i) {
+    EXPECT_EQ(gpu[i].label_created.x, expected[i].label_created.x) << i;
+    EXPECT_EQ(gpu[i].label_created.z, expected[i].label_created.z) << i;
+  }
+}
+
 }  // namespace
 }  // namespace semap::segment
