@@ -4,3 +4,15 @@ semap_add_benchmark(bench_slam
   ${PROJECT_SOURCE_DIR}/tests/slam/synthetic_scene.cpp)
 target_include_directories(bench_slam PRIVATE ${PROJECT_SOURCE_DIR}/tests/slam)
 target_compile_definitions(bench_slam PRIVATE SEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Open3D's RGB-D odometry is the comparison, not a dependency: without it (Debian: libopen3d-dev,
+# config in /usr/lib/x86_64-linux-gnu/cmake/Open3D) the benchmark builds and reports ours alone.
+find_package(Open3D CONFIG QUIET)
+if(Open3D_FOUND)
+  message(STATUS "bench_slam: comparing with Open3D ${Open3D_VERSION} RGB-D odometry")
+  target_sources(bench_slam PRIVATE open3d_odometry.cpp)
+  target_link_libraries(bench_slam PRIVATE Open3D::Open3D)
+  target_compile_definitions(bench_slam PRIVATE SEMAP_BENCH_OPEN3D)
+else()
+  message(STATUS "bench_slam: Open3D not found, its RGB-D odometry is left out of the comparison")
+endif()

@@ -2,7 +2,9 @@
 // on the synthetic handheld sequence and on ../shared/data/7scenes-a, with Open3D's RGB-D
 // odometry chained frame to frame on the same frames for comparison when it was found at
 // configure time. Each sequence is one Google Benchmark run (one iteration) whose counters are
-// the figures; SEMAP_BENCH_FRAMES limits the frames, SEMAP_BENCH_JSON names a file for them.
+// the figures; SEMAP_BENCH_FRAMES limits the frames, SEMAP_BENCH_JSON names a file for them,
+// SEMAP_BENCH_OPEN3D=0 leaves Open3D out and SEMAP_BENCH_OPEN3D=only runs Open3D alone (a quick
+// look at the reference without the minutes our loop takes on lavapipe).
 #include "export/trajectory.hpp"
 #include "gpu/context.hpp"
 #include "sequences.hpp"
@@ -16,11 +18,10 @@
 #include <iostream>
 #include <algorithm>
 #include <map>
+#include <string>
 
 #ifdef SEMAP_BENCH_OPEN3D
-namespace semap::bench {
-exporter::Trajectory open3d_odometry(const Sequence& seq);
-}
+#include "open3d_odometry.hpp"
 #endif
 
 namespace semap::bench {
@@ -69,8 +70,34 @@ void tune(slam::SlamConfig& c) {
     c.tracker.iterations[l] = int(env_or(("SEMAP_SLAM_ITERS" + std::to_string(l)).c_str(), c.tracker.iterations[l]));
 }
 
-void run_sequence(benchmark::State& state, const Sequence& seq, bool open3d) {
+#ifdef SEMAP_BENCH_OPEN3D
+// Evaluated exactly as ours (exporter::evaluate: TUM association, rigid Umeyama, RPE step 1).
+void run_open3d(benchmark::State& state, const Sequence& seq) {
+  const auto o = open3d_odometry(seq);
+  const auto e = exporter::evaluate(o.ground_truth, o.estimate);
+  auto& fig = figures()[seq.name];
+  fig["frames"] = double(seq.size());
+  fig["open3d_odometry_ate_rmse_m"] = e.ate_rmse_m;
+  fig["open3d_odometry_rpe_trans_m"] = e.rpe_trans_m;
+  fig["open3d_odometry_rpe_rot_deg"] = e.rpe_rot_deg;
+  fig["open3d_odometry_failures"] = double(o.failures);
+  fig["open3d_odometry_ms_per_frame"] = o.ms_per_frame;
+  state.counters["open3d_ate_cm"] = e.ate_rmse_m * 100;
+  state.counters["open3d_rpe_mm"] = e.rpe_trans_m * 1000;
+  state.counters["open3d_failures"] = double(o.failures);
+  state.counters["open3d_ms"] = o.ms_per_frame;
+}
+#endif
+
+void run_sequence(benchmark::State& state, const Sequence& seq) {
+  // SEMAP_BENCH_OPEN3D: unset (or anything else) = both, "0" = ours only, "only" = Open3D only.
+  const char* mode_env = std::getenv("SEMAP_BENCH_OPEN3D");
+  const std::string mode = mode_env ? mode_env : "";
   for (auto _ : state) {
+#ifdef SEMAP_BENCH_OPEN3D
+    if (mode != "0") run_open3d(state, seq);
+#endif
+    if (mode == "only") continue;
     slam::SlamConfig config;
     tune(config);
     const auto first = seq.frame(0);
@@ -128,15 +155,6 @@ void run_sequence(benchmark::State& state, const Sequence& seq, bool open3d) {
     state.counters["failures"] = slam.failures();
     state.counters["fps"] = timed / wall_s;
     for (const auto& [stage, ms] : slam.stage_statistics().medians_ms()) state.counters[stage + "_ms"] = ms;
-#ifdef SEMAP_BENCH_OPEN3D
-    if (open3d) {
-      const auto o = exporter::evaluate(gt, open3d_odometry(seq));
-      fig["open3d_odometry_ate_rmse_m"] = o.ate_rmse_m;
-      state.counters["open3d_ate_cm"] = o.ate_rmse_m * 100;
-    }
-#else
-    (void)open3d;
-#endif
   }
 }
 
@@ -147,16 +165,16 @@ int main(int argc, char** argv) {
   using namespace semap::bench;
   benchmark::Initialize(&argc, argv);
   static auto synthetic = synthetic_handheld(frame_limit(300));
-  benchmark::RegisterBenchmark("slam/synthetic-handheld", [](benchmark::State& s) { run_sequence(s, *synthetic, false); })
+  benchmark::RegisterBenchmark("slam/synthetic-handheld", [](benchmark::State& s) { run_sequence(s, *synthetic); })
       ->Iterations(1)->Unit(benchmark::kSecond);
   static auto room = synthetic_room(frame_limit(300), 101);
-  benchmark::RegisterBenchmark("slam/synth-room", [](benchmark::State& s) { run_sequence(s, *room, false); })
+  benchmark::RegisterBenchmark("slam/synth-room", [](benchmark::State& s) { run_sequence(s, *room); })
       ->Iterations(1)->Unit(benchmark::kSecond);
   const auto scenes = data_dir() / "7scenes-a";
   static std::unique_ptr<Sequence> seven;
   if (std::filesystem::is_directory(scenes)) {
     seven = open_tum_layout(scenes, frame_limit(600));
-    benchmark::RegisterBenchmark("slam/7scenes-a", [](benchmark::State& s) { run_sequence(s, *seven, true); })
+    benchmark::RegisterBenchmark("slam/7scenes-a", [](benchmark::State& s) { run_sequence(s, *seven); })
         ->Iterations(1)->Unit(benchmark::kSecond);
   } else {
     std::cerr << "7scenes-a not found under " << data_dir() << " (set SEMAP_DATA): skipped\n";
