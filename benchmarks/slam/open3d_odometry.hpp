@@ -17,6 +17,7 @@ struct Open3dOdometry {
   std::size_t pairs = 0;              // frame pairs registered (frames - 1)
   std::size_t failures = 0;           // pairs where Open3D reported no solution
   double ms_per_frame = 0;            // mean per pair: RGBDImage construction + odometry, no disk reads
+  int threads = 0;                    // OpenMP threads Open3D ran with (OMP_NUM_THREADS)
 };
 
 Open3dOdometry open3d_odometry(const Sequence& seq);

@@ -4,7 +4,8 @@
 // configure time. Each sequence is one Google Benchmark run (one iteration) whose counters are
 // the figures; SEMAP_BENCH_FRAMES limits the frames, SEMAP_BENCH_JSON names a file for them,
 // SEMAP_BENCH_OPEN3D=0 leaves Open3D out and SEMAP_BENCH_OPEN3D=only runs Open3D alone (a quick
-// look at the reference without the minutes our loop takes on lavapipe).
+// look at the reference without the minutes our loop takes on lavapipe). Open3D runs on OpenMP:
+// on a shared or small machine set OMP_NUM_THREADS=1 for its timing (see open3d_odometry.cpp).
 #include "export/trajectory.hpp"
 #include "gpu/context.hpp"
 #include "sequences.hpp"
@@ -82,10 +83,12 @@ void run_open3d(benchmark::State& state, const Sequence& seq) {
   fig["open3d_odometry_rpe_rot_deg"] = e.rpe_rot_deg;
   fig["open3d_odometry_failures"] = double(o.failures);
   fig["open3d_odometry_ms_per_frame"] = o.ms_per_frame;
+  fig["open3d_odometry_threads"] = o.threads;
   state.counters["open3d_ate_cm"] = e.ate_rmse_m * 100;
   state.counters["open3d_rpe_mm"] = e.rpe_trans_m * 1000;
   state.counters["open3d_failures"] = double(o.failures);
   state.counters["open3d_ms"] = o.ms_per_frame;
+  state.counters["open3d_threads"] = o.threads;
 }
 #endif
 
