@@ -90,8 +90,8 @@ Open3dOdometry open3d_odometry(const Sequence& seq) {
   }
   open3d::utility::SetVerbosityLevel(verbosity);
   // Recorded with the timing because it decides it on a shared box: on the 2-core machine under
-  // load ~7, 2 OpenMP threads took 1194 ms per frame and 1 thread 113 ms (threads spinning at
-  // barriers while the other core is taken), so time it there with OMP_NUM_THREADS=1.
+  // load ~7, 2 OpenMP threads took 1194 ms per frame and 1 thread 113 ms (threads waiting at
+  // barriers while the other core is busy, most likely), so time it there with OMP_NUM_THREADS=1.
   out.threads = open3d::utility::EstimateMaxThreads();
   out.pairs = seq.size() - 1;
   out.ms_per_frame = out.pairs ? 1000.0 * total_s / double(out.pairs) : 0.0;
