@@ -67,9 +67,9 @@ Open3dOdometry open3d_odometry(const Sequence& seq) {
     // Source = the new frame, target = the previous one. Open3D returns the transform that takes
     // source camera coordinates to target camera coordinates, i.e. inverse(P_prev) · P_cur for
     // camera-to-world poses P, so the new pose is P_prev · T. Checked on 7scenes-a's first 40
-    // frames before alignment: P_prev · T stays within 2 cm / 1.4° of the ground truth while the
-    // camera moves 9 cm; P_prev · inverse(T) ends 17 cm / 7° off. (The aligned ATE barely tells
-    // the two apart over so short a stretch, 0.75 vs 0.73 cm; the RPE does, 2.5 vs 6.9 mm.)
+    // frames before alignment: P_prev · T stays within 2 cm / 1.1° of the ground truth while the
+    // camera moves 9 cm; P_prev · inverse(T) ends 17 cm / 7.5° off. (The aligned ATE barely tells
+    // the two apart over so short a stretch, 0.86 vs 0.85 cm; the RPE does, 2.7 vs 6.8 mm.)
     const auto [ok, transform, information] = open3d::pipelines::odometry::ComputeRGBDOdometry(
         *current, *previous, intrinsic, Eigen::Matrix4d::Identity(), jacobian, option);
     total_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
