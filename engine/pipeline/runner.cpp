@@ -83,6 +83,13 @@ StopReason Runner::run(const std::atomic<bool>* stop) {
   return reason_;
 }
 
+bool Runner::stop_on_error(const std::string& message, bool device_lost) {
+  if (device_lost) device_usable_ = false;  // nothing more may be read back from the device
+  warn(message + ": stopping");
+  reason_ = StopReason::error;
+  return false;
+}
+
 bool Runner::process(const io::Frame& frame, Clock::time_point started) {
   std::optional<Eigen::Isometry3d> known;
   if (config_.gt_poses) {
@@ -106,14 +113,9 @@ bool Runner::process(const io::Frame& frame, Clock::time_point started) {
     }
     return true;
   } catch (const gpu::DeviceLostError& e) {
-    device_usable_ = false;
-    warn("the Vulkan device was lost at " + frame_text(frame) + ": " + e.what() + ": stopping");
-    reason_ = StopReason::error;
-    return false;
+    return stop_on_error("the Vulkan device was lost at " + frame_text(frame) + ": " + e.what(), true);
   } catch (const std::exception& e) {
-    warn("error at " + frame_text(frame) + ": " + e.what() + ": stopping");
-    reason_ = StopReason::error;
-    return false;
+    return stop_on_error("error at " + frame_text(frame) + ": " + e.what(), false);
   }
   ++processed_;
   bad_streak_ = 0;
@@ -149,14 +151,9 @@ bool Runner::process(const io::Frame& frame, Clock::time_point started) {
   try {
     evaluation_.add(*pipeline_, frame, report);
   } catch (const gpu::DeviceLostError& e) {
-    device_usable_ = false;
-    warn("the Vulkan device was lost evaluating " + frame_text(frame) + ": " + e.what() + ": stopping");
-    reason_ = StopReason::error;
-    return false;
+    return stop_on_error("the Vulkan device was lost evaluating " + frame_text(frame) + ": " + e.what(), true);
   } catch (const std::exception& e) {
-    warn("evaluating " + frame_text(frame) + " failed: " + e.what() + ": stopping");
-    reason_ = StopReason::error;
-    return false;
+    return stop_on_error("evaluating " + frame_text(frame) + " failed: " + e.what(), false);
   }
   if (on_frame) {
     try {

@@ -79,6 +79,8 @@ private:
   // One frame through the pipeline; false when the run must stop.
   bool process(const io::Frame& frame, std::chrono::steady_clock::time_point started);
   void check_capacity(std::size_t frame);
+  // A frame's work failed: warns, ends the run with StopReason::error, returns false (stop).
+  bool stop_on_error(const std::string& message, bool device_lost);
 
   gpu::Context& ctx_;
   io::FrameSource& source_;
