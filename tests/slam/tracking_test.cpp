@@ -38,6 +38,21 @@ void fill_model(RenderTarget& model, const test::SyntheticFrame& f) {
   model.gradient.upload(intensity_gradient_cpu(intensity_cpu(f.rgba, model.size, 1), model.size));
 }
 
+// Tracks `frame` once against the model maps of `model_frame` (rendered at model_pose), from `guess`.
+TrackResult track_once(gpu::Context& ctx, ImageSize size, glm::vec4 k, const test::SyntheticFrame& model_frame,
+                       const test::SyntheticFrame& frame, const PreprocessConfig& pc, const TrackerConfig& tc,
+                       const Eigen::Isometry3d& model_pose, const Eigen::Isometry3d& guess) {
+  Preprocess pre(ctx, size, k, pc);
+  RenderTarget model(ctx, size, k);
+  fill_model(model, model_frame);
+  Tracker tracker(ctx, tc);
+  pre.upload(frame.depth, frame.rgba);
+  gpu::CommandStream s(ctx);
+  s.begin();
+  pre.record(s);
+  return tracker.track(s, pre, model, model_pose, guess, count_valid(frame.depth));
+}
+
 TEST_F(GpuTest, IcpReduceMatchesReference) {
   const ImageSize size{127, 61};
   const glm::vec4 k{110.0f, 110.0f, 63.0f, 30.0f};
@@ -85,17 +100,9 @@ TEST_F(GpuTest, TrackerRecoversKnownRigidMotion) {
   for (const float rgb_weight : {0.0f, 0.05f}) {
     PreprocessConfig pc;
     pc.bilateral = false;  // exact depth: the filter would only blur it
-    Preprocess pre(ctx(), size, k, pc);
-    RenderTarget model(ctx(), size, k);
-    fill_model(model, a);
     TrackerConfig tc;
     tc.rgb_weight = rgb_weight;
-    Tracker tracker(ctx(), tc);
-    pre.upload(b.depth, b.rgba);
-    gpu::CommandStream s(ctx());
-    s.begin();
-    pre.record(s);
-    const auto r = tracker.track(s, pre, model, pose_a, pose_a, count_valid(b.depth));
+    const auto r = track_once(ctx(), size, k, a, b, pc, tc, pose_a, pose_a);
     EXPECT_TRUE(r.ok) << r.failure;
     const Eigen::Isometry3d err = pose_b.inverse() * r.pose;
     EXPECT_LT(err.translation().norm(), 1e-3) << "rgb weight " << rgb_weight;
@@ -112,18 +119,10 @@ TEST_F(GpuTest, EachPyramidLevelAloneKeepsAFrameOnItself) {
   const Eigen::Isometry3d pose = test::synthetic_pose(0.1, -0.1, 0.2, 5, -3);
   const auto f = test::render_synthetic(size.width, size.height, k, pose);
   for (int level = 0; level < 3; ++level) {
-    Preprocess pre(ctx(), size, k);
-    RenderTarget model(ctx(), size, k);
-    fill_model(model, f);
     TrackerConfig tc;
     tc.iterations = {0, 0, 0};
     tc.iterations[level] = 10;
-    Tracker tracker(ctx(), tc);
-    pre.upload(f.depth, f.rgba);
-    gpu::CommandStream s(ctx());
-    s.begin();
-    pre.record(s);
-    const auto r = tracker.track(s, pre, model, pose, pose, count_valid(f.depth));
+    const auto r = track_once(ctx(), size, k, f, f, {}, tc, pose, pose);
     const Eigen::Isometry3d err = pose.inverse() * r.pose;
     EXPECT_LT(err.translation().norm(), 0.5e-3) << "level " << level;
     EXPECT_LT(angle_deg(err), 0.02) << "level " << level;
