@@ -3,6 +3,7 @@
 // frame) over a sequence, writing the labelled map, pictures, trajectory and stats.json into a
 // results folder (pipeline/results.hpp lists the files). Without arguments it maps the embedded
 // default: a synthetic room rendered on the fly.
+#include "pipeline/frame_log.hpp"
 #include "pipeline/map_views.hpp"
 #include "pipeline/results.hpp"
 #include "semap/args.hpp"
@@ -11,6 +12,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 namespace {
 
@@ -18,7 +20,7 @@ using namespace semap;
 
 constexpr const char* kUsage =
     "[SEQUENCE | --openni [URI|FILE.oni]] [--out DIR] [--mode M] [--frames N] [--start K] [--save-every K]\n"
-    "       [--config FILE] [options]\n"
+    "       [--frame-log FILE] [--config FILE] [options]\n"
     "Writes into DIR: semantic_map.ply, segment_map.ply, map.ply, trajectory.txt (TUM), stats.json and\n"
     "{semantic,segments,colour}_{final,overview}.png (views/ for --save-every). Options may also come\n"
     "from --config FILE (JSON or key = value lines; keys are the option names; the command line wins).\n"
@@ -37,6 +39,8 @@ int run(std::span<const std::string> argv) {
   const long save_every = args.integer("save-every", 0, "also write the views from every K-th frame's pose to DIR/views (0: never)",
                                        0, 1L << 30);
   const bool no_views = args.flag("no-views", "write no PNG pictures");
+  const auto frame_log_file = args.optional_text(
+      "frame-log", "write one CSV row per frame to this file (tracked, surfels, labels, device and host memory, ms)");
   cli::read_input(args, options);
   if (args.help_requested()) {
     std::cout << args.help();
@@ -48,11 +52,15 @@ int run(std::span<const std::string> argv) {
   cli::check_writable("run", dir);
 
   cli::SessionHooks hooks;
+  std::optional<pipeline::FrameLog> frame_log;
+  if (frame_log_file) frame_log.emplace(*frame_log_file);
   hooks.before = [&](pipeline::Runner& runner, cli::ProgressLine&) {
-    if (save_every == 0 || no_views) return;
-    runner.on_frame = [&, count = std::size_t{0}](pipeline::Pipeline& p, const io::Frame& frame,
-                                                  const pipeline::FrameReport& report) mutable {
-      if (++count % std::size_t(save_every) != 0) return;
+    const bool views = save_every > 0 && !no_views;
+    if (!views && !frame_log) return;
+    runner.on_frame = [&, views, count = std::size_t{0}](pipeline::Pipeline& p, const io::Frame& frame,
+                                                         const pipeline::FrameReport& report) mutable {
+      if (frame_log) frame_log->add(p, report, runner.context().allocated_bytes());
+      if (!views || ++count % std::size_t(save_every) != 0) return;
       char name[32];
       std::snprintf(name, sizeof name, "%06zu", frame.index);
       pipeline::write_map_views(dir / "views", name, p, report.pose);
