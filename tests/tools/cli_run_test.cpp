@@ -14,6 +14,8 @@
 
 #include <csignal>
 #include <fstream>
+#include <sstream>
+#include <vector>
 
 namespace semap::test {
 namespace {
@@ -149,7 +151,10 @@ TEST_F(CliRunTest, UnreadableFramesAreSkippedWithAWarning) {
   std::ofstream(seq / "rgb" / "000001.png", std::ios::binary | std::ios::trunc) << "not a png";
   fs::remove(seq / "depth" / "000003.png");
   const fs::path out = dir() / "results";
-  const auto r = run_semap({"run", seq.string(), "--out", out.string(), "--warmup", "1", "--validation"}, dir());
+  const fs::path log = dir() / "frames.csv";
+  const auto r = run_semap({"run", seq.string(), "--out", out.string(), "--warmup", "1", "--frame-log", log.string(),
+                            "--validation"},
+                           dir());
   expect_clean(r);
   EXPECT_THAT(r.err, HasSubstr("warning: skipping an unreadable frame: " + (seq / "rgb" / "000001.png").string()));
   EXPECT_THAT(r.err, HasSubstr((seq / "depth" / "000003.png").string()));
@@ -160,6 +165,30 @@ TEST_F(CliRunTest, UnreadableFramesAreSkippedWithAWarning) {
   EXPECT_EQ(j.at("warnings").size(), 2u);
   for (const char* f : {"semantic_map.ply", "segment_map.ply", "trajectory.txt", "semantic_final.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
+
+  // The frame log: a row for each processed frame only, its last row the final map's figures.
+  std::ifstream csv(log);
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line, "frame,tracked,surfels,labels,device_bytes,host_rss_bytes,wall_ms");
+  std::vector<std::vector<double>> rows;
+  while (std::getline(csv, line)) {
+    std::vector<double> row;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+    ASSERT_EQ(row.size(), 7u) << line;
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(rows[i][0], double(2 * i)) << "frames 1 and 3 were skipped";
+    EXPECT_GT(rows[i][2], 1000) << "surfels";
+    EXPECT_GT(rows[i][5], 1e6) << "resident host bytes";
+    EXPECT_GT(rows[i][6], 0) << "wall ms";
+  }
+  EXPECT_EQ(rows.back()[2], j.at("surfels").get<double>());
+  EXPECT_EQ(rows.back()[3], j.at("labels").get<double>());
+  EXPECT_EQ(rows.back()[4], j.at("memory").at("device_bytes").get<double>());
 }
 
 TEST_F(CliRunTest, TooManyUnreadableFramesStopCleanly) {
