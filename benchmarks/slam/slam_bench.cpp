@@ -60,6 +60,7 @@ void tune(slam::SlamConfig& c) {
   c.constant_velocity = env_or("SEMAP_SLAM_CV", 1) != 0;
   c.preprocess.bilateral = env_or("SEMAP_SLAM_BILATERAL", 1) != 0;
   c.render_footprint_px = float(env_or("SEMAP_SLAM_FOOTPRINT", c.render_footprint_px));
+  c.model_blend_rel = float(env_or("SEMAP_SLAM_BLEND", c.model_blend_rel));
   c.tracker.rgb_weight = float(env_or("SEMAP_SLAM_RGB_WEIGHT", c.tracker.rgb_weight));
   c.tracker.huber_m = float(env_or("SEMAP_SLAM_HUBER", c.tracker.huber_m));
   c.tracker.max_dist_m = float(env_or("SEMAP_SLAM_MAX_DIST", c.tracker.max_dist_m));

@@ -65,7 +65,8 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
     stream_.end_stage();
     stream_.begin_stage("rendering");
     const float min_conf = frame_ < config_.bootstrap_frames ? 0.0f : config_.track_min_conf;
-    map_.record_render(stream_, model_, glm::inverse(c2w), min_conf, config_.render_footprint_px);
+    map_.record_render(stream_, model_, glm::inverse(c2w), min_conf, config_.render_footprint_px,
+                       config_.model_blend_rel);
     stream_.end_stage();
     stream_.submit();
     stream_.wait();

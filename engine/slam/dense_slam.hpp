@@ -30,6 +30,12 @@ struct SlamConfig {
   // 2 px on a noisy synthetic frame, 1.3 mm and 0.02° at 0; a 24 mm tracking error one frame
   // later instead of 1.3 mm). The gaps single pixels leave only cost associations.
   float render_footprint_px = 0.0f;
+  // Model maps for tracking may blend the surfels within this fraction of the depth behind each
+  // pixel's closest one (common/surfel_blend.glsl), which removes what is left of that pull
+  // towards the camera. Off (0: the closest surfel alone): on 7scenes-a's first 150 frames 0.01
+  // gave 2.22 cm ATE against 2.13 without (benchmarks/RESULTS.md), the bias is no longer what
+  // limits the accuracy there.
+  float model_blend_rel = 0.0f;
   // Model maps for tracking draw surfels of at least this confidence (α ≈ 1 per observation
   // near the image centre), so single noisy observations do not bias the closest-surfel-wins
   // rendering towards the camera; the first bootstrap_frames draw every surfel.

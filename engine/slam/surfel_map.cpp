@@ -7,6 +7,7 @@
 
 namespace semap::shader {
 #include "common/camera.glsl"
+#include "common/surfel_blend.glsl"
 }
 
 namespace semap::slam {
@@ -26,7 +27,8 @@ RenderTarget::RenderTarget(gpu::Context& ctx, ImageSize s, glm::vec4 k)
       normals(ctx, s.pixels(), "render normals", gpu::MemoryUse::readback),
       colors(ctx, s.pixels(), "render colours", gpu::MemoryUse::readback),
       intensity(ctx, s.pixels(), "render intensity"),
-      gradient(ctx, s.pixels(), "render gradient") {}
+      gradient(ctx, s.pixels(), "render gradient"),
+      blend(ctx, s.pixels() * shader::blend_stride, "render blend shares") {}
 
 SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsics, SurfelMapConfig config)
     : ctx_(ctx),
@@ -34,6 +36,7 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
       frame_size_(frame_size),
       intrinsics_(intrinsics),
       splat_(ctx, "slam/surfel_splat", gpu::linear_workgroup(ctx)),
+      blend_(ctx, "slam/surfel_blend", gpu::linear_workgroup(ctx)),
       resolve_(ctx, "slam/surfel_resolve", gpu::image_workgroup(ctx)),
       fuse_(ctx, "slam/surfel_fuse", gpu::image_workgroup(ctx),
             gpu::SpecConstants().add(static_cast<int>(config.search_margin))),
@@ -56,20 +59,27 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
 }
 
 void SurfelMap::record_render(gpu::CommandStream& s, RenderTarget& t, const glm::mat4& world_to_camera,
-                              float min_conf, float max_footprint_px) {
+                              float min_conf, float max_footprint_px, float blend_rel) {
+  if (!(blend_rel >= 0.0f && blend_rel <= 0.1f))
+    throw std::invalid_argument("slam::SurfelMap::record_render: blend window " + std::to_string(blend_rel) +
+                                " outside [0, 0.1] (a fraction of the depth)");
   shader::SurfelRenderParams p{world_to_camera, t.intrinsics, t.size.width, t.size.height, config_.capacity,
-                               current_, min_conf, config_.near_m, config_.far_m, 0u, max_footprint_px, 0u, 0u, 0u};
+                               current_, min_conf, config_.near_m, config_.far_m, 0u, max_footprint_px, blend_rel, 0u, 0u};
   s.fill(t.depth, kNone);
   s.fill(t.index, kNone);
+  if (blend_rel > 0.0f) s.fill(t.blend, 0u);
   const auto groups = splat_.groups_for(std::max(1u, upper_bound_));
   s.dispatch(splat_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(t.depth), gpu::reads_writes(t.index)},
              p, groups);
   p.mode = 1u;
   s.dispatch(splat_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(t.depth), gpu::reads_writes(t.index)},
              p, groups);
+  if (blend_rel > 0.0f)
+    s.dispatch(blend_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads(t.depth), gpu::reads_writes(t.blend)}, p,
+               groups);
   s.dispatch(resolve_,
              {gpu::reads(current()), gpu::reads(t.index), gpu::writes(t.vertices), gpu::writes(t.normals),
-              gpu::writes(t.colors), gpu::writes(t.intensity)},
+              gpu::writes(t.colors), gpu::writes(t.intensity), gpu::reads(t.depth), gpu::reads(t.blend)},
              p, resolve_.groups_for(t.size.width, t.size.height));
   gradient_.record(s, t.intensity, t.gradient, t.size);
 }
@@ -149,35 +159,75 @@ void SurfelMap::upload(std::span<const Surfel> surfels) {
   counts_.surfels = upper_bound_ = static_cast<std::uint32_t>(surfels.size());
 }
 
+namespace {
+
+// Calls visit(pixel index, x, y, camera-space centre, camera-space normal) for every pixel a
+// drawn surfel covers, as slam/surfel_splat's loop does.
+template <class Visit>
+void for_each_splat(const Surfel& s, ImageSize size, glm::vec4 k, const glm::mat4& w2c, float min_conf,
+                    float max_footprint, float near_m, float far_m, Visit&& visit) {
+  if (s.pos_conf.w < min_conf) return;
+  const glm::vec3 pc = glm::vec3(w2c * glm::vec4(glm::vec3(s.pos_conf), 1.0f));
+  if (pc.z < near_m || pc.z > far_m) return;
+  const glm::vec3 nc = glm::mat3(w2c) * glm::vec3(s.normal_radius);
+  if (glm::dot(nc, pc) > 0.0f) return;
+  const glm::vec2 uv = shader::project(k, pc);
+  const int cx = int(std::floor(uv.x + 0.5f)), cy = int(std::floor(uv.y + 0.5f));
+  const float r_px = std::min(max_footprint, s.normal_radius.w * k.x / pc.z);
+  const int reach = max_footprint > 0.0f ? int(std::ceil(r_px)) : 0;
+  for (int dy = -reach; dy <= reach; ++dy)
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const int x = cx + dx, y = cy + dy;
+      if (x < 0 || y < 0 || x >= int(size.width) || y >= int(size.height)) continue;
+      if (reach > 0 && float(dx * dx + dy * dy) > r_px * r_px + 0.25f) continue;
+      visit(std::size_t(y) * size.width + x, x, y, pc, nc);
+    }
+}
+
+}  // namespace
+
 std::vector<std::uint32_t> surfel_splat_cpu(std::span<const Surfel> surfels, ImageSize size, glm::vec4 k,
                                             const glm::mat4& w2c, float min_conf, float max_footprint,
                                             float near_m, float far_m) {
   std::vector<float> depth(size.pixels(), INFINITY);
   std::vector<std::uint32_t> index(size.pixels(), kNone);
-  for (std::uint32_t id = 0; id < surfels.size(); ++id) {
-    const Surfel& s = surfels[id];
-    if (s.pos_conf.w < min_conf) continue;
-    const glm::vec3 pc = glm::vec3(w2c * glm::vec4(glm::vec3(s.pos_conf), 1.0f));
-    if (pc.z < near_m || pc.z > far_m) continue;
-    const glm::vec3 nc = glm::mat3(w2c) * glm::vec3(s.normal_radius);
-    if (glm::dot(nc, pc) > 0.0f) continue;
-    const glm::vec2 uv = shader::project(k, pc);
-    const int cx = int(std::floor(uv.x + 0.5f)), cy = int(std::floor(uv.y + 0.5f));
-    const float r_px = std::min(max_footprint, s.normal_radius.w * k.x / pc.z);
-    const int reach = max_footprint > 0.0f ? int(std::ceil(r_px)) : 0;
-    for (int dy = -reach; dy <= reach; ++dy)
-      for (int dx = -reach; dx <= reach; ++dx) {
-        const int x = cx + dx, y = cy + dy;
-        if (x < 0 || y < 0 || x >= int(size.width) || y >= int(size.height)) continue;
-        if (reach > 0 && float(dx * dx + dy * dy) > r_px * r_px + 0.25f) continue;
-        const std::size_t j = std::size_t(y) * size.width + x;
-        if (pc.z < depth[j] || (pc.z == depth[j] && id < index[j])) {
-          depth[j] = pc.z;
-          index[j] = id;
-        }
-      }
-  }
+  for (std::uint32_t id = 0; id < surfels.size(); ++id)
+    for_each_splat(surfels[id], size, k, w2c, min_conf, max_footprint, near_m, far_m,
+                   [&](std::size_t j, int, int, glm::vec3 pc, glm::vec3) {
+                     if (pc.z < depth[j] || (pc.z == depth[j] && id < index[j])) {
+                       depth[j] = pc.z;
+                       index[j] = id;
+                     }
+                   });
   return index;
+}
+
+BlendedModel surfel_blend_cpu(std::span<const Surfel> surfels, ImageSize size, glm::vec4 k, const glm::mat4& w2c,
+                              float min_conf, float max_footprint, float near_m, float far_m, float rel) {
+  std::vector<float> depth(size.pixels(), INFINITY);
+  for (const Surfel& s : surfels)
+    for_each_splat(s, size, k, w2c, min_conf, max_footprint, near_m, far_m,
+                   [&](std::size_t j, int, int, glm::vec3 pc, glm::vec3) { depth[j] = std::min(depth[j], pc.z); });
+  std::vector<glm::ivec4> shares(size.pixels(), glm::ivec4(0));
+  std::vector<int> weights(size.pixels(), 0);
+  for (const Surfel& s : surfels)
+    for_each_splat(s, size, k, w2c, min_conf, max_footprint, near_m, far_m,
+                   [&](std::size_t j, int x, int y, glm::vec3 pc, glm::vec3 nc) {
+                     if (!shader::in_blend_window(pc.z, depth[j], rel)) return;
+                     const int w = shader::blend_weight(s.pos_conf.w);
+                     shares[j] += shader::blend_share(
+                         shader::ray_plane_depth(k, float(x), float(y), pc, nc, depth[j], rel), depth[j], nc, w);
+                     weights[j] += w;
+                   });
+  BlendedModel out{std::vector<glm::vec4>(size.pixels(), glm::vec4(0.0f)),
+                   std::vector<glm::vec4>(size.pixels(), glm::vec4(0.0f))};
+  for (std::size_t j = 0; j < size.pixels(); ++j) {
+    if (weights[j] == 0) continue;
+    const float x = float(j % size.width), y = float(j / size.width);
+    out.vertices[j] = glm::vec4(shader::blended_vertex(k, x, y, depth[j], shares[j].x, weights[j]), 1.0f);
+    out.normals[j] = glm::vec4(shader::blended_normal(glm::ivec3(shares[j].y, shares[j].z, shares[j].w)), 1.0f);
+  }
+  return out;
 }
 
 }  // namespace semap::slam

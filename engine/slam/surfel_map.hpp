@@ -50,6 +50,7 @@ struct RenderTarget {
   gpu::TypedBuffer<glm::vec4> colors;     // rgb, w = confidence (0 empty)
   gpu::TypedBuffer<float> intensity;      // -1 empty
   gpu::TypedBuffer<glm::vec4> gradient;   // (I, dI/dx, dI/dy, valid)
+  gpu::TypedBuffer<std::int32_t> blend;   // summed blend shares, 5 per pixel (common/surfel_blend.glsl)
 };
 
 struct SurfelCounts {
@@ -68,9 +69,11 @@ public:
                    const gpu::Buffer& rgba, const glm::mat4& camera_to_world, std::uint32_t frame);
   // Removes stale unstable surfels (compaction into the other array).
   void record_cleanup(gpu::CommandStream& s, std::uint32_t frame);
-  // Renders surfels with confidence ≥ min_conf at world_to_camera into the target.
+  // Renders surfels with confidence ≥ min_conf at world_to_camera into the target. blend_rel > 0
+  // (at most 0.1): vertices and normals blended over the surfels within blend_rel · depth behind
+  // each pixel's closest one (common/surfel_blend.glsl), for tracking; 0: the closest surfel's.
   void record_render(gpu::CommandStream& s, RenderTarget& target, const glm::mat4& world_to_camera,
-                     float min_conf = 0.0f, float max_footprint_px = 2.0f);
+                     float min_conf = 0.0f, float max_footprint_px = 2.0f, float blend_rel = 0.0f);
 
   // After the stream that recorded the last fusion has been waited for: reads the counters.
   SurfelCounts sync();
@@ -97,6 +100,7 @@ private:
   ImageSize frame_size_;
   glm::vec4 intrinsics_;
   gpu::TypedKernel<shader::SurfelRenderParams> splat_;
+  gpu::TypedKernel<shader::SurfelRenderParams> blend_;
   gpu::TypedKernel<shader::SurfelRenderParams> resolve_;
   gpu::TypedKernel<shader::SurfelFuseParams> fuse_;
   gpu::TypedKernel<shader::SurfelCleanupParams> cleanup_;
@@ -114,6 +118,15 @@ private:
   std::uint32_t upper_bound_ = 0;  // host bound on the live count while recorded work is pending
   SurfelCounts counts_;
 };
+
+// CPU reference of record_render's blended vertex and normal maps (w = 1 where drawn, 0 empty),
+// for tests; the same fixed-point shares as the kernel.
+struct BlendedModel {
+  std::vector<glm::vec4> vertices, normals;
+};
+BlendedModel surfel_blend_cpu(std::span<const Surfel> surfels, ImageSize size, glm::vec4 intrinsics,
+                              const glm::mat4& world_to_camera, float min_conf, float max_footprint_px, float near_m,
+                              float far_m, float blend_rel);
 
 // CPU reference of record_render's splatting (closest depth wins, lowest id on ties) for tests:
 // the index image of `surfels` at world_to_camera.

@@ -53,7 +53,7 @@ struct SurfelRenderParams {  // slam/surfel_splat, slam/surfel_resolve
   float far_m;
   uint mode;         // splat: 0 depth pass, 1 index pass; resolve: unused
   float max_footprint;  // splat: largest disc radius in pixels (0: one pixel)
-  uint pad0;
+  float blend_rel;      // > 0: blended vertices and normals, window blend_rel · depth (common/surfel_blend.glsl)
   uint pad1;
   uint pad2;
 };

@@ -1,10 +1,12 @@
 #version 450
 // The rendered index buffer -> model maps in the rendering camera's frame: vertex and normal
 // (w = 1 where a surfel was drawn), colour (rgb, w = confidence) and intensity (-1 where empty,
-// so slam/intensity_gradient leaves holes out).
+// so slam/intensity_gradient leaves holes out). With blend_rel > 0 the vertex and normal are the
+// blended ones (common/surfel_blend.glsl; colour and intensity stay the closest surfel's).
 #include "common/filter.glsl"
 #include "common/slam_params.glsl"
 #include "common/surfel.glsl"
+#include "common/surfel_blend.glsl"
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(std430, binding = 0) readonly buffer Surfels { Surfel surfels[]; };
@@ -13,6 +15,8 @@ layout(std430, binding = 2) writeonly buffer VertexOut { vec4 vertex_out[]; };
 layout(std430, binding = 3) writeonly buffer NormalOut { vec4 normal_out[]; };
 layout(std430, binding = 4) writeonly buffer ColorOut { vec4 color_out[]; };
 layout(std430, binding = 5) writeonly buffer IntensityOut { float intensity_out[]; };
+layout(std430, binding = 6) readonly buffer Depth { uint depth_in[]; };
+layout(std430, binding = 7) readonly buffer Blend { int blend_in[]; };
 layout(push_constant) uniform Push { SurfelRenderParams p; };
 
 void main() {
@@ -28,8 +32,15 @@ void main() {
     return;
   }
   const Surfel s = surfels[id];
-  vertex_out[j] = vec4(vec3(p.world_to_camera * vec4(s.pos_conf.xyz, 1.0f)), 1.0f);
-  normal_out[j] = vec4(mat3(p.world_to_camera) * s.normal_radius.xyz, 1.0f);
+  if (p.blend_rel > 0.0f) {
+    const uint b = j * blend_stride;
+    const float z_min = uintBitsToFloat(depth_in[j]);
+    vertex_out[j] = vec4(blended_vertex(p.intrinsics, float(xy.x), float(xy.y), z_min, blend_in[b], blend_in[b + 4u]), 1.0f);
+    normal_out[j] = vec4(blended_normal(ivec3(blend_in[b + 1u], blend_in[b + 2u], blend_in[b + 3u])), 1.0f);
+  } else {
+    vertex_out[j] = vec4(vec3(p.world_to_camera * vec4(s.pos_conf.xyz, 1.0f)), 1.0f);
+    normal_out[j] = vec4(mat3(p.world_to_camera) * s.normal_radius.xyz, 1.0f);
+  }
   color_out[j] = vec4(s.color_time.rgb, s.pos_conf.w);
   const vec3 c = s.color_time.rgb;
   intensity_out[j] = 0.299f * c.r + 0.587f * c.g + 0.114f * c.b;

@@ -95,6 +95,93 @@ TEST_F(GpuTest, SurfelRenderMatchesReference) {
   }
 }
 
+// Blended model maps: random surfels (several per pixel, on tilted planes, some back-facing or
+// outside the window) against the CPU reference: vertices within 0.05 mm, normals within 1e-4
+// (both sums are exact integers; only the final float arithmetic may differ).
+TEST_F(GpuTest, BlendedRenderMatchesReference) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<Surfel> surfels(6000);
+  for (auto& s : surfels) {
+    // Three layers 1.5 cm apart: the window (1% of ~2 m) takes one or two of them.
+    const float layer = 0.015f * float(int(rng() % 3));
+    const glm::vec3 p(1.2f * u(rng), 0.6f * u(rng), 2.0f + 0.2f * u(rng) + layer + 0.003f * u(rng));
+    const glm::vec3 n = glm::normalize(glm::vec3(0.4f * u(rng), 0.4f * u(rng), -1.0f));
+    s = shader::surfel_new(p, u(rng) > 0.9f ? -n : n, glm::vec3(0.5f), 0.01f, 1.0f + 50.0f * (u(rng) + 1.0f), 0.0f);
+  }
+  const ImageSize size{64, 40};
+  const glm::vec4 k{60.0f, 60.0f, 31.5f, 19.5f};
+  SurfelMapConfig config;
+  config.capacity = 8000;
+  SurfelMap map(ctx(), size, k, config);
+  map.upload(surfels);
+  const glm::mat4 w2c = to_glm(test::synthetic_pose(0.02, -0.01, 0.05, 2, 1).inverse());
+  for (const float footprint : {0.0f, 1.5f}) {
+    RenderTarget target(ctx(), size, k);
+    target.vertices.poison();
+    target.normals.poison();
+    target.blend.poison();  // the render must clear its own sums
+    gpu::CommandStream s(ctx());
+    s.begin();
+    map.record_render(s, target, w2c, 3.0f, footprint, 0.01f);
+    s.submit();
+    s.wait();
+    const auto expected = surfel_blend_cpu(surfels, size, k, w2c, 3.0f, footprint, config.near_m, config.far_m, 0.01f);
+    const auto v = target.vertices.download(), n = target.normals.download();
+    std::size_t drawn = 0, blended = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      ASSERT_EQ(v[i].w, expected.vertices[i].w) << "pixel " << i;
+      if (v[i].w == 0.0f) continue;
+      ++drawn;
+      ASSERT_NEAR(glm::distance(glm::vec3(v[i]), glm::vec3(expected.vertices[i])), 0.0f, 5e-5f) << "pixel " << i;
+      ASSERT_NEAR(glm::distance(glm::vec3(n[i]), glm::vec3(expected.normals[i])), 0.0f, 1e-4f) << "pixel " << i;
+    }
+    // The closest surfel's own vertex differs from the blend where others shared the pixel.
+    const auto closest = surfel_splat_cpu(surfels, size, k, w2c, 3.0f, footprint, config.near_m, config.far_m);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (v[i].w != 0.0f) {
+        const glm::vec3 pc = glm::vec3(w2c * glm::vec4(glm::vec3(surfels[closest[i]].pos_conf), 1.0f));
+        blended += std::abs(pc.z - v[i].z) > 1e-3f;
+      }
+    EXPECT_GT(drawn, size.pixels() / 2) << "footprint " << footprint;
+    EXPECT_GT(blended, drawn / 4) << "footprint " << footprint;
+  }
+}
+
+// The rule on one pixel: surfels within 1% of the closest depth share it by confidence, a surfel
+// further behind does not count, and a back-facing one is not drawn at all.
+TEST_F(GpuTest, BlendedPixelIsTheConfidenceWeightedMeanInsideTheWindow) {
+  const ImageSize size{9, 9};
+  const glm::vec4 k{50.0f, 50.0f, 4.0f, 4.0f};
+  const glm::vec3 n(0.0f, 0.0f, -1.0f);
+  // All on the centre pixel's ray (x = y = 0), fronto-parallel: the blend is a weighted mean depth.
+  const std::vector<Surfel> surfels = {
+      shader::surfel_new(glm::vec3(0.0f, 0.0f, 2.000f), n, glm::vec3(0.5f), 0.01f, 10.0f, 0.0f),
+      shader::surfel_new(glm::vec3(0.0f, 0.0f, 2.012f), n, glm::vec3(0.5f), 0.01f, 30.0f, 0.0f),
+      shader::surfel_new(glm::vec3(0.0f, 0.0f, 2.030f), n, glm::vec3(0.5f), 0.01f, 90.0f, 0.0f),  // outside 2 cm
+      shader::surfel_new(glm::vec3(0.0f, 0.0f, 1.990f), -n, glm::vec3(0.5f), 0.01f, 90.0f, 0.0f),  // back face
+  };
+  SurfelMapConfig config;
+  config.capacity = 16;
+  SurfelMap map(ctx(), size, k, config);
+  map.upload(surfels);
+  RenderTarget target(ctx(), size, k);
+  target.vertices.poison();
+  gpu::CommandStream s(ctx());
+  s.begin();
+  map.record_render(s, target, glm::mat4(1.0f), 0.0f, 0.0f, 0.01f);
+  s.submit();
+  s.wait();
+  const auto v = target.vertices.download(), nn = target.normals.download();
+  const std::size_t centre = 4 * 9 + 4;
+  EXPECT_NEAR(v[centre].z, (10.0f * 2.000f + 30.0f * 2.012f) / 40.0f, 2e-5f);
+  EXPECT_NEAR(v[centre].x, 0.0f, 1e-6f);
+  EXPECT_NEAR(nn[centre].z, -1.0f, 1e-6f);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (i != centre) EXPECT_EQ(v[i].w, 0.0f) << "pixel " << i;
+  EXPECT_THROW(map.record_render(s, target, glm::mat4(1.0f), 0.0f, 0.0f, 0.5f), std::invalid_argument);
+}
+
 TEST_F(GpuTest, FusingTheSameFrameTwiceFollowsTheMergeRule) {
   Preprocess pre(ctx(), kSize, kK, exact());
   const Eigen::Isometry3d pose = test::synthetic_pose(0.1, 0.0, 0.3, -4, 2);
