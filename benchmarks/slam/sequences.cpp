@@ -63,8 +63,15 @@ public:
       if (s >> key >> v) cam[key] = v;
     }
     full_ = {static_cast<std::uint32_t>(cam.at("width")), static_cast<std::uint32_t>(cam.at("height"))};
+    // SEMAP_BENCH_FULL_RES=1 tracks and fuses at the recorded size instead of 320x240.
+    if (const char* e = std::getenv("SEMAP_BENCH_FULL_RES"); e && std::string(e) == "1") image_size = full_;
     scale_ = cam.count("depth_scale") ? cam.at("depth_scale") : 5000.0;
     const double f = double(image_size.width) / full_.width;
+    // Calibration probes: SEMAP_BENCH_FOCAL_SCALE multiplies the focal lengths, SEMAP_BENCH_DEPTH_SCALE the depths.
+    const double focal = std::getenv("SEMAP_BENCH_FOCAL_SCALE") ? std::stod(std::getenv("SEMAP_BENCH_FOCAL_SCALE")) : 1.0;
+    if (const char* e = std::getenv("SEMAP_BENCH_DEPTH_SCALE")) scale_ /= std::stod(e);
+    cam.at("fx") *= focal;
+    cam.at("fy") *= focal;
     intrinsics = glm::vec4(cam.at("fx") * f, cam.at("fy") * f, (cam.at("cx") + 0.5) * f - 0.5, (cam.at("cy") + 0.5) * f - 0.5);
     count_ = std::min(rgb_.size(), depth_.size());
     if (max_frames) count_ = std::min(count_, max_frames);
@@ -84,8 +91,9 @@ public:
       const std::uint16_t v = raw.at<std::uint16_t>(k);
       metres.at<float>(k) = (v == 0 || v == 65535) ? 0.0f : float(v / scale_);
     }
-    const cv::Mat d = io::downsample_depth(metres, raw.cols / size.width);
-    cv::resize(bgr, c, size, 0, 0, cv::INTER_AREA);
+    const cv::Mat d = raw.cols == size.width ? metres : io::downsample_depth(metres, raw.cols / size.width);
+    if (bgr.size() == size) c = bgr;
+    else cv::resize(bgr, c, size, 0, 0, cv::INTER_AREA);
     cv::cvtColor(c, rgb, cv::COLOR_BGR2RGB);
     f.depth.assign(d.begin<float>(), d.end<float>());
     f.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
