@@ -6,6 +6,7 @@
 // SEMAP_BENCH_OPEN3D=0 leaves Open3D out and SEMAP_BENCH_OPEN3D=only runs Open3D alone (a quick
 // look at the reference without the minutes our loop takes on lavapipe). Open3D runs on OpenMP:
 // on a shared or small machine set OMP_NUM_THREADS=1 for its timing (see open3d_odometry.cpp).
+#include "depth_agreement.hpp"
 #include "export/trajectory.hpp"
 #include "gpu/context.hpp"
 #include "sequences.hpp"
@@ -74,7 +75,7 @@ void tune(slam::SlamConfig& c) {
 
 #ifdef SEMAP_BENCH_OPEN3D
 // Evaluated exactly as ours (exporter::evaluate: TUM association, rigid Umeyama, RPE step 1).
-void run_open3d(benchmark::State& state, const Sequence& seq) {
+exporter::Trajectory run_open3d(benchmark::State& state, const Sequence& seq) {
   const auto o = open3d_odometry(seq);
   const auto e = exporter::evaluate(o.ground_truth, o.estimate);
   auto& fig = figures()[seq.name];
@@ -90,16 +91,36 @@ void run_open3d(benchmark::State& state, const Sequence& seq) {
   state.counters["open3d_failures"] = double(o.failures);
   state.counters["open3d_ms"] = o.ms_per_frame;
   state.counters["open3d_threads"] = o.threads;
+  return o.estimate;
 }
 #endif
+
+// Depth agreement (depth_agreement.hpp) of each trajectory at gaps of 10, 30 and 60 frames,
+// every 10th pair; SEMAP_BENCH_AGREEMENT=0 leaves it out.
+void report_agreement(benchmark::State& state, const Sequence& seq,
+                      const std::map<std::string, const exporter::Trajectory*>& trajectories) {
+  if (env_or("SEMAP_BENCH_AGREEMENT", 1) == 0) return;
+  auto& fig = figures()[seq.name];
+  for (const std::size_t gap : {10, 30, 60})
+    for (const auto& [who, trajectory] : trajectories) {
+      if (trajectory->empty()) continue;
+      const auto a = depth_agreement(seq, *trajectory, gap, 10);
+      const std::string key = "agreement_gap" + std::to_string(gap) + "_" + who;
+      fig[key + "_within_2cm"] = a.within_2cm;
+      fig[key + "_median_dz_m"] = a.median_dz_m;
+      fig[key + "_pairs"] = double(a.pairs);
+      if (gap == 30) state.counters["agree30_" + who] = a.within_2cm * 100;
+    }
+}
 
 void run_sequence(benchmark::State& state, const Sequence& seq) {
   // SEMAP_BENCH_OPEN3D: unset (or anything else) = both, "0" = ours only, "only" = Open3D only.
   const char* mode_env = std::getenv("SEMAP_BENCH_OPEN3D");
   const std::string mode = mode_env ? mode_env : "";
   for (auto _ : state) {
+    exporter::Trajectory open3d;
 #ifdef SEMAP_BENCH_OPEN3D
-    if (mode != "0") run_open3d(state, seq);
+    if (mode != "0") open3d = run_open3d(state, seq);
 #endif
     if (mode == "only") continue;
     slam::SlamConfig config;
@@ -159,6 +180,7 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
     state.counters["failures"] = slam.failures();
     state.counters["fps"] = timed / wall_s;
     for (const auto& [stage, ms] : slam.stage_statistics().medians_ms()) state.counters[stage + "_ms"] = ms;
+    report_agreement(state, seq, {{"gt", &gt}, {"semap", &est}, {"open3d", &open3d}});
   }
 }
 
