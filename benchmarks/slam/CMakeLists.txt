@@ -17,3 +17,12 @@ if(Open3D_FOUND)
 else()
   message(STATUS "bench_slam: Open3D not found, its RGB-D odometry is left out of the comparison")
 endif()
+
+# The ground-truth consistency check of RESULTS.md's SLAM section (a plain program).
+semap_add_benchmark(bench_gt_pairs
+  gt_pairs.cpp
+  sequences.cpp
+  depth_agreement.cpp
+  ${PROJECT_SOURCE_DIR}/tests/slam/synthetic_scene.cpp)
+target_include_directories(bench_gt_pairs PRIVATE ${PROJECT_SOURCE_DIR}/tests/slam)
+target_compile_definitions(bench_gt_pairs PRIVATE SEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

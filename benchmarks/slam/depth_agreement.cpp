@@ -6,15 +6,9 @@
 #include <optional>
 
 namespace semap::bench {
-namespace {
 
-struct PairAgreement {
-  std::size_t overlapping = 0, within_2cm = 0;
-  double median_dz_m = 0;
-};
-
-PairAgreement agree(const BenchFrame& a, const Eigen::Isometry3d& a_to_world, const BenchFrame& b,
-                    const Eigen::Isometry3d& b_to_world, glm::vec4 k, ImageSize size) {
+PairAgreement pair_agreement(const BenchFrame& a, const Eigen::Isometry3d& a_to_world, const BenchFrame& b,
+                             const Eigen::Isometry3d& b_to_world, glm::vec4 k, ImageSize size) {
   const Eigen::Isometry3d b_to_a = a_to_world.inverse() * b_to_world;
   const int w = int(size.width), h = int(size.height);
   std::vector<double> near;
@@ -41,8 +35,6 @@ PairAgreement agree(const BenchFrame& a, const Eigen::Isometry3d& a_to_world, co
   return out;
 }
 
-}  // namespace
-
 DepthAgreement depth_agreement(const Sequence& seq, const exporter::Trajectory& camera_to_world, std::size_t gap,
                                std::size_t stride) {
   std::map<double, Eigen::Isometry3d> poses;
@@ -59,9 +51,9 @@ DepthAgreement depth_agreement(const Sequence& seq, const exporter::Trajectory& 
     const BenchFrame fa = seq.frame(b - gap), fb = seq.frame(b);
     const auto pa = pose_of(fa.timestamp), pb = pose_of(fb.timestamp);
     if (!pa || !pb) continue;
-    const PairAgreement p = agree(fa, *pa, fb, *pb, seq.intrinsics, seq.image_size);
+    const PairAgreement p = pair_agreement(fa, *pa, fb, *pb, seq.intrinsics, seq.image_size);
     if (p.overlapping < 1000) continue;
-    share_sum += double(p.within_2cm) / double(p.overlapping);
+    share_sum += p.share();
     medians.push_back(p.median_dz_m);
     ++out.pairs;
   }

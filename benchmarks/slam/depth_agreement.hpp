@@ -19,6 +19,15 @@ struct DepthAgreement {
   std::size_t pairs = 0;    // pairs with both poses and at least 1000 overlapping points
 };
 
+// One pair: frame b placed at b_to_world against frame a at a_to_world.
+struct PairAgreement {
+  std::size_t overlapping = 0, within_2cm = 0;  // b's points landing on a valid depth of a; of them within 2 cm
+  double median_dz_m = 0;                       // median |dz| of those within 10 cm
+  double share() const { return overlapping ? double(within_2cm) / double(overlapping) : 0.0; }
+};
+PairAgreement pair_agreement(const BenchFrame& a, const Eigen::Isometry3d& a_to_world, const BenchFrame& b,
+                             const Eigen::Isometry3d& b_to_world, glm::vec4 intrinsics, ImageSize size);
+
 // Pairs (b - gap, b) for b = gap, gap + stride, ... below seq.size(); poses matched to the
 // frames by timestamp. The frames are read from seq (two per pair).
 DepthAgreement depth_agreement(const Sequence& seq, const exporter::Trajectory& camera_to_world, std::size_t gap,
