@@ -29,6 +29,7 @@ Pipeline::Pipeline(gpu::Context& ctx, const io::Intrinsics& k, PipelineConfig co
       semantic_(ctx, size_, intrinsics_, config.slam.map.capacity, with_warmup(config.semantic, config.slam)),
       cnn_queue_(choose_cnn_queue(ctx, config.separate_queues)),
       cnn_stream_(ctx, cnn_queue_),
+      cnn_timeline_(ctx),
       cnn_stats_(config.slam.warmup_frames) {
   const auto in = network_.model().input_shape();
   const auto out = network_.model().output_shape();
@@ -55,17 +56,18 @@ FrameReport Pipeline::process(const io::Frame& frame, const std::optional<Eigen:
   cnn_stream_.begin_stage("cnn");
   network_.record_from_rgb8(cnn_stream_);
   cnn_stream_.end_stage();
-  cnn_stream_.submit();
+  const gpu::TimelinePoint cnn_done{&cnn_timeline_, ++cnn_frames_};
+  cnn_stream_.submit({}, std::span(&cnn_done, 1));
 
   const cv::Mat depth = frame.depth.isContinuous() ? frame.depth : frame.depth.clone();
   const std::span<const float> depth_m(depth.ptr<float>(), depth.total());
   const auto rgba = slam::pack_rgba({rgb.data, rgb.total() * 3});
   const auto result = slam_.process(depth_m, rgba, known_pose);
 
-  cnn_stream_.wait();
-  cnn_stats_.add_frame(cnn_stream_.timings());
   semantic_.process(slam_.preprocess().level(0), network_.output(), network_.labels(), slam_.map(),
-                    glm::inverse(slam::to_glm(result.pose)), result.fused);
+                    glm::inverse(slam::to_glm(result.pose)), result.fused, cnn_done);
+  cnn_stream_.wait();  // long done by now (the semantic stage waited for it): its timings
+  cnn_stats_.add_frame(cnn_stream_.timings());
 
   FrameReport report;
   report.frame = frame.index;

@@ -2,12 +2,15 @@
 // and the semantic mapping (segment-wise fusion or one of the comparison modes) on every frame.
 // The CNN is recorded on its own queue when the device offers a second compute queue, so it
 // runs while SLAM tracks and fuses (the paper's concurrent branches); with one queue the two
-// are submitted one after the other on it.
+// are submitted one after the other on it. The CNN's submission signals a timeline semaphore
+// that the semantic stage's first submission waits for on the device, so the host never blocks
+// on the CNN: it records the semantic work while the CNN may still run.
 #pragma once
 
 #include "cnn/embedded_model.hpp"
 #include "cnn/network.hpp"
 #include "gpu/stage_statistics.hpp"
+#include "gpu/timeline.hpp"
 #include "io/frame_source.hpp"
 #include "pipeline/semantic_mapping.hpp"
 #include "slam/dense_slam.hpp"
@@ -67,6 +70,8 @@ private:
   SemanticMapping semantic_;
   std::size_t cnn_queue_;
   gpu::CommandStream cnn_stream_;
+  gpu::TimelineSemaphore cnn_timeline_;  // value n: frame n's CNN output is written
+  std::uint64_t cnn_frames_ = 0;
   gpu::StageStatistics cnn_stats_;
   std::vector<FrameReport> reports_;
 };

@@ -97,20 +97,21 @@ void SemanticMapping::follow_compaction(gpu::CommandStream& s, slam::SurfelMap& 
 }
 
 void SemanticMapping::process(const slam::FrameLevel& frame, cnn::TensorView prob, const gpu::Buffer& cnn_classes,
-                              slam::SurfelMap& map, const glm::mat4& world_to_camera, bool fused) {
+                              slam::SurfelMap& map, const glm::mat4& world_to_camera, bool fused,
+                              std::optional<gpu::TimelinePoint> cnn_done) {
   if (frame.size != size_) throw std::invalid_argument("semantic mapping: frame size differs from its own");
   const std::size_t prob_bytes = prob_.raw().bytes();
   if (prob.bytes < prob_bytes || cnn_classes.bytes() < cells_.pixels() * 4)
     throw std::invalid_argument("semantic mapping: the CNN output is not " + std::to_string(config_.classes) + " x " +
                                 std::to_string(cells_.width) + "x" + std::to_string(cells_.height));
   ++frame_;
+  cnn_done_ = cnn_done;
   stream_.begin();
   follow_compaction(stream_, map);
   stream_.copy(*prob.buffer, prob_, prob_bytes, prob.offset, 0);
   stream_.copy(cnn_classes, filtered_, cells_.pixels() * 4);  // frame mode's class map; overwritten below
   if (config_.mode == SemanticMode::frame) {
-    stream_.submit();
-    stream_.wait();
+    submit_and_wait();
     return;
   }
   if (config_.mode == SemanticMode::surfel) {
@@ -118,6 +119,17 @@ void SemanticMapping::process(const slam::FrameLevel& frame, cnn::TensorView pro
     return;
   }
   run_segment_mode(frame, cnn_classes, map, world_to_camera, fused);
+}
+
+void SemanticMapping::submit_and_wait() {
+  if (cnn_done_) {
+    const gpu::TimelinePoint waits[] = {*cnn_done_};
+    cnn_done_.reset();
+    stream_.submit(waits);
+  } else {
+    stream_.submit();
+  }
+  stream_.wait();
 }
 
 void SemanticMapping::run_surfel_mode(slam::SurfelMap& map, const glm::mat4& world_to_camera, bool fused) {
@@ -130,8 +142,7 @@ void SemanticMapping::run_surfel_mode(slam::SurfelMap& map, const glm::mat4& wor
                                   intrinsics_, size_);
     stream_.end_stage();
   }
-  stream_.submit();
-  stream_.wait();
+  submit_and_wait();
   stats_.add_frame(stream_.timings());
 }
 
@@ -152,8 +163,7 @@ void SemanticMapping::run_segment_mode(const slam::FrameLevel& frame, const gpu:
     render_.record_label_map(stream_, view_.index, map.surfels(), resolve_, rendered_, size_, config_.label_capacity);
     stream_.end_stage();
   }
-  stream_.submit();
-  stream_.wait();
+  submit_and_wait();
   std::vector<gpu::StageTime> times = stream_.timings();
   if (!fused) {
     stats_.add_frame(times);
@@ -190,8 +200,7 @@ void SemanticMapping::run_segment_mode(const slam::FrameLevel& frame, const gpu:
   const bool recycle_now = config_.recycle_interval > 0 && frame_ % config_.recycle_interval == 0;
   if (recycle_now)
     label_write_.record_histogram(stream_, map.surfels(), map.counts().surfels, holders_, config_.label_capacity);
-  stream_.submit();
-  stream_.wait();
+  submit_and_wait();
   times.insert(times.end(), stream_.timings().begin(), stream_.timings().end());
   stats_.add_frame(times);
   if (recycle_now) recycle();
@@ -239,8 +248,7 @@ std::vector<std::uint8_t> SemanticMapping::class_map(slam::SurfelMap& map, const
     render_.record_label_map(stream_, view_.index, map.surfels(), resolve_, rendered_, size_, config_.label_capacity);
     render_.record_class_map(stream_, rendered_, probabilities_, classes_, class_prob_, size_);
   }
-  stream_.submit();
-  stream_.wait();
+  submit_and_wait();
   return download_classes();
 }
 
@@ -253,8 +261,7 @@ std::vector<std::uint32_t> SemanticMapping::label_map(slam::SurfelMap& map, cons
   stream_.begin();
   map.record_render(stream_, view_, world_to_camera, 0.0f, config_.render_footprint_px);
   render_.record_label_map(stream_, view_.index, map.surfels(), resolve_, rendered_, size_, config_.label_capacity);
-  stream_.submit();
-  stream_.wait();
+  submit_and_wait();
   return rendered_.download();
 }
 

@@ -12,6 +12,7 @@
 #include "cnn/layers.hpp"
 #include "gpu/command_stream.hpp"
 #include "gpu/stage_statistics.hpp"
+#include "gpu/timeline.hpp"
 #include "segment/components.hpp"
 #include "segment/geometric_edges.hpp"
 #include "segment/label_propagation.hpp"
@@ -71,8 +72,11 @@ public:
   // Frame t: `frame` is SLAM's level 0 (vertices, normals) of this frame, `prob` the CNN's S̃
   // (N × cells floats) and `cnn_classes` its argmax per cell; `fused` whether SLAM fused the
   // frame at world_to_camera (a frame that failed tracking updates nothing in the map).
+  // cnn_done: where the CNN's output is ready when it was submitted but not waited for (its
+  // queue's timeline); the first submission waits for it on the device.
   void process(const slam::FrameLevel& frame, cnn::TensorView prob, const gpu::Buffer& cnn_classes,
-               slam::SurfelMap& map, const glm::mat4& world_to_camera, bool fused);
+               slam::SurfelMap& map, const glm::mat4& world_to_camera, bool fused,
+               std::optional<gpu::TimelinePoint> cnn_done = std::nullopt);
 
   // The class per pixel (0 = unknown) seen from world_to_camera — of the map, or in frame mode
   // of the last CNN output; for evaluation right after process() and for pictures.
@@ -98,6 +102,8 @@ public:
 private:
   void run_segment_mode(const slam::FrameLevel& frame, const gpu::Buffer& cnn_classes, slam::SurfelMap& map,
                         const glm::mat4& world_to_camera, bool fused);
+  // Submits the recording and waits for it; the frame's first submission also waits for the CNN.
+  void submit_and_wait();
   void run_surfel_mode(slam::SurfelMap& map, const glm::mat4& world_to_camera, bool fused);
   void follow_compaction(gpu::CommandStream& s, slam::SurfelMap& map);
   void upload_resolve();
@@ -126,6 +132,7 @@ private:
       resolve_, holders_, classes_;
   gpu::TypedBuffer<float> class_prob_;
   gpu::CommandStream stream_;
+  std::optional<gpu::TimelinePoint> cnn_done_;  // until the frame's first submission
   gpu::StageStatistics stats_;
   SemanticCounts counts_;
   std::uint64_t compactions_seen_ = 0;
