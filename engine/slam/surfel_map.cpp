@@ -8,6 +8,7 @@
 namespace semap::shader {
 #include "common/camera.glsl"
 #include "common/surfel_blend.glsl"
+#include "common/surfel_footprint.glsl"
 }
 
 namespace semap::slam {
@@ -161,26 +162,20 @@ void SurfelMap::upload(std::span<const Surfel> surfels) {
 
 namespace {
 
-// Calls visit(pixel index, x, y, camera-space centre, camera-space normal) for every pixel a
-// drawn surfel covers, as slam/surfel_splat's loop does.
+// Calls visit(pixel index, x, y, footprint) for every pixel a drawn surfel covers, as
+// slam/surfel_splat's loop does (the same common/surfel_footprint.glsl functions).
 template <class Visit>
 void for_each_splat(const Surfel& s, ImageSize size, glm::vec4 k, const glm::mat4& w2c, float min_conf,
                     float max_footprint, float near_m, float far_m, Visit&& visit) {
-  if (s.pos_conf.w < min_conf) return;
-  const glm::vec3 pc = glm::vec3(w2c * glm::vec4(glm::vec3(s.pos_conf), 1.0f));
-  if (pc.z < near_m || pc.z > far_m) return;
-  const glm::vec3 nc = glm::mat3(w2c) * glm::vec3(s.normal_radius);
-  if (glm::dot(nc, pc) > 0.0f) return;
-  const glm::vec2 uv = shader::project(k, pc);
-  const int cx = int(std::floor(uv.x + 0.5f)), cy = int(std::floor(uv.y + 0.5f));
-  const float r_px = std::min(max_footprint, s.normal_radius.w * k.x / pc.z);
-  const int reach = max_footprint > 0.0f ? int(std::ceil(r_px)) : 0;
-  for (int dy = -reach; dy <= reach; ++dy)
-    for (int dx = -reach; dx <= reach; ++dx) {
-      const int x = cx + dx, y = cy + dy;
-      if (x < 0 || y < 0 || x >= int(size.width) || y >= int(size.height)) continue;
-      if (reach > 0 && float(dx * dx + dy * dy) > r_px * r_px + 0.25f) continue;
-      visit(std::size_t(y) * size.width + x, x, y, pc, nc);
+  const shader::SurfelRenderParams p{w2c, k, size.width, size.height, 0u, 0u, min_conf, near_m, far_m, 0u,
+                                     max_footprint, 0.0f, 0u, 0u};
+  const shader::SplatFootprint f = shader::splat_footprint(s, p);
+  if (!f.drawn) return;
+  for (int dy = -f.reach; dy <= f.reach; ++dy)
+    for (int dx = -f.reach; dx <= f.reach; ++dx) {
+      if (!shader::splat_covers(f, dx, dy, size.width, size.height)) continue;
+      const int x = f.centre.x + dx, y = f.centre.y + dy;
+      visit(std::size_t(y) * size.width + x, x, y, f);
     }
 }
 
@@ -193,9 +188,9 @@ std::vector<std::uint32_t> surfel_splat_cpu(std::span<const Surfel> surfels, Ima
   std::vector<std::uint32_t> index(size.pixels(), kNone);
   for (std::uint32_t id = 0; id < surfels.size(); ++id)
     for_each_splat(surfels[id], size, k, w2c, min_conf, max_footprint, near_m, far_m,
-                   [&](std::size_t j, int, int, glm::vec3 pc, glm::vec3) {
-                     if (pc.z < depth[j] || (pc.z == depth[j] && id < index[j])) {
-                       depth[j] = pc.z;
+                   [&](std::size_t j, int, int, const shader::SplatFootprint& f) {
+                     if (f.pc.z < depth[j] || (f.pc.z == depth[j] && id < index[j])) {
+                       depth[j] = f.pc.z;
                        index[j] = id;
                      }
                    });
@@ -207,16 +202,16 @@ BlendedModel surfel_blend_cpu(std::span<const Surfel> surfels, ImageSize size, g
   std::vector<float> depth(size.pixels(), INFINITY);
   for (const Surfel& s : surfels)
     for_each_splat(s, size, k, w2c, min_conf, max_footprint, near_m, far_m,
-                   [&](std::size_t j, int, int, glm::vec3 pc, glm::vec3) { depth[j] = std::min(depth[j], pc.z); });
+                   [&](std::size_t j, int, int, const shader::SplatFootprint& f) { depth[j] = std::min(depth[j], f.pc.z); });
   std::vector<glm::ivec4> shares(size.pixels(), glm::ivec4(0));
   std::vector<int> weights(size.pixels(), 0);
   for (const Surfel& s : surfels)
     for_each_splat(s, size, k, w2c, min_conf, max_footprint, near_m, far_m,
-                   [&](std::size_t j, int x, int y, glm::vec3 pc, glm::vec3 nc) {
-                     if (!shader::in_blend_window(pc.z, depth[j], rel)) return;
+                   [&](std::size_t j, int x, int y, const shader::SplatFootprint& f) {
+                     if (!shader::in_blend_window(f.pc.z, depth[j], rel)) return;
                      const int w = shader::blend_weight(s.pos_conf.w);
                      shares[j] += shader::blend_share(
-                         shader::ray_plane_depth(k, float(x), float(y), pc, nc, depth[j], rel), depth[j], nc, w);
+                         shader::ray_plane_depth(k, float(x), float(y), f.pc, f.nc, depth[j], rel), depth[j], f.nc, w);
                      weights[j] += w;
                    });
   BlendedModel out{std::vector<glm::vec4>(size.pixels(), glm::vec4(0.0f)),

@@ -5,9 +5,7 @@
 // won (the lowest id among equal depths). max_footprint = 0 splats one pixel (the 4× index map
 // of fusion); otherwise a disc of the surfel's projected radius, capped in pixels (pictures and
 // the model maps for tracking).
-#include "common/camera.glsl"
-#include "common/slam_params.glsl"
-#include "common/surfel.glsl"
+#include "common/surfel_footprint.glsl"
 
 layout(local_size_x_id = 0) in;
 layout(std430, binding = 0) readonly buffer Surfels { Surfel surfels[]; };
@@ -19,23 +17,13 @@ layout(push_constant) uniform Push { SurfelRenderParams p; };
 void main() {
   const uint id = gl_GlobalInvocationID.x;
   if (id >= min(counters[p.count_slot], p.capacity)) return;
-  const Surfel s = surfels[id];
-  if (s.pos_conf.w < p.min_conf) return;
-  const vec3 pc = vec3(p.world_to_camera * vec4(s.pos_conf.xyz, 1.0f));
-  if (pc.z < p.near_m || pc.z > p.far_m) return;
-  const vec3 nc = mat3(p.world_to_camera) * s.normal_radius.xyz;
-  if (dot(nc, pc) > 0.0f) return;  // back face: the surfel was seen from its other side
-  const vec2 uv = project(p.intrinsics, pc);
-  const ivec2 c = ivec2(floor(uv + 0.5f));
-  const float r_px = min(p.max_footprint, s.normal_radius.w * p.intrinsics.x / pc.z);
-  const int reach = p.max_footprint > 0.0f ? int(ceil(r_px)) : 0;
-  const uint bits = floatBitsToUint(pc.z);
-  for (int dy = -reach; dy <= reach; ++dy)
-    for (int dx = -reach; dx <= reach; ++dx) {
-      const ivec2 q = c + ivec2(dx, dy);
-      if (q.x < 0 || q.y < 0 || q.x >= int(p.width) || q.y >= int(p.height)) continue;
-      if (reach > 0 && float(dx * dx + dy * dy) > r_px * r_px + 0.25f) continue;
-      const uint j = uint(q.y) * p.width + uint(q.x);
+  const SplatFootprint f = splat_footprint(surfels[id], p);
+  if (!f.drawn) return;
+  const uint bits = floatBitsToUint(f.pc.z);
+  for (int dy = -f.reach; dy <= f.reach; ++dy)
+    for (int dx = -f.reach; dx <= f.reach; ++dx) {
+      if (!splat_covers(f, dx, dy, p.width, p.height)) continue;
+      const uint j = uint(f.centre.y + dy) * p.width + uint(f.centre.x + dx);
       if (p.mode == 0u) {
         atomicMin(depth_rw[j], bits);
       } else if (depth_rw[j] == bits) {
