@@ -46,7 +46,8 @@ int run(int argc, char** argv) {
   if (seq->size() <= to) throw std::invalid_argument(dir.string() + " has only " + std::to_string(seq->size()) + " frames");
 
   gpu::Context ctx{gpu::ContextConfig{}};
-  slam::Preprocess pre(ctx, seq->image_size, seq->intrinsics, slam::PreprocessConfig{});
+  const slam::PreprocessConfig pre_config{};
+  slam::Preprocess pre(ctx, seq->image_size, seq->intrinsics, pre_config);
   slam::TrackerConfig tc;  // the SLAM defaults, with the plausibility limits opened for wide baselines
   tc.max_translation_m = 1.0f;
   tc.max_rotation_deg = 60.0f;
@@ -69,12 +70,10 @@ int run(int argc, char** argv) {
   for (std::size_t b = from + step; b <= to; b += step) {
     const auto fb = seq->frame(b);
     if (!fb.gt) continue;
-    std::size_t valid = 0;
-    for (float d : fb.depth) valid += d > 0.0f;
     pre.upload(fb.depth, fb.rgba);
     s.begin();
     pre.record(s);
-    const auto r = tracker.track(s, pre, model, *fa.gt, *fb.gt, valid);
+    const auto r = tracker.track(s, pre, model, *fa.gt, *fb.gt, slam::pixels_in_range(fb.depth, pre_config.range));
     const Eigen::Isometry3d rel = fa.gt->inverse() * *fb.gt, moved = fb.gt->inverse() * r.pose;
     const auto at_gt = bench::pair_agreement(fa, *fa.gt, fb, *fb.gt, seq->intrinsics, seq->image_size);
     const auto at_reg = bench::pair_agreement(fa, *fa.gt, fb, r.pose, seq->intrinsics, seq->image_size);

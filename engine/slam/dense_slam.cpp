@@ -25,8 +25,7 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
   r.frame = frame_;
   frame_times_.clear();
   preprocess_.upload(depth_m, rgba);
-  std::size_t valid = 0;
-  for (float d : depth_m) valid += d >= config_.preprocess.range.min_m && d <= config_.preprocess.range.max_m;
+  const std::size_t valid = pixels_in_range(depth_m, config_.preprocess.range);
 
   stream_.begin();
   stream_.begin_stage("preprocess");

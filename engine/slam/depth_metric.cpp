@@ -40,4 +40,10 @@ std::vector<float> depth_metric_cpu(std::span<const float> depth, DepthRange ran
   return out;
 }
 
+std::size_t pixels_in_range(std::span<const float> depth_m, DepthRange range) {
+  std::size_t n = 0;
+  for (const float d : depth_m) n += d >= range.min_m && d <= range.max_m;
+  return n;
+}
+
 }  // namespace semap::slam

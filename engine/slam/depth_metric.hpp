@@ -38,4 +38,7 @@ private:
 std::vector<float> depth_metric_cpu(std::span<const std::uint16_t> raw, RawDepthFormat format, DepthRange range);
 std::vector<float> depth_metric_cpu(std::span<const float> depth, DepthRange range);
 
+// Depths in metres inside the range (the base of the tracker's inlier ratio).
+std::size_t pixels_in_range(std::span<const float> depth_m, DepthRange range);
+
 }  // namespace semap::slam
