@@ -1,10 +1,16 @@
-semap_add_benchmark(bench_slam
-  slam_bench.cpp
+# What the SLAM benchmark programs share: the sequences (synthetic ones from the tests' analytic
+# scene) and the depth-agreement check, compiled once.
+add_library(semap_bench_slam STATIC
   sequences.cpp
   depth_agreement.cpp
   ${PROJECT_SOURCE_DIR}/tests/slam/synthetic_scene.cpp)
-target_include_directories(bench_slam PRIVATE ${PROJECT_SOURCE_DIR}/tests/slam)
-target_compile_definitions(bench_slam PRIVATE SEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(semap_bench_slam PUBLIC semap)
+target_include_directories(semap_bench_slam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/slam)
+target_compile_definitions(semap_bench_slam PUBLIC SEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+semap_target_options(semap_bench_slam)
+
+semap_add_benchmark(bench_slam slam_bench.cpp)
+target_link_libraries(bench_slam PRIVATE semap_bench_slam)
 
 # Open3D's RGB-D odometry is the comparison, not a dependency: without it (Debian: libopen3d-dev,
 # config in /usr/lib/x86_64-linux-gnu/cmake/Open3D) the benchmark builds and reports ours alone.
@@ -19,10 +25,5 @@ else()
 endif()
 
 # The ground-truth consistency check of RESULTS.md's SLAM section (a plain program).
-semap_add_benchmark(bench_gt_pairs
-  gt_pairs.cpp
-  sequences.cpp
-  depth_agreement.cpp
-  ${PROJECT_SOURCE_DIR}/tests/slam/synthetic_scene.cpp)
-target_include_directories(bench_gt_pairs PRIVATE ${PROJECT_SOURCE_DIR}/tests/slam)
-target_compile_definitions(bench_gt_pairs PRIVATE SEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+semap_add_benchmark(bench_gt_pairs gt_pairs.cpp)
+target_link_libraries(bench_gt_pairs PRIVATE semap_bench_slam)
