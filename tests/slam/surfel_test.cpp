@@ -46,6 +46,16 @@ void fuse(gpu::Context& ctx, SurfelMap& map, const Preprocess& pre, const Eigen:
   map.sync();
 }
 
+// Renders the map into the target in a submission of its own and waits for it.
+void render(gpu::Context& ctx, SurfelMap& map, RenderTarget& target, const glm::mat4& w2c, float min_conf,
+            float footprint, float blend_rel = 0.0f) {
+  gpu::CommandStream s(ctx);
+  s.begin();
+  map.record_render(s, target, w2c, min_conf, footprint, blend_rel);
+  s.submit();
+  s.wait();
+}
+
 PreprocessConfig exact() {
   PreprocessConfig c;
   c.bilateral = false;
@@ -72,11 +82,7 @@ TEST_F(GpuTest, SurfelRenderMatchesReference) {
     RenderTarget target(ctx(), size, k);
     target.index.poison();
     target.vertices.poison();
-    gpu::CommandStream s(ctx());
-    s.begin();
-    map.record_render(s, target, w2c, 3.0f, footprint);
-    s.submit();
-    s.wait();
+    render(ctx(), map, target, w2c, 3.0f, footprint);
     const auto expected = surfel_splat_cpu(surfels, size, k, w2c, 3.0f, footprint, config.near_m, config.far_m);
     const auto got = target.index.download();
     EXPECT_TRUE(test::all_equal<std::uint32_t>(got, expected)) << "footprint " << footprint;
@@ -121,11 +127,7 @@ TEST_F(GpuTest, BlendedRenderMatchesReference) {
     target.vertices.poison();
     target.normals.poison();
     target.blend.poison();  // the render must clear its own sums
-    gpu::CommandStream s(ctx());
-    s.begin();
-    map.record_render(s, target, w2c, 3.0f, footprint, 0.01f);
-    s.submit();
-    s.wait();
+    render(ctx(), map, target, w2c, 3.0f, footprint, 0.01f);
     const auto expected = surfel_blend_cpu(surfels, size, k, w2c, 3.0f, footprint, config.near_m, config.far_m, 0.01f);
     const auto v = target.vertices.download(), n = target.normals.download();
     std::size_t drawn = 0, blended = 0;
@@ -167,19 +169,18 @@ TEST_F(GpuTest, BlendedPixelIsTheConfidenceWeightedMeanInsideTheWindow) {
   map.upload(surfels);
   RenderTarget target(ctx(), size, k);
   target.vertices.poison();
-  gpu::CommandStream s(ctx());
-  s.begin();
-  map.record_render(s, target, glm::mat4(1.0f), 0.0f, 0.0f, 0.01f);
-  s.submit();
-  s.wait();
+  render(ctx(), map, target, glm::mat4(1.0f), 0.0f, 0.0f, 0.01f);
   const auto v = target.vertices.download(), nn = target.normals.download();
   const std::size_t centre = 4 * 9 + 4;
   EXPECT_NEAR(v[centre].z, (10.0f * 2.000f + 30.0f * 2.012f) / 40.0f, 2e-5f);
   EXPECT_NEAR(v[centre].x, 0.0f, 1e-6f);
   EXPECT_NEAR(nn[centre].z, -1.0f, 1e-6f);
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (i != centre) EXPECT_EQ(v[i].w, 0.0f) << "pixel " << i;
-  EXPECT_THROW(map.record_render(s, target, glm::mat4(1.0f), 0.0f, 0.0f, 0.5f), std::invalid_argument);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i != centre) {
+      EXPECT_EQ(v[i].w, 0.0f) << "pixel " << i;
+    }
+  }
+  EXPECT_THROW(render(ctx(), map, target, glm::mat4(1.0f), 0.0f, 0.0f, 0.5f), std::invalid_argument);
 }
 
 TEST_F(GpuTest, FusingTheSameFrameTwiceFollowsTheMergeRule) {
