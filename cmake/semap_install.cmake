@@ -1,15 +1,15 @@
 # Installing libsemap as a CMake package: `cmake --install build --prefix P` puts the library,
-# its public headers and semapConfig.cmake under P, so that another project's
+# its layers' static libraries, its public headers and semapConfig.cmake under P, so that another project's
 # `find_package(semap)` + `target_link_libraries(app PRIVATE semap::semap)` works (see
 # tools/example). The `semap` program is installed too.
 #
-# The public headers are pipeline/pipeline.hpp and io/classes.hpp and whatever they include
+# The public headers are pipeline/pipeline.hpp and base/classes.hpp and whatever they include
 # from the project (engine/ and shaders/common/), found by following their #include "..."
 # lines, so the set stays as small as the pipeline's interface and follows it when it changes.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(SEMAP_PUBLIC_HEADERS pipeline/pipeline.hpp io/classes.hpp)
+set(SEMAP_PUBLIC_HEADERS pipeline/pipeline.hpp base/classes.hpp)
 set(SEMAP_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/semap)
 set(SEMAP_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/semap)
 
@@ -26,7 +26,7 @@ function(semap_header_closure out)
     endif()
     list(APPEND seen ${header})
     set(file)
-    foreach(root ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/shaders)
+    foreach(root ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/shaders ${PROJECT_BINARY_DIR}/generated)
       if(EXISTS ${root}/${header})
         set(file ${root}/${header})
         break()
@@ -53,8 +53,10 @@ while(semap_headers)
   install(FILES ${absolute} DESTINATION ${SEMAP_INSTALL_INCLUDEDIR}/${folder} COMPONENT semap_development)
 endwhile()
 
-target_include_directories(semap PUBLIC $<INSTALL_INTERFACE:${SEMAP_INSTALL_INCLUDEDIR}>)
-install(TARGETS semap semap_shaders EXPORT semapTargets
+# The headers keep their layer folders under include/semap, one root for all layers.
+target_include_directories(semap INTERFACE $<INSTALL_INTERFACE:${SEMAP_INSTALL_INCLUDEDIR}>)
+get_property(semap_layers GLOBAL PROPERTY SEMAP_LAYERS)
+install(TARGETS semap ${semap_layers} semap_shaders EXPORT semapTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT semap_development)
 install(TARGETS semap_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT semap_runtime)
 install(EXPORT semapTargets NAMESPACE semap:: DESTINATION ${SEMAP_INSTALL_CMAKEDIR} COMPONENT semap_development)

@@ -2,8 +2,9 @@
 function(semap_target_options target)
   target_compile_features(${target} PUBLIC cxx_std_20)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
-                                             -Wno-missing-field-initializers)
+    # -Wextra includes -Wmissing-field-initializers: a push-constant struct initialised without
+    # one of its fields fails to compile under SEMAP_WERROR and warns otherwise.
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
     if(SEMAP_WERROR)
       target_compile_options(${target} PRIVATE -Werror)
     endif()

@@ -21,3 +21,10 @@ foreach(stage gpu io slam segment cnn semantic pipeline export tools)
     add_subdirectory(${stage})
   endif()
 endforeach()
+
+# The layering of engine/ (see engine/CMakeLists.txt), shown: a slam-layer source that includes
+# a pipeline header must fail to compile for want of the header, not for any other reason.
+add_test(NAME layering_rejects_upward_include
+         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target semap_layering_probe)
+set_tests_properties(layering_rejects_upward_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "pipeline/pipeline\\.hpp'?:? (No such file|file not found)")

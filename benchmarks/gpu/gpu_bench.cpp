@@ -102,7 +102,7 @@ void BM_CopyCompute(benchmark::State& state) {
   auto& ctx = context();
   gpu::Buffer a(ctx, kCopyBytes, "a"), b(ctx, kCopyBytes, "b");
   a.fill_bytes(1);
-  gpu::TypedKernel<CopyPush> copy(ctx, "gpu/copy", gpu::linear_workgroup(ctx));
+  gpu::TypedKernel<CopyPush> copy(ctx, kernels::gpu_copy, gpu::linear_workgroup(ctx));
   const auto n = static_cast<std::uint32_t>(kCopyBytes / 16);
   // Rows of 4096 groups (gpu/copy's 2-D grid): the count exceeds maxComputeWorkGroupCount[0].
   const std::uint32_t per_row = 4096 * copy.workgroup().x;
@@ -139,7 +139,7 @@ BENCHMARK(BM_CopyHostMemcpy)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_DispatchOverhead(benchmark::State& state) {
   auto& ctx = context();
   gpu::Buffer a(ctx, 16, "a"), b(ctx, 16, "b");
-  gpu::TypedKernel<CopyPush> copy(ctx, "gpu/copy", gpu::linear_workgroup(ctx));
+  gpu::TypedKernel<CopyPush> copy(ctx, kernels::gpu_copy, gpu::linear_workgroup(ctx));
   gpu::CommandStream s(ctx);
   const auto n = state.range(0);
   double seconds = 0;

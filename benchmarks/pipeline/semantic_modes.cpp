@@ -9,7 +9,7 @@
 //   build/benchmarks/semantic_modes --seeds 101,102 --frames 150 --eval-every 10 --out results/modes
 // Rooms come from `--seeds` (sequence seeds); the training set (tools/train) uses rooms derived
 // from its own seed, so these rooms are held out.
-#include "io/classes.hpp"
+#include "base/classes.hpp"
 #include "io/synth_source.hpp"
 #include "pipeline/runner.hpp"
 #include "semantic/semantic_metrics.hpp"
@@ -31,8 +31,8 @@ struct Options {
   std::vector<std::uint64_t> seeds = {101, 102};
   std::size_t frames = 150;
   std::size_t eval_every = 10;
-  std::vector<pipeline::SemanticMode> modes = {pipeline::SemanticMode::segment, pipeline::SemanticMode::geometric,
-                                               pipeline::SemanticMode::surfel, pipeline::SemanticMode::frame};
+  std::vector<semantic::FusionMode> modes = {semantic::FusionMode::segment, semantic::FusionMode::geometric,
+                                             semantic::FusionMode::surfel, semantic::FusionMode::frame};
   std::filesystem::path out = "results/semantic_modes";
 };
 
@@ -56,7 +56,7 @@ Options parse(int argc, char** argv) {
       o.eval_every = std::max<std::size_t>(1, std::stoul(value));
     } else if (key == "--modes") {
       o.modes.clear();
-      for (const auto& p : split(value)) o.modes.push_back(pipeline::parse_mode(p));
+      for (const auto& p : split(value)) o.modes.push_back(semantic::parse_mode(p));
     } else if (key == "--out") {
       o.out = value;
     } else {
@@ -76,7 +76,7 @@ struct ModeResult {
   std::size_t prob_segment = 0, prob_surfel = 0;
 };
 
-void run_room(pipeline::SemanticMode mode, std::uint64_t seed, const Options& o, ModeResult& result,
+void run_room(semantic::FusionMode mode, std::uint64_t seed, const Options& o, ModeResult& result,
               std::ofstream& memory_csv) {
   io::SynthOptions so;
   so.seed = seed;
@@ -89,19 +89,20 @@ void run_room(pipeline::SemanticMode mode, std::uint64_t seed, const Options& o,
   // The run and the evaluation protocol are the engine's (pipeline::Runner, SemanticEvaluation),
   // as `semap run` and `semap eval` use them; this only adds the per-frame memory log.
   pipeline::RunnerConfig config;
-  config.pipeline.semantic.mode = mode;
+  config.pipeline.semantic.fusion.mode = mode;
   config.eval_every = o.eval_every;
   pipeline::Runner runner(ctx, source, config);
   runner.on_frame = [&](pipeline::Pipeline& pipe, const io::Frame& frame, const pipeline::FrameReport&) {
     const auto& sem = pipe.semantic();
     const std::uint32_t surfels = pipe.slam().map().counts().surfels;
-    memory_csv << pipeline::mode_name(mode) << "," << seed << "," << frame.index << "," << surfels << ","
-               << sem.counts().labels << "," << sem.prob_bytes_segment() << "," << sem.prob_bytes_surfel(surfels) << "\n";
+    memory_csv << semantic::mode_name(mode) << "," << seed << "," << frame.index << "," << surfels << ","
+               << sem.counts().labels << "," << (mode == semantic::FusionMode::surfel ? 0 : sem.fusion().prob_bytes()) << ","
+               << semantic::per_surfel_prob_bytes(surfels, sem.classes()) << "\n";
   };
   if (runner.run() != pipeline::StopReason::completed)
     throw std::runtime_error(std::string("room ") + std::to_string(seed) + ": " +
                              pipeline::stop_reason_name(runner.stop_reason()));
-  const pipeline::RunStats stats = runner.stats();
+  const exporter::RunStats stats = runner.stats();
   result.metrics.merge(runner.evaluation().metrics());
   result.fps += stats.fps;  // averaged over rooms below
   result.frames += stats.frames;
@@ -111,7 +112,7 @@ void run_room(pipeline::SemanticMode mode, std::uint64_t seed, const Options& o,
   result.prob_surfel = stats.prob_bytes_surfel;
   for (const auto& [stage, ms] : stats.stages_ms) result.stage_ms[stage].push_back(ms);
   std::fprintf(stderr, "  %s seed %llu: %zu frames, %.2f frames/s, %u surfels, %u labels, tracking failures %u\n",
-               pipeline::mode_name(mode), static_cast<unsigned long long>(seed), stats.frames, stats.fps,
+               semantic::mode_name(mode), static_cast<unsigned long long>(seed), stats.frames, stats.fps,
                result.surfels, result.labels, stats.tracking_failures);
 }
 
@@ -136,20 +137,20 @@ int main(int argc, char** argv) {
 
     std::ostringstream table;
     table << "| mode |";
-    for (int c = 1; c < 14; ++c) table << " " << io::class_names[c] << " |";
+    for (int c = 1; c < 14; ++c) table << " " << class_names[c] << " |";
     table << " class avg | pixel avg | mIoU | coverage |\n|---|";
     for (int c = 1; c < 18; ++c) table << "---|";
     table << "\n";
     for (std::size_t m = 0; m < o.modes.size(); ++m) {
       const auto s = results[m].metrics.summary();
-      table << "| " << pipeline::mode_name(o.modes[m]) << " |";
+      table << "| " << semantic::mode_name(o.modes[m]) << " |";
       for (int c = 1; c < 14; ++c) table << " " << pct(s.per_class_acc[c]) << " |";
       table << " " << pct(s.class_acc) << " | " << pct(s.pixel_acc) << " | " << pct(s.miou) << " | " << pct(s.coverage)
             << " |\n";
     }
     table << "\nStage medians (ms, mean over rooms of the per-room median), frames/s and memory at the end:\n\n";
     for (std::size_t m = 0; m < o.modes.size(); ++m) {
-      table << "- " << pipeline::mode_name(o.modes[m]) << ": " << std::fixed;
+      table << "- " << semantic::mode_name(o.modes[m]) << ": " << std::fixed;
       table.precision(2);
       table << results[m].fps / double(o.seeds.size()) << " frames/s;";
       for (const auto& [stage, v] : results[m].stage_ms) {

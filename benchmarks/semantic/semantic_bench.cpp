@@ -8,7 +8,7 @@
 #include "segment/components.hpp"
 #include "segment/geometric_edges.hpp"
 #include "segment/semantic_edges.hpp"
-#include "semantic/segment_fusion.hpp"
+#include "semantic/block_fusion.hpp"
 #include "semantic/semantic_render.hpp"
 #include "semantic/surfel_fusion.hpp"
 #include "slam/normal_map.hpp"
@@ -127,7 +127,7 @@ void BM_ProbabilityFusionSegmentWise(benchmark::State& state) {
   auto& ctx = context();
   const auto labels = static_cast<std::uint32_t>(state.range(0));
   semantic::LabelProbabilities table(ctx, 4096, kClasses);
-  semantic::SegmentFusion fusion(ctx);
+  semantic::BlockFusion fusion(ctx);
   gpu::TypedBuffer<std::uint32_t> L(ctx, kSize.pixels(), "label map");
   gpu::TypedBuffer<float> prob(ctx, kCells.pixels() * kClasses, "prob");
   L.upload(label_map(labels));

@@ -73,7 +73,7 @@ int run(int argc, char** argv) {
     pre.upload(fb.depth, fb.rgba);
     s.begin();
     pre.record(s);
-    const auto r = tracker.track(s, pre, model, *fa.gt, *fb.gt, slam::pixels_in_range(fb.depth, pre_config.range));
+    const auto r = slam::track_frame(tracker, s, pre, model, *fa.gt, *fb.gt, slam::pixels_in_range(fb.depth, pre_config.range));
     const Eigen::Isometry3d rel = fa.gt->inverse() * *fb.gt, moved = fb.gt->inverse() * r.pose;
     const auto at_gt = bench::pair_agreement(fa, *fa.gt, fb, *fb.gt, seq->intrinsics, seq->image_size);
     const auto at_reg = bench::pair_agreement(fa, *fa.gt, fb, r.pose, seq->intrinsics, seq->image_size);

@@ -4,7 +4,7 @@
 // and the project's own synthetic rooms (engine/io synth).
 #pragma once
 
-#include "slam/image_size.hpp"
+#include "base/image_size.hpp"
 
 #include <Eigen/Geometry>
 #include <glm/glm.hpp>

@@ -1,4 +1,5 @@
 #include "cnn/layers.hpp"
+#include "gpu/vk_struct.hpp"
 
 #include <glm/gtc/packing.hpp>
 
@@ -55,8 +56,8 @@ std::vector<float> pack_bias(std::span<const float> b, std::uint32_t block) {
 }
 
 bool supports_broadcast(const gpu::Context& ctx) {
-  VkPhysicalDeviceSubgroupProperties sub{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
-  VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+  auto sub = gpu::vk_struct<VkPhysicalDeviceSubgroupProperties>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES);
+  auto props = gpu::vk_struct<VkPhysicalDeviceProperties2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2);
   props.pNext = &sub;
   vkGetPhysicalDeviceProperties2(ctx.physical_device(), &props);
   return (sub.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) && (sub.supportedOperations & VK_SUBGROUP_FEATURE_BALLOT_BIT) &&
@@ -101,22 +102,44 @@ const ConvBlocking& checked(const gpu::Context& ctx, const ConvBlocking& b) {
   return b;
 }
 
+// The constants of the three convolution kernels: the same meaning under the same names where
+// they share one (K, STRIDE, PX, RELU, RESIDUAL), each kernel's own after that.
+template <typename Id>
+gpu::SpecConstants conv_shared_constants(const Id& k, const Layer& l, const ConvBlocking& b) {
+  gpu::SpecConstants c;
+  c.set(k.K, l.kernel).set(k.STRIDE, l.stride).set(k.PX, b.pixels);
+  c.set(k.RELU, l.relu ? 1u : 0u).set(k.RESIDUAL, l.inputs.size() == 2 ? 1u : 0u);
+  return c;
+}
+
 gpu::SpecConstants conv_constants(const gpu::Context& ctx, const Layer& l, const ConvBlocking& b,
                                   std::uint32_t in_vecs, std::uint32_t in_w) {
-  gpu::SpecConstants c;
   const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
-  c.add(l.kernel).add(l.stride).add(b.pixels);
-  c.add(b.kernel != ConvKernel::broadcast ? b.channels / 4 : b.channels / sub);
-  c.add(l.relu ? 1u : 0u).add(l.inputs.size() == 2 ? 1u : 0u);
-  if (b.kernel == ConvKernel::broadcast) c.add(sub);
-  if (b.kernel == ConvKernel::broadcast) return c;
-  // id 9: WEIGHT_VECS (uniform kernel only; uvec4s of 8 halves with fp16 weights)
-  c.add(b.kernel == ConvKernel::uniform ? (b.half_weights ? in_vecs / 2 : in_vecs) : 0u);
   // Only for 8+ pixels: with 4 the 6-float span costs 3 vec4 loads (measured slower on lavapipe).
   const bool vec4_rows = b.vec4_rows && l.stride == 1 && in_w % 4 == 0 && b.pixels % 4 == 0 && b.pixels >= 8 && l.pad <= 4;
-  c.add(vec4_rows ? 1u : 0u).add(l.pad);
-  if (b.kernel == ConvKernel::uniform) c.add(b.half_weights ? 1u : 0u);
-  return c;
+  switch (b.kernel) {
+    case ConvKernel::broadcast: {
+      const auto& k = kernels::cnn_conv2d_broadcast;
+      return conv_shared_constants(k, l, b).set(k.OCG, b.channels / sub).set(k.SG, sub);
+    }
+    case ConvKernel::direct: {
+      const auto& k = kernels::cnn_conv2d;
+      return conv_shared_constants(k, l, b)
+          .set(k.OCV, b.channels / 4)
+          .set(k.VEC4_ROWS, vec4_rows ? 1u : 0u)
+          .set(k.ROW_PAD, l.pad);
+    }
+    case ConvKernel::uniform: {
+      const auto& k = kernels::cnn_conv2d_uniform;
+      return conv_shared_constants(k, l, b)
+          .set(k.OCV, b.channels / 4)
+          .set(k.VEC4_ROWS, vec4_rows ? 1u : 0u)
+          .set(k.ROW_PAD, l.pad)
+          .set(k.WEIGHT_VECS, b.half_weights ? in_vecs / 2 : in_vecs)  // uvec4s of 8 halves with fp16 weights
+          .set(k.HALF_WEIGHTS, b.half_weights ? 1u : 0u);
+    }
+  }
+  throw std::invalid_argument("cnn/conv2d: unknown kernel");
 }
 
 // Vec4s of one output-channel block's weights (what cnn/conv2d_uniform binds per dispatch).
@@ -142,13 +165,13 @@ std::vector<float> pack_uniform(const std::vector<float>& packed, std::size_t bl
   return out;
 }
 
-const char* conv_kernel_name(ConvKernel k) {
+gpu::KernelId conv_kernel_id(ConvKernel k) {
   switch (k) {
-    case ConvKernel::direct: return "cnn/conv2d";
-    case ConvKernel::broadcast: return "cnn/conv2d_broadcast";
-    case ConvKernel::uniform: return "cnn/conv2d_uniform";
+    case ConvKernel::direct: return kernels::cnn_conv2d;
+    case ConvKernel::broadcast: return kernels::cnn_conv2d_broadcast;
+    case ConvKernel::uniform: return kernels::cnn_conv2d_uniform;
   }
-  return "?";
+  throw std::invalid_argument("cnn/conv2d: unknown kernel");
 }
 
 std::size_t uniform_stride(const gpu::Context& ctx, std::uint32_t vecs) {
@@ -157,10 +180,17 @@ std::size_t uniform_stride(const gpu::Context& ctx, std::uint32_t vecs) {
 }
 
 gpu::SpecConstants transpose_constants(const Layer& l, TensorShape in, bool uniform) {
-  gpu::SpecConstants c;
-  c.add(l.kernel).add(l.stride).add(2u).add(l.relu ? 1u : 0u).add(kTransposePixels);
-  if (uniform) c.add(in.c * l.kernel * l.kernel * 2);
-  return c;
+  const auto shared = [&](const auto& k) {
+    return gpu::SpecConstants()
+        .set(k.K, l.kernel)
+        .set(k.STRIDE, l.stride)
+        .set(k.OCV, 2u)
+        .set(k.RELU, l.relu ? 1u : 0u)
+        .set(k.PX, kTransposePixels);
+  };
+  if (!uniform) return shared(kernels::cnn_conv_transpose);
+  const auto& k = kernels::cnn_conv_transpose_uniform;
+  return shared(k).set(k.WEIGHT_VECS, in.c * l.kernel * l.kernel * 2);
 }
 
 }  // namespace
@@ -171,7 +201,7 @@ Conv2d::Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShap
       block_bytes_(blocking.kernel == ConvKernel::uniform
                        ? uniform_stride(ctx, block_vecs(layer, in, blocking) / (blocking.half_weights ? 2 : 1))
                        : 0),
-      kernel_(ctx, conv_kernel_name(blocking.kernel),
+      kernel_(ctx, conv_kernel_id(blocking.kernel),
               blocking.kernel == ConvKernel::uniform ? sizeof(shader::ConvBlockParams) : sizeof(shader::ConvParams),
               {blocking.workgroup, 1, 1}, conv_constants(ctx, layer, blocking, block_vecs(layer, in, blocking), in.w)) {
   if (layer.op != LayerOp::conv) throw std::invalid_argument("cnn/conv2d: layer '" + layer.name + "' is not a conv");
@@ -204,7 +234,11 @@ void Conv2d::record(gpu::CommandStream& s, TensorView in, TensorView out, Tensor
     return;
   }
   for (std::uint32_t b = 0; b < params_.oc_blocks; ++b) {
-    const shader::ConvBlockParams push{params_, b, 0u, 0u, 0u};
+    const shader::ConvBlockParams push{.conv = params_,
+                                       .block = b,
+                                       .pad0 = 0u,
+                                       .pad1 = 0u,
+                                       .pad2 = 0u};
     const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_, b * block_bytes_, block_bytes_), gpu::reads(bias_),
                                    res.read(), out.write()};
     s.dispatch(kernel_, uses, &push, sizeof(push), {groups, 1, 1});
@@ -216,7 +250,7 @@ ConvTranspose::ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape 
       block_bytes_(std::size_t{in.c} * layer.kernel * layer.kernel * 8 * 4 <= ctx.limits().maxUniformBufferRange
                        ? uniform_stride(ctx, in.c * layer.kernel * layer.kernel * 2)
                        : 0),
-      kernel_(ctx, block_bytes_ ? "cnn/conv_transpose_uniform" : "cnn/conv_transpose",
+      kernel_(ctx, block_bytes_ ? gpu::KernelId(kernels::cnn_conv_transpose_uniform) : gpu::KernelId(kernels::cnn_conv_transpose),
               block_bytes_ ? sizeof(shader::ConvBlockParams) : sizeof(shader::ConvParams),
               {gpu::linear_workgroup(ctx).x, 1, 1}, transpose_constants(layer, in, block_bytes_ != 0)) {
   if (layer.op != LayerOp::conv_transpose)
@@ -239,7 +273,11 @@ void ConvTranspose::record(gpu::CommandStream& s, TensorView in, TensorView out)
     return;
   }
   for (std::uint32_t b = 0; b < params_.oc_blocks; ++b) {
-    const shader::ConvBlockParams push{params_, b, 0u, 0u, 0u};
+    const shader::ConvBlockParams push{.conv = params_,
+                                       .block = b,
+                                       .pad0 = 0u,
+                                       .pad1 = 0u,
+                                       .pad2 = 0u};
     const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_, b * block_bytes_, block_bytes_), gpu::reads(bias_),
                                    out.write()};
     s.dispatch(kernel_, uses, &push, sizeof(push), {groups, 1, 1});
@@ -248,7 +286,7 @@ void ConvTranspose::record(gpu::CommandStream& s, TensorView in, TensorView out)
 
 MaxPool::MaxPool(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out)
     : params_{in.c, in.h, in.w, layer.pad, out.h, out.w, layer.kernel, layer.stride},
-      kernel_(ctx, "cnn/max_pool", gpu::image_workgroup(ctx)) {}
+      kernel_(ctx, kernels::cnn_max_pool, gpu::image_workgroup(ctx)) {}
 
 void MaxPool::record(gpu::CommandStream& s, TensorView in, TensorView out) const {
   check(in, std::size_t{params_.c} * params_.in_h * params_.in_w, "max_pool input");
@@ -258,7 +296,7 @@ void MaxPool::record(gpu::CommandStream& s, TensorView in, TensorView out) const
 
 Eltwise::Eltwise(gpu::Context& ctx, std::size_t count, bool add, bool relu)
     : params_{static_cast<std::uint32_t>(count), add ? 1u : 0u, relu ? 1u : 0u, 0u},
-      kernel_(ctx, "cnn/eltwise", gpu::linear_workgroup(ctx)) {}
+      kernel_(ctx, kernels::cnn_eltwise, gpu::linear_workgroup(ctx)) {}
 
 void Eltwise::record(gpu::CommandStream& s, TensorView a, TensorView b, TensorView out) const {
   check(a, params_.count, "eltwise a");
@@ -270,7 +308,7 @@ void Eltwise::record(gpu::CommandStream& s, TensorView a, TensorView b, TensorVi
 }
 
 Softmax::Softmax(gpu::Context& ctx, TensorShape shape)
-    : params_{{}, {}, shape.c, shape.h, shape.w, 0u}, kernel_(ctx, "cnn/softmax", gpu::image_workgroup(ctx)) {}
+    : params_{{}, {}, shape.c, shape.h, shape.w, 0u}, kernel_(ctx, kernels::cnn_softmax, gpu::image_workgroup(ctx)) {}
 
 void Softmax::record(gpu::CommandStream& s, TensorView in, TensorView out) const {
   const std::size_t n = std::size_t{params_.c} * params_.h * params_.w;
@@ -280,7 +318,7 @@ void Softmax::record(gpu::CommandStream& s, TensorView in, TensorView out) const
 }
 
 Argmax::Argmax(gpu::Context& ctx, TensorShape shape)
-    : params_{{}, {}, shape.c, shape.h, shape.w, 0u}, kernel_(ctx, "cnn/argmax", gpu::image_workgroup(ctx)) {}
+    : params_{{}, {}, shape.c, shape.h, shape.w, 0u}, kernel_(ctx, kernels::cnn_argmax, gpu::image_workgroup(ctx)) {}
 
 void Argmax::record(gpu::CommandStream& s, TensorView scores, TensorView labels) const {
   check(scores, std::size_t{params_.c} * params_.h * params_.w, "argmax scores");
@@ -289,7 +327,7 @@ void Argmax::record(gpu::CommandStream& s, TensorView scores, TensorView labels)
 }
 
 Preprocess::Preprocess(gpu::Context& ctx, std::uint32_t width, std::uint32_t height)
-    : kernel_(ctx, "cnn/preprocess", gpu::image_workgroup(ctx)) {
+    : kernel_(ctx, kernels::cnn_preprocess, gpu::image_workgroup(ctx)) {
   const glm::vec3 mean = shader::imagenet_mean(), sd = shader::imagenet_std();
   params_ = {glm::vec4(mean, 0.0f), glm::vec4(1.0f / sd, 0.0f), 3u, height, width, 0u};
 }

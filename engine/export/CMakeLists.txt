@@ -1,4 +1,4 @@
-target_sources(semap PRIVATE
+semap_layer(export DEPENDS semantic SOURCES
   colours.cpp
   image.cpp
   overview_pose.cpp
@@ -8,4 +8,5 @@ target_sources(semap PRIVATE
   trajectory.cpp)
 # nlohmann/json is header-only and used only inside the library: not part of the installed interface.
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(semap PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_link_libraries(semap_export PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_link_libraries(semap_export PUBLIC ${OpenCV_LIBS})

@@ -15,11 +15,11 @@ std::uint32_t mix(std::uint32_t h) {
 
 }  // namespace
 
-io::Rgb8 class_colour(std::uint32_t class_id) {
-  return class_id < io::class_colours.size() ? io::class_colours[class_id] : io::class_colours[0];
+Rgb8 class_colour(std::uint32_t class_id) {
+  return class_id < class_colours.size() ? class_colours[class_id] : class_colours[0];
 }
 
-io::Rgb8 label_colour(std::uint32_t label, std::uint32_t none) {
+Rgb8 label_colour(std::uint32_t label, std::uint32_t none) {
   if (label == none) return {40, 40, 40};
   const std::uint32_t h = mix(label + 1u);
   // Each channel in [64, 255] so that no label is mistaken for the empty background.
@@ -30,7 +30,7 @@ io::Rgb8 label_colour(std::uint32_t label, std::uint32_t none) {
 std::vector<std::uint8_t> colourise_classes(std::span<const std::uint8_t> classes) {
   std::vector<std::uint8_t> rgb(classes.size() * 3);
   for (std::size_t i = 0; i < classes.size(); ++i) {
-    const io::Rgb8 c = class_colour(classes[i]);
+    const Rgb8 c = class_colour(classes[i]);
     rgb[3 * i] = c.r, rgb[3 * i + 1] = c.g, rgb[3 * i + 2] = c.b;
   }
   return rgb;
@@ -39,7 +39,7 @@ std::vector<std::uint8_t> colourise_classes(std::span<const std::uint8_t> classe
 std::vector<std::uint8_t> colourise_labels(std::span<const std::uint32_t> labels, std::uint32_t none) {
   std::vector<std::uint8_t> rgb(labels.size() * 3);
   for (std::size_t i = 0; i < labels.size(); ++i) {
-    const io::Rgb8 c = label_colour(labels[i], none);
+    const Rgb8 c = label_colour(labels[i], none);
     rgb[3 * i] = c.r, rgb[3 * i + 1] = c.g, rgb[3 * i + 2] = c.b;
   }
   return rgb;

@@ -52,7 +52,7 @@ void write_labelled_ply(const std::filesystem::path& file, const LabelledSurfels
   Record r(body);
   for (std::size_t i = 0; i < n; ++i) {
     const slam::Surfel& s = map.surfels[i];
-    const io::Rgb8 c = colouring == PlyColouring::by_class ? class_colour(map.classes[i]) : label_colour(map.labels[i]);
+    const Rgb8 c = colouring == PlyColouring::by_class ? class_colour(map.classes[i]) : label_colour(map.labels[i]);
     const std::int32_t label = map.labels[i] == kNone ? -1 : static_cast<std::int32_t>(map.labels[i]);
     r << s.pos_conf.x << s.pos_conf.y << s.pos_conf.z << s.normal_radius.x << s.normal_radius.y << s.normal_radius.z
       << c.r << c.g << c.b << label << map.classes[i] << map.class_confidence[i] << s.normal_radius.w << s.pos_conf.w;

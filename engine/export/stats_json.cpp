@@ -1,6 +1,6 @@
 #include "export/stats_json.hpp"
 
-#include "io/classes.hpp"
+#include "base/classes.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -16,7 +16,7 @@ using Json = nlohmann::ordered_json;
 Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 std::string class_name(std::size_t c) {
-  return c < io::class_names.size() ? std::string(io::class_names[c]) : "class " + std::to_string(c);
+  return c < class_names.size() ? std::string(class_names[c]) : "class " + std::to_string(c);
 }
 
 Json semantic_json(const semantic::SemanticSummary& s) {
@@ -33,7 +33,7 @@ Json semantic_json(const semantic::SemanticSummary& s) {
 
 }  // namespace
 
-std::string stats_json(const pipeline::RunStats& s) {
+std::string stats_json(const exporter::RunStats& s) {
   Json j;
   j["frames"] = s.frames;
   j["fps"] = number(s.fps);
@@ -72,7 +72,7 @@ std::string stats_json(const pipeline::RunStats& s) {
   return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
-void write_stats_json(const std::filesystem::path& file, const pipeline::RunStats& stats) {
+void write_stats_json(const std::filesystem::path& file, const exporter::RunStats& stats) {
   const std::string text = stats_json(stats);
   std::ofstream out(file);
   if (!out) throw std::runtime_error("cannot write " + file.string());

@@ -5,14 +5,14 @@
 // Figures that do not exist (NaN) are written as null.
 #pragma once
 
-#include "pipeline/run_stats.hpp"
+#include "export/run_stats.hpp"
 
 #include <filesystem>
 #include <string>
 
 namespace semap::exporter {
 
-std::string stats_json(const pipeline::RunStats& stats);
-void write_stats_json(const std::filesystem::path& file, const pipeline::RunStats& stats);
+std::string stats_json(const exporter::RunStats& stats);
+void write_stats_json(const std::filesystem::path& file, const exporter::RunStats& stats);
 
 }  // namespace semap::exporter

@@ -1,4 +1,4 @@
-target_sources(semap PRIVATE
+semap_layer(gpu DEPENDS base SOURCES
   buffer.cpp
   command_stream.cpp
   context.cpp
@@ -9,3 +9,6 @@ target_sources(semap PRIVATE
   stage_statistics.cpp
   timeline.cpp
   vk_check.cpp)
+target_link_libraries(semap_gpu PUBLIC Vulkan::Vulkan Threads::Threads PRIVATE semap_shaders)
+# The generated kernel ids (gpu/kernel_ids.hpp, written by semap_finish_kernels).
+target_include_directories(semap_gpu PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)

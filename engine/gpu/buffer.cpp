@@ -1,4 +1,5 @@
 #include "gpu/buffer.hpp"
+#include "gpu/vk_struct.hpp"
 
 #include "gpu/one_shot.hpp"
 #include "gpu/vk_check.hpp"
@@ -10,7 +11,7 @@ namespace semap::gpu {
 Buffer::Buffer(Context& ctx, std::size_t bytes, std::string name, MemoryUse use)
     : ctx_(&ctx), bytes_(bytes), name_(std::move(name)) {
   if (bytes == 0) throw std::invalid_argument("buffer '" + name_ + "': size 0");
-  VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  auto info = vk_struct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
   info.size = bytes;
   info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
                VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
@@ -41,7 +42,7 @@ Buffer::Buffer(Context& ctx, std::size_t bytes, std::string name, MemoryUse use)
     vkDestroyBuffer(ctx.device(), buffer_, nullptr);
     throw std::runtime_error("buffer '" + name_ + "': no suitable memory type");
   }
-  VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  auto alloc = vk_struct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
   alloc.allocationSize = req.size;
   alloc.memoryTypeIndex = static_cast<std::uint32_t>(type);
   const VkResult r = vkAllocateMemory(ctx.device(), &alloc, nullptr, &memory_);

@@ -1,4 +1,5 @@
 #include "gpu/command_stream.hpp"
+#include "gpu/vk_struct.hpp"
 
 #include "gpu/one_shot.hpp"
 #include "gpu/vk_check.hpp"
@@ -23,26 +24,26 @@ CommandStream::CommandStream(Context& ctx, std::size_t queue, std::uint32_t max_
     throw std::invalid_argument("command stream: queue " + std::to_string(queue) + " of " +
                                 std::to_string(ctx.queues().size()));
   const VkDevice dev = ctx.device();
-  VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  auto pi = vk_struct<VkCommandPoolCreateInfo>(VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO);
   pi.queueFamilyIndex = ctx.queues()[queue].family;
   VkCommandPool pool = VK_NULL_HANDLE;
   SEMAP_VK(vkCreateCommandPool(dev, &pi, nullptr, &pool));
   pool_ = Handle<VkCommandPool>(dev, pool, vkDestroyCommandPool);
 
-  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  auto ai = vk_struct<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
   ai.commandPool = pool;
   ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
   ai.commandBufferCount = 1;
   SEMAP_VK(vkAllocateCommandBuffers(dev, &ai, &cmd_));
 
-  VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  auto fi = vk_struct<VkFenceCreateInfo>(VK_STRUCTURE_TYPE_FENCE_CREATE_INFO);
   VkFence fence = VK_NULL_HANDLE;
   SEMAP_VK(vkCreateFence(dev, &fi, nullptr, &fence));
   fence_ = Handle<VkFence>(dev, fence, vkDestroyFence);
 
   timestamps_ = ctx.queues()[queue].timestamp_valid_bits > 0 && max_stages > 0;
   if (timestamps_) {
-    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    auto qi = vk_struct<VkQueryPoolCreateInfo>(VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO);
     qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
     qi.queryCount = 2 * max_stages;
     VkQueryPool qp = VK_NULL_HANDLE;
@@ -62,7 +63,7 @@ CommandStream::~CommandStream() {
 void CommandStream::begin() {
   if (submitted_) wait();
   SEMAP_VK(vkResetCommandPool(ctx_.device(), pool_.get(), 0));
-  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  auto bi = vk_struct<VkCommandBufferBeginInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO);
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   SEMAP_VK(vkBeginCommandBuffer(cmd_, &bi));
   recording_ = true;
@@ -77,7 +78,7 @@ void CommandStream::begin() {
 }
 
 void CommandStream::barrier() {
-  VkMemoryBarrier b{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  auto b = vk_struct<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
   b.srcAccessMask = kWrites;
   b.dstAccessMask = kAll;
   vkCmdPipelineBarrier(cmd_, kWorkStages, kWorkStages | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, 0, 1,
@@ -137,7 +138,7 @@ void CommandStream::record_dispatch(const Kernel& kernel, std::span<const Buffer
       throw std::invalid_argument("kernel '" + kernel.name() + "': binding " + std::to_string(i) +
                                   " offset " + std::to_string(u.offset) + " is not aligned");
     infos[i] = {u.buffer->handle(), u.offset, bytes};
-    writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    writes[i] = vk_struct<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
     writes[i].dstBinding = static_cast<std::uint32_t>(i);
     writes[i].descriptorCount = 1;
     writes[i].descriptorType = uniform ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
@@ -211,7 +212,7 @@ void CommandStream::submit(std::span<const TimelinePoint> waits, std::span<const
   if (!recording_) throw std::logic_error("submit without begin()");
   if (stage_open_) end_stage();
   // Everything written here -> host reads after wait() and later recordings' first use.
-  VkMemoryBarrier b{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  auto b = vk_struct<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
   b.srcAccessMask = kWrites;
   b.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
   vkCmdPipelineBarrier(cmd_, kWorkStages, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &b, 0, nullptr, 0, nullptr);
@@ -230,12 +231,12 @@ void CommandStream::submit(std::span<const TimelinePoint> waits, std::span<const
     signal_sems.push_back(s.semaphore->handle());
     signal_values.push_back(s.value);
   }
-  VkTimelineSemaphoreSubmitInfo ti{VK_STRUCTURE_TYPE_TIMELINE_SEMAPHORE_SUBMIT_INFO};
+  auto ti = vk_struct<VkTimelineSemaphoreSubmitInfo>(VK_STRUCTURE_TYPE_TIMELINE_SEMAPHORE_SUBMIT_INFO);
   ti.waitSemaphoreValueCount = static_cast<std::uint32_t>(wait_values.size());
   ti.pWaitSemaphoreValues = wait_values.data();
   ti.signalSemaphoreValueCount = static_cast<std::uint32_t>(signal_values.size());
   ti.pSignalSemaphoreValues = signal_values.data();
-  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO, &ti};
+  auto si = vk_struct<VkSubmitInfo>(VK_STRUCTURE_TYPE_SUBMIT_INFO, &ti);
   si.waitSemaphoreCount = static_cast<std::uint32_t>(wait_sems.size());
   si.pWaitSemaphores = wait_sems.data();
   si.pWaitDstStageMask = wait_stages.data();

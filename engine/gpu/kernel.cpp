@@ -1,4 +1,5 @@
 #include "gpu/kernel.hpp"
+#include "gpu/vk_struct.hpp"
 
 #include "gpu/embedded_spirv.hpp"
 #include "gpu/vk_check.hpp"
@@ -58,11 +59,18 @@ KernelInterface reflect(std::span<const std::uint32_t> spirv, std::string_view n
   return out;
 }
 
-Kernel::Kernel(Context& ctx, std::string_view name, std::uint32_t push_bytes, Workgroup workgroup,
+Kernel::Kernel(Context& ctx, KernelId kernel, std::uint32_t push_bytes, Workgroup workgroup,
                const SpecConstants& constants)
-    : name_(name), push_bytes_(push_bytes), workgroup_(workgroup) {
-  const auto words = embedded::spirv(name);
-  interface_ = reflect(words, name);
+    : name_(kernel.name), push_bytes_(push_bytes), workgroup_(workgroup) {
+  const auto words = embedded::spirv(kernel.name);
+  interface_ = reflect(words, kernel.name);
+  // The build scanned the source for its constants; the SPIR-V must declare no other (it may
+  // declare fewer: the optimiser drops constants the code does not use).
+  const auto declared = embedded::spec_ids(kernel.name);
+  for (const std::uint32_t id : interface_.spec_ids)
+    if (id >= 3 && std::find(declared.begin(), declared.end(), id) == declared.end())
+      throw std::invalid_argument("kernel '" + name_ + "': its SPIR-V declares specialization constant " +
+                                  std::to_string(id) + ", which the build's scan of its source did not find");
   if (interface_.has_push_constants != (push_bytes > 0))
     throw std::invalid_argument("kernel '" + name_ + "': shader " +
                                 (interface_.has_push_constants ? "has" : "has no") +
@@ -84,7 +92,7 @@ Kernel::Kernel(Context& ctx, std::string_view name, std::uint32_t push_bytes, Wo
   }
   const VkDevice dev = ctx.device();
 
-  VkShaderModuleCreateInfo mi{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  auto mi = vk_struct<VkShaderModuleCreateInfo>(VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO);
   mi.codeSize = words.size() * 4;
   mi.pCode = words.data();
   VkShaderModule module = VK_NULL_HANDLE;
@@ -99,7 +107,7 @@ Kernel::Kernel(Context& ctx, std::string_view name, std::uint32_t push_bytes, Wo
     bindings[b].descriptorCount = 1;
     bindings[b].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
   }
-  VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  auto li = vk_struct<VkDescriptorSetLayoutCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO);
   li.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
   li.bindingCount = interface_.bindings;
   li.pBindings = bindings.data();
@@ -108,7 +116,7 @@ Kernel::Kernel(Context& ctx, std::string_view name, std::uint32_t push_bytes, Wo
   set_layout_ = Handle<VkDescriptorSetLayout>(dev, set_layout, vkDestroyDescriptorSetLayout);
 
   VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes};
-  VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  auto pli = vk_struct<VkPipelineLayoutCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO);
   pli.setLayoutCount = 1;
   pli.pSetLayouts = &set_layout;
   pli.pushConstantRangeCount = push_bytes > 0 ? 1 : 0;
@@ -117,21 +125,32 @@ Kernel::Kernel(Context& ctx, std::string_view name, std::uint32_t push_bytes, Wo
   SEMAP_VK(vkCreatePipelineLayout(dev, &pli, nullptr, &layout));
   layout_ = Handle<VkPipelineLayout>(dev, layout, vkDestroyPipelineLayout);
 
-  // Constants 0..2: workgroup size; 3..: the kernel's own. Entries the shader does not
-  // declare are ignored by Vulkan, so every kernel can take the workgroup triple.
+  // Constants 0..2: workgroup size; from 3: the kernel's own, by name. Entries the SPIR-V does
+  // not declare (the workgroup triple of a kernel with a fixed size, a constant the optimiser
+  // dropped) are left out: Vulkan requires map entries to name constants that exist.
   std::vector<std::uint32_t> data = {workgroup.x, workgroup.y, workgroup.z};
-  data.insert(data.end(), constants.words().begin(), constants.words().end());
+  std::vector<std::uint32_t> ids = {0, 1, 2};
+  for (const auto& e : constants.entries()) {
+    if (e.id.kernel != kernel.name)
+      throw std::invalid_argument("kernel '" + name_ + "': specialization constant " + std::string(e.id.name) +
+                                  " belongs to kernel '" + std::string(e.id.kernel) + "'");
+    if (std::find(ids.begin(), ids.end(), e.id.id) != ids.end())
+      throw std::invalid_argument("kernel '" + name_ + "': specialization constant " + std::string(e.id.name) +
+                                  " is set twice");
+    ids.push_back(e.id.id);
+    data.push_back(e.word);
+  }
   std::vector<VkSpecializationMapEntry> entries;
-  for (std::uint32_t id = 0; id < data.size(); ++id)
-    if (std::find(interface_.spec_ids.begin(), interface_.spec_ids.end(), id) != interface_.spec_ids.end())
-      entries.push_back({id, id * 4u, 4});
+  for (std::uint32_t i = 0; i < ids.size(); ++i)
+    if (std::find(interface_.spec_ids.begin(), interface_.spec_ids.end(), ids[i]) != interface_.spec_ids.end())
+      entries.push_back({ids[i], i * 4u, 4});
   VkSpecializationInfo spec{};
   spec.mapEntryCount = static_cast<std::uint32_t>(entries.size());
   spec.pMapEntries = entries.data();
   spec.dataSize = data.size() * 4;
   spec.pData = data.data();
 
-  VkComputePipelineCreateInfo pi{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  auto pi = vk_struct<VkComputePipelineCreateInfo>(VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO);
   pi.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   pi.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
   pi.stage.module = module;

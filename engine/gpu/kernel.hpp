@@ -1,11 +1,14 @@
 // A compute pipeline built from an embedded kernel. The descriptor layout (storage buffers
 // at set 0, bindings 0..n-1) is read from the SPIR-V itself, so host and shader cannot
 // disagree on the binding count; push-constant sizes are checked at compile time through
-// TypedKernel. Workgroup sizes are specialization constants 0..2 (local_size_*_id), so they
-// come from the device, never hard-coded; further constants start at id 3.
+// TypedKernel. Kernels are named by generated ids (gpu/kernel_ids.hpp), so a misspelt name fails
+// the build. Workgroup sizes are specialization constants 0..2 (local_size_*_id), so they come
+// from the device, never hard-coded; a kernel's own constants (ids from 3) are set by name.
 #pragma once
 
 #include "gpu/context.hpp"
+#include "gpu/kernel_id.hpp"
+#include "gpu/kernel_ids.hpp"  // generated: kernels::<stage>_<name>
 
 #include <array>
 #include <bit>
@@ -18,16 +21,25 @@
 
 namespace semap::gpu {
 
-// Specialization constants with ids 3, 4, ... in the order added (uint, int or float).
+// A kernel's specialization constants by name (ids 0..2 are the workgroup size, set by Kernel):
+//   SpecConstants().set(kernels::slam_icp_reduce.PHOTO_HUBER, 0.1f)
 class SpecConstants {
 public:
-  SpecConstants& add(std::uint32_t v) { words_.push_back(v); return *this; }
-  SpecConstants& add(int v) { words_.push_back(static_cast<std::uint32_t>(v)); return *this; }
-  SpecConstants& add(float v) { words_.push_back(std::bit_cast<std::uint32_t>(v)); return *this; }
-  const std::vector<std::uint32_t>& words() const { return words_; }
+  SpecConstants& set(SpecId id, std::uint32_t v) { return put(id, v); }
+  SpecConstants& set(SpecId id, int v) { return put(id, static_cast<std::uint32_t>(v)); }
+  SpecConstants& set(SpecId id, float v) { return put(id, std::bit_cast<std::uint32_t>(v)); }
+  struct Entry {
+    SpecId id;
+    std::uint32_t word;
+  };
+  const std::vector<Entry>& entries() const { return entries_; }
 
 private:
-  std::vector<std::uint32_t> words_;
+  SpecConstants& put(SpecId id, std::uint32_t word) {
+    entries_.push_back({id, word});
+    return *this;
+  }
+  std::vector<Entry> entries_;
 };
 
 struct Workgroup {
@@ -46,7 +58,7 @@ KernelInterface reflect(std::span<const std::uint32_t> spirv, std::string_view n
 
 class Kernel {
 public:
-  Kernel(Context& ctx, std::string_view name, std::uint32_t push_bytes, Workgroup workgroup,
+  Kernel(Context& ctx, KernelId kernel, std::uint32_t push_bytes, Workgroup workgroup,
          const SpecConstants& constants = {});
 
   const std::string& name() const { return name_; }
@@ -81,9 +93,8 @@ class TypedKernel : public Kernel {
   static_assert(sizeof(Push) <= 128, "Vulkan guarantees 128 bytes of push constants");
 
 public:
-  TypedKernel(Context& ctx, std::string_view name, Workgroup workgroup,
-              const SpecConstants& constants = {})
-      : Kernel(ctx, name, sizeof(Push), workgroup, constants) {}
+  TypedKernel(Context& ctx, KernelId kernel, Workgroup workgroup, const SpecConstants& constants = {})
+      : Kernel(ctx, kernel, sizeof(Push), workgroup, constants) {}
 };
 
 struct NoPush {};  // for kernels without push constants; TypedKernel<NoPush> is not used

@@ -22,7 +22,7 @@ Reduce::Reduce(Context& ctx, std::uint32_t k, std::uint32_t workgroup, std::uint
     : ctx_(ctx),
       k_(checked_k(ctx, k, workgroup)),
       max_groups_(max_groups),
-      kernel_(ctx, "gpu/reduce", {workgroup, 1, 1}, SpecConstants().add(k)),
+      kernel_(ctx, kernels::gpu_reduce, {workgroup, 1, 1}, SpecConstants().set(kernels::gpu_reduce.K, k)),
       partials_(ctx, std::size_t{max_groups} * k * sizeof(float), "reduce partials") {}
 
 void Reduce::record(CommandStream& stream, const Buffer& input, std::uint32_t rows, Buffer& out,

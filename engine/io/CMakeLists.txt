@@ -1,4 +1,4 @@
-target_sources(semap PRIVATE
+semap_layer(io DEPENDS gpu SOURCES
   contact_sheet.cpp
   dataset_sources.cpp
   file_list_source.cpp
@@ -21,9 +21,10 @@ if(PkgConfig_FOUND)
   pkg_check_modules(SEMAP_OPENNI2 QUIET IMPORTED_TARGET GLOBAL libopenni2)
 endif()
 if(SEMAP_OPENNI2_FOUND)
-  target_link_libraries(semap PRIVATE PkgConfig::SEMAP_OPENNI2)
-  target_compile_definitions(semap PRIVATE SEMAP_HAVE_OPENNI2=1)
+  target_link_libraries(semap_io PRIVATE PkgConfig::SEMAP_OPENNI2)
+  target_compile_definitions(semap_io PRIVATE SEMAP_HAVE_OPENNI2=1)
   message(STATUS "semap: OpenNI2 ${SEMAP_OPENNI2_VERSION} found")
 else()
   message(STATUS "semap: OpenNI2 not found; the openni source will report it")
 endif()
+target_link_libraries(semap_io PUBLIC ${OpenCV_LIBS})

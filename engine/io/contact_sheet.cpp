@@ -1,6 +1,6 @@
 #include "io/contact_sheet.hpp"
 
-#include "io/classes.hpp"
+#include "base/classes.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

@@ -1,6 +1,6 @@
 #include "io/frame_source.hpp"
 
-#include "io/classes.hpp"
+#include "base/classes.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

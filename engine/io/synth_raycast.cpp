@@ -17,11 +17,18 @@ shader::RaycastParams raycast_params(const Intrinsics& k, const Eigen::Isometry3
   const Eigen::Matrix3d r = camera_to_world.linear();
   const Eigen::Vector3d t = camera_to_world.translation();
   auto col = [&](int c) { return glm::vec4(float(r(0, c)), float(r(1, c)), float(r(2, c)), 0.0f); };
-  return {col(0), col(1), col(2), glm::vec4(float(t.x()), float(t.y()), float(t.z()), 1.0f),
-          glm::vec4(k.fx, k.fy, k.cx, k.cy), std::uint32_t(k.width), std::uint32_t(k.height), triangles, 0u};
+  return {.cam_x = col(0),
+          .cam_y = col(1),
+          .cam_z = col(2),
+          .eye = glm::vec4(float(t.x()), float(t.y()), float(t.z()), 1.0f),
+          .intrinsics = glm::vec4(k.fx, k.fy, k.cx, k.cy),
+          .width = std::uint32_t(k.width),
+          .height = std::uint32_t(k.height),
+          .triangles = triangles,
+          .pad0 = 0u};
 }
 
-SynthRaycast::SynthRaycast(gpu::Context& ctx) : kernel_(ctx, "io/synth_raycast", gpu::image_workgroup(ctx)) {}
+SynthRaycast::SynthRaycast(gpu::Context& ctx) : kernel_(ctx, kernels::io_synth_raycast, gpu::image_workgroup(ctx)) {}
 
 void SynthRaycast::record(gpu::CommandStream& s, const gpu::Buffer& triangles, gpu::Buffer& depth_out,
                           gpu::Buffer& face_out, const shader::RaycastParams& p) const {

@@ -1,6 +1,6 @@
 #include "io/synth_scene.hpp"
 
-#include "io/classes.hpp"
+#include "base/classes.hpp"
 #include "io/synth_random.hpp"
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #include "pipeline/evaluation.hpp"
 
-#include "io/classes.hpp"
+#include "base/classes.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -31,7 +31,7 @@ std::string semantic_table(const semantic::SemanticSummary& s) {
   out << "class          accuracy %   IoU %\n";
   for (std::size_t c = 1; c < s.per_class_acc.size(); ++c) {
     if (std::isnan(s.per_class_acc[c])) continue;  // not in the ground truth
-    const std::string name = c < io::class_names.size() ? std::string(io::class_names[c]) : "class " + std::to_string(c);
+    const std::string name = c < class_names.size() ? std::string(class_names[c]) : "class " + std::to_string(c);
     out << name << std::string(name.size() < 15 ? 15 - name.size() : 1, ' ') << "    " << pct(s.per_class_acc[c])
         << "  " << pct(c < s.per_class_iou.size() ? s.per_class_iou[c] : NAN) << "\n";
   }

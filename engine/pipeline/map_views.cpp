@@ -18,9 +18,7 @@ std::vector<std::filesystem::path> write_map_views(const std::filesystem::path& 
     files.push_back(file);
   };
   write("semantic", exporter::colourise_classes(pipeline.class_map(camera_to_world)));
-  const glm::mat4 world_to_camera = glm::inverse(slam::to_glm(camera_to_world));
-  write("segments", exporter::colourise_labels(pipeline.semantic().label_map(pipeline.slam().map(), world_to_camera),
-                                               segment::LabelTable::kNone));
+  write("segments", exporter::colourise_labels(pipeline.label_map(camera_to_world), segment::LabelTable::kNone));
   slam::RenderTarget target(pipeline.slam().context(), size, pipeline.intrinsics());
   write("colour", pipeline.slam().render_view(camera_to_world, target, 0.0f));
   return files;

@@ -1,5 +1,7 @@
 #include "pipeline/pipeline.hpp"
 
+#include "base/classes.hpp"
+
 #include <chrono>
 #include <stdexcept>
 
@@ -26,7 +28,8 @@ Pipeline::Pipeline(gpu::Context& ctx, const io::Intrinsics& k, PipelineConfig co
       intrinsics_(as_vec4(k)),
       slam_(ctx, size_, intrinsics_, config.slam, initial_pose),
       network_(ctx, cnn::load_model(config.model)),
-      semantic_(ctx, size_, intrinsics_, config.slam.map.capacity, with_warmup(config.semantic, config.slam)),
+      semantic_(ctx, size_, intrinsics_, network_.model().output_shape().c, config.slam.map.capacity,
+                with_warmup(config.semantic, config.slam)),
       cnn_queue_(choose_cnn_queue(ctx, config.separate_queues)),
       cnn_stream_(ctx, cnn_queue_),
       cnn_timeline_(ctx),
@@ -37,16 +40,18 @@ Pipeline::Pipeline(gpu::Context& ctx, const io::Intrinsics& k, PipelineConfig co
     throw std::invalid_argument("pipeline: the network takes " + std::to_string(in.w) + "x" + std::to_string(in.h) +
                                 " images, the sequence is processed at " + std::to_string(size_.width) + "x" +
                                 std::to_string(size_.height));
-  if (out.c != config.semantic.classes || out.w * config.semantic.cell != size_.width)
+  if (out.c != std::uint32_t(class_count) || out.w * config.semantic.fusion.cell != size_.width ||
+      out.h * config.semantic.fusion.cell != size_.height)
     throw std::invalid_argument("pipeline: the network's output (" + std::to_string(out.c) + " x " +
-                                std::to_string(out.w) + "x" + std::to_string(out.h) +
-                                ") does not match the semantic configuration");
+                                std::to_string(out.w) + "x" + std::to_string(out.h) + ") is not " +
+                                std::to_string(class_count) + " classes at 1/" +
+                                std::to_string(config.semantic.fusion.cell) + " of the image");
 }
 
 FrameReport Pipeline::process(const io::Frame& frame, const std::optional<Eigen::Isometry3d>& known_pose) {
   if (frame.rgb.cols != int(size_.width) || frame.rgb.rows != int(size_.height) || frame.rgb.type() != CV_8UC3 ||
       frame.depth.cols != int(size_.width) || frame.depth.rows != int(size_.height) || frame.depth.type() != CV_32FC1)
-    throw std::invalid_argument("pipeline: frame '" + frame.name + "' is not " + std::to_string(size_.width) + "x" +
+    throw FrameRejected("pipeline: frame '" + frame.name + "' is not " + std::to_string(size_.width) + "x" +
                                 std::to_string(size_.height) + " RGB8 + float depth");
   const auto t0 = std::chrono::steady_clock::now();
   // CNN first: on a second queue it runs while SLAM works (paper Fig. 2, the concurrent branch).
@@ -82,6 +87,10 @@ FrameReport Pipeline::process(const io::Frame& frame, const std::optional<Eigen:
 
 std::vector<std::uint8_t> Pipeline::class_map(const Eigen::Isometry3d& camera_to_world) {
   return semantic_.class_map(slam_.map(), glm::inverse(slam::to_glm(camera_to_world)));
+}
+
+std::vector<std::uint32_t> Pipeline::label_map(const Eigen::Isometry3d& camera_to_world) {
+  return semantic_.label_map(slam_.map(), glm::inverse(slam::to_glm(camera_to_world)));
 }
 
 std::map<std::string, double> Pipeline::stage_medians() const {

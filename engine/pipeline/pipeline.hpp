@@ -1,5 +1,6 @@
 // The per-frame flow of DESIGN.md as one object a program embeds: dense SLAM, the Low-Res Net
-// and the semantic mapping (segment-wise fusion or one of the comparison modes) on every frame.
+// and the semantic stage (segmentation and segment-wise fusion, or one of the comparison modes)
+// on every frame.
 // The CNN is recorded on its own queue when the device offers a second compute queue, so it
 // runs while SLAM tracks and fuses (the paper's concurrent branches); with one queue the two
 // are submitted one after the other on it. The CNN's submission signals a timeline semaphore
@@ -12,7 +13,7 @@
 #include "gpu/stage_statistics.hpp"
 #include "gpu/timeline.hpp"
 #include "io/frame_source.hpp"
-#include "pipeline/semantic_mapping.hpp"
+#include "pipeline/semantic_stage.hpp"
 #include "slam/dense_slam.hpp"
 #include "slam/tracker.hpp"  // slam::to_glm
 
@@ -21,6 +22,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <stdexcept>
 
 namespace semap::pipeline {
 
@@ -29,6 +31,12 @@ struct PipelineConfig {
   SemanticConfig semantic{};
   std::filesystem::path model;  // .onnx; empty: the shipped (embedded) model
   bool separate_queues = true;  // CNN on a second queue when the device has one
+};
+
+// A frame Pipeline::process refused before recording anything for it (wrong size or pixel
+// type): the caller may skip it and go on. Any other exception means the frame failed midway.
+struct FrameRejected : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
 };
 
 struct FrameReport {
@@ -50,11 +58,16 @@ public:
 
   // The class per pixel (0 unknown) seen from camera_to_world, as the evaluation protocol reads it.
   std::vector<std::uint8_t> class_map(const Eigen::Isometry3d& camera_to_world);
+  // The segment label per pixel (segment::LabelTable::kNone where none) seen from camera_to_world.
+  std::vector<std::uint32_t> label_map(const Eigen::Isometry3d& camera_to_world);
+  // The map's live surfels with their labels, classes and class probabilities.
+  semantic::SurfelSemantics surfel_semantics() { return semantic_.surfel_semantics(slam_.map()); }
 
   slam::DenseSlam& slam() { return slam_; }
   const slam::DenseSlam& slam() const { return slam_; }
   cnn::Network& network() { return network_; }
-  SemanticMapping& semantic() { return semantic_; }
+  SemanticStage& semantic() { return semantic_; }
+  const SemanticStage& semantic() const { return semantic_; }
   ImageSize size() const { return size_; }
   glm::vec4 intrinsics() const { return intrinsics_; }  // fx, fy, cx, cy
   bool two_queues() const { return cnn_queue_ != 0; }
@@ -67,7 +80,7 @@ private:
   glm::vec4 intrinsics_;
   slam::DenseSlam slam_;
   cnn::Network network_;
-  SemanticMapping semantic_;
+  SemanticStage semantic_;
   std::size_t cnn_queue_;
   gpu::CommandStream cnn_stream_;
   gpu::TimelineSemaphore cnn_timeline_;  // value n: frame n's CNN output is written

@@ -7,7 +7,7 @@
 
 namespace semap::pipeline {
 
-RunStats write_results(const std::filesystem::path& dir, Runner& runner, const ResultsOptions& options) {
+exporter::RunStats write_results(const std::filesystem::path& dir, Runner& runner, const ResultsOptions& options) {
   std::filesystem::create_directories(dir);
   std::vector<std::string> outputs;
   const auto attempt = [&](const std::string& what, const auto& write) {
@@ -30,10 +30,10 @@ RunStats write_results(const std::filesystem::path& dir, Runner& runner, const R
   if (pipeline && !runner.device_usable() && (options.maps || options.views))
     runner.warn("the device is unusable: the maps and pictures cannot be read back and are not written");
   if (pipeline && runner.device_usable()) {
-    SurfelSemantics map;
+    semantic::SurfelSemantics map;
     bool have_map = false;
     attempt("the map (download from the device)", [&] {
-      map = pipeline->semantic().surfel_semantics(pipeline->slam().map());
+      map = pipeline->surfel_semantics();
       have_map = true;
     });
     if (options.maps && have_map) {
@@ -62,7 +62,7 @@ RunStats write_results(const std::filesystem::path& dir, Runner& runner, const R
     }
   }
 
-  RunStats stats = runner.stats();
+  exporter::RunStats stats = runner.stats();
   outputs.push_back("stats.json");
   stats.outputs = outputs;
   exporter::write_stats_json(dir / "stats.json", stats);  // a failure here is the caller's error

@@ -22,6 +22,6 @@ struct ResultsOptions {
 };
 
 // Returns the stats as written to stats.json.
-RunStats write_results(const std::filesystem::path& dir, Runner& runner, const ResultsOptions& options = {});
+exporter::RunStats write_results(const std::filesystem::path& dir, Runner& runner, const ResultsOptions& options = {});
 
 }  // namespace semap::pipeline

@@ -1,5 +1,7 @@
 #include "pipeline/runner.hpp"
 
+#include "base/classes.hpp"
+
 #include "gpu/vk_check.hpp"
 
 #include <chrono>
@@ -36,7 +38,7 @@ const char* stop_reason_name(StopReason reason) {
 
 Runner::Runner(gpu::Context& ctx, io::FrameSource& source, RunnerConfig config)
     : ctx_(ctx), source_(source), config_(std::move(config)),
-      evaluation_(config_.eval_every, config_.pipeline.semantic.classes) {}
+      evaluation_(config_.eval_every, std::uint32_t(class_count)) {}
 
 void Runner::warn(const std::string& message) {
   ++warnings_total_;
@@ -102,7 +104,7 @@ bool Runner::process(const io::Frame& frame, Clock::time_point started) {
   FrameReport report;
   try {
     report = pipeline_->process(frame, known);
-  } catch (const std::invalid_argument& e) {
+  } catch (const FrameRejected& e) {
     // Refused before anything was recorded (a frame of the wrong size or type): skip it.
     ++skipped_;
     warn(std::string("skipping ") + frame_text(frame) + ": " + e.what());
@@ -193,22 +195,22 @@ void Runner::check_capacity(std::size_t frame) {
   const auto& sem = pipeline_->semantic();
   if (!warned_labels_full_ && sem.counts().labels_refused > 0) {
     warned_labels_full_ = true;
-    warn("the label table is full (capacity " + std::to_string(sem.config().label_capacity) +
+    warn("the label table is full (capacity " + std::to_string(sem.config().fusion.label_capacity) +
          "): new segments get no label from frame " + std::to_string(frame) + " on");
   }
 }
 
-RunStats Runner::stats() const {
-  RunStats s;
+exporter::RunStats Runner::stats() const {
+  exporter::RunStats s;
   s.source = source_.description();
   s.device = ctx_.info().name;
-  s.mode = mode_name(config_.pipeline.semantic.mode);
+  s.mode = semantic::mode_name(config_.pipeline.semantic.fusion.mode);
   s.stop_reason = stop_reason_name(reason_);
   s.frames = processed_;
   s.skipped_frames = skipped_;
   s.wall_s = wall_s_;
   s.surfel_capacity = config_.pipeline.slam.map.capacity;
-  s.label_capacity = config_.pipeline.semantic.label_capacity;
+  s.label_capacity = config_.pipeline.semantic.fusion.label_capacity;
   s.warnings = warnings_;
   s.warnings_total = warnings_total_;
   s.device_bytes = ctx_.allocated_bytes();
@@ -229,8 +231,13 @@ RunStats Runner::stats() const {
     const auto& sem = pipeline_->semantic();
     s.labels = sem.counts().labels;
     s.labels_refused = sem.counts().labels_refused;
-    s.prob_bytes_segment = sem.prob_bytes_segment();
-    s.prob_bytes_surfel = sem.prob_bytes_surfel(s.surfels);
+    // Segment-wise bytes where the mode keeps them; the per-surfel figure is what the baseline
+    // holds (surfel mode) or would hold for this map, the memory comparison of the paper.
+    const auto mode = sem.fusion().mode();
+    s.prob_bytes_segment = mode == semantic::FusionMode::segment || mode == semantic::FusionMode::geometric
+                               ? sem.fusion().prob_bytes()
+                               : 0;
+    s.prob_bytes_surfel = semantic::per_surfel_prob_bytes(s.surfels, sem.classes());
   }
   if (ground_truth_.size() >= 3 && trajectory_.size() >= 3) {
     try {

@@ -10,7 +10,7 @@
 #include "export/trajectory.hpp"
 #include "pipeline/evaluation.hpp"
 #include "pipeline/pipeline.hpp"
-#include "pipeline/run_stats.hpp"
+#include "export/run_stats.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -73,7 +73,7 @@ public:
   const RunnerConfig& config() const { return config_; }
 
   // The figures so far (host-side only: safe after device loss).
-  RunStats stats() const;
+  exporter::RunStats stats() const;
 
 private:
   // One frame through the pipeline; false when the run must stop.

@@ -5,10 +5,10 @@
 namespace semap::segment {
 
 Components::Components(gpu::Context& ctx)
-    : local_(ctx, "segment/components_local", gpu::image_workgroup(ctx)),
-      merge_(ctx, "segment/components_merge", gpu::linear_workgroup(ctx)),
-      compress_(ctx, "segment/components_compress", gpu::image_workgroup(ctx)),
-      area_(ctx, "segment/components_area", gpu::image_workgroup(ctx)) {}
+    : local_(ctx, kernels::segment_components_local, gpu::image_workgroup(ctx)),
+      merge_(ctx, kernels::segment_components_merge, gpu::linear_workgroup(ctx)),
+      compress_(ctx, kernels::segment_components_compress, gpu::image_workgroup(ctx)),
+      area_(ctx, kernels::segment_components_area, gpu::image_workgroup(ctx)) {}
 
 void Components::record(gpu::CommandStream& s, const gpu::Buffer& edges, gpu::Buffer& labels, gpu::Buffer& area,
                         ImageSize size) const {
@@ -17,7 +17,10 @@ void Components::record(gpu::CommandStream& s, const gpu::Buffer& edges, gpu::Bu
   area.check_range(0, size.pixels() * 4, "segment/components area");
   // components_merge joins exactly the tiles (workgroups) of components_local.
   const auto& tile = local_.workgroup();
-  const shader::ComponentParams p{size.width, size.height, tile.x, tile.y};
+  const shader::ComponentParams p{.width = size.width,
+                                  .height = size.height,
+                                  .tile_width = tile.x,
+                                  .tile_height = tile.y};
   const auto groups = local_.groups_for(size.width, size.height);
   const std::uint32_t border_pairs =
       (size.height - 1) / tile.y * size.width + (size.width - 1) / tile.x * size.height;

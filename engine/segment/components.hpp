@@ -8,7 +8,7 @@
 
 #include "gpu/command_stream.hpp"
 #include "segment/segment_params.hpp"
-#include "slam/image_size.hpp"
+#include "base/image_size.hpp"
 
 #include <span>
 #include <vector>

@@ -7,15 +7,21 @@ namespace semap::shader {
 namespace semap::segment {
 
 GeometricEdges::GeometricEdges(gpu::Context& ctx)
-    : kernel_(ctx, "segment/geometric_edges", gpu::image_workgroup(ctx)) {}
+    : kernel_(ctx, kernels::segment_geometric_edges, gpu::image_workgroup(ctx)) {}
 
 void GeometricEdges::record(gpu::CommandStream& s, const gpu::Buffer& vertices, const gpu::Buffer& normals,
                             gpu::Buffer& edges, ImageSize size, const GeometricEdgeConfig& c) const {
   vertices.check_range(0, size.pixels() * 16, "segment/geometric_edges vertices");
   normals.check_range(0, size.pixels() * 16, "segment/geometric_edges normals");
   edges.check_range(0, size.pixels() * 4, "segment/geometric_edges output");
-  const shader::GeometricEdgeParams p{size.width, size.height, c.tau_concavity, c.tau_dist_base, c.tau_dist_quad,
-                                      0u, 0u, 0u};
+  const shader::GeometricEdgeParams p{.width = size.width,
+                                      .height = size.height,
+                                      .tau_concavity = c.tau_concavity,
+                                      .tau_dist_base = c.tau_dist_base,
+                                      .tau_dist_quad = c.tau_dist_quad,
+                                      .pad0 = 0u,
+                                      .pad1 = 0u,
+                                      .pad2 = 0u};
   s.dispatch(kernel_, {gpu::reads(vertices), gpu::reads(normals), gpu::writes(edges)}, p,
              kernel_.groups_for(size.width, size.height));
 }

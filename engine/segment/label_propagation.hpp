@@ -6,7 +6,7 @@
 #pragma once
 
 #include "segment/label_table.hpp"
-#include "slam/image_size.hpp"
+#include "base/image_size.hpp"
 
 #include <cstdint>
 #include <span>

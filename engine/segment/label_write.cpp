@@ -12,8 +12,8 @@ namespace semap::segment {
 LabelWrite::LabelWrite(gpu::Context& ctx, std::uint32_t max_confidence, slam::DepthTolerance visibility)
     : max_confidence_(max_confidence),
       visibility_(visibility),
-      write_(ctx, "segment/label_write", gpu::linear_workgroup(ctx)),
-      histogram_(ctx, "segment/label_histogram", gpu::linear_workgroup(ctx)) {}
+      write_(ctx, kernels::segment_label_write, gpu::linear_workgroup(ctx)),
+      histogram_(ctx, kernels::segment_label_histogram, gpu::linear_workgroup(ctx)) {}
 
 void LabelWrite::record_write(gpu::CommandStream& s, gpu::Buffer& surfels, std::uint32_t surfel_count,
                               const gpu::Buffer& depth, const gpu::Buffer& frame_labels,
@@ -23,8 +23,16 @@ void LabelWrite::record_write(gpu::CommandStream& s, gpu::Buffer& surfels, std::
   surfels.check_range(0, std::size_t{surfel_count} * sizeof(shader::Surfel), "segment/label_write surfels");
   depth.check_range(0, size.pixels() * 4, "segment/label_write depth");
   frame_labels.check_range(0, size.pixels() * 4, "segment/label_write frame labels");
-  const shader::LabelWriteParams p{world_to_camera, intrinsics, size.width, size.height, surfel_count,
-                                   max_confidence_, label_capacity, visibility_.abs, visibility_.rel, 0u};
+  const shader::LabelWriteParams p{.world_to_camera = world_to_camera,
+                                   .intrinsics = intrinsics,
+                                   .width = size.width,
+                                   .height = size.height,
+                                   .surfel_count = surfel_count,
+                                   .max_confidence = max_confidence_,
+                                   .label_capacity = label_capacity,
+                                   .depth_tol_abs = visibility_.abs,
+                                   .depth_tol_rel = visibility_.rel,
+                                   .pad0 = 0u};
   s.dispatch(write_, {gpu::reads_writes(surfels), gpu::reads(depth), gpu::reads(frame_labels)}, p,
              write_.groups_for(surfel_count));
 }
@@ -34,7 +42,16 @@ void LabelWrite::record_histogram(gpu::CommandStream& s, const gpu::Buffer& surf
   holders.check_range(0, std::size_t{label_capacity} * 4, "segment/label_histogram output");
   s.fill(holders, 0, 0, std::size_t{label_capacity} * 4);
   if (surfel_count == 0) return;
-  const shader::LabelWriteParams p{glm::mat4(1.0f), glm::vec4(0.0f), 0u, 0u, surfel_count, 0u, label_capacity, 0.0f, 0.0f, 0u};
+  const shader::LabelWriteParams p{.world_to_camera = glm::mat4(1.0f),
+                                   .intrinsics = glm::vec4(0.0f),
+                                   .width = 0u,
+                                   .height = 0u,
+                                   .surfel_count = surfel_count,
+                                   .max_confidence = 0u,
+                                   .label_capacity = label_capacity,
+                                   .depth_tol_abs = 0.0f,
+                                   .depth_tol_rel = 0.0f,
+                                   .pad0 = 0u};
   s.dispatch(histogram_, {gpu::reads(surfels), gpu::reads_writes(holders)}, p, histogram_.groups_for(surfel_count));
 }
 

@@ -5,7 +5,7 @@
 
 #include "gpu/command_stream.hpp"
 #include "segment/segment_params.hpp"
-#include "slam/image_size.hpp"
+#include "base/image_size.hpp"
 #include "slam/depth_tolerance.hpp"
 #include "slam/slam_params.hpp"
 

@@ -15,14 +15,21 @@ shader::SemanticEdgeParams params(ImageSize size, ImageSize cells, bool use_sema
     throw std::invalid_argument("segment/semantic_edges: class map " + std::to_string(cells.width) + "x" +
                                 std::to_string(cells.height) + " is not a whole downscale of " +
                                 std::to_string(size.width) + "x" + std::to_string(size.height));
-  return {size.width, size.height, cells.width, cells.height, size.width / cells.width, use_semantic ? 1u : 0u, 0u, 0u};
+  return {.width = size.width,
+          .height = size.height,
+          .cells_x = cells.width,
+          .cells_y = cells.height,
+          .cell = size.width / cells.width,
+          .use_semantic = use_semantic ? 1u : 0u,
+          .pad0 = 0u,
+          .pad1 = 0u};
 }
 
 }  // namespace
 
 SemanticEdges::SemanticEdges(gpu::Context& ctx)
-    : median_(ctx, "segment/class_median", gpu::image_workgroup(ctx)),
-      edges_(ctx, "segment/semantic_edges", gpu::image_workgroup(ctx)) {}
+    : median_(ctx, kernels::segment_class_median, gpu::image_workgroup(ctx)),
+      edges_(ctx, kernels::segment_semantic_edges, gpu::image_workgroup(ctx)) {}
 
 void SemanticEdges::record(gpu::CommandStream& s, const gpu::Buffer& geometric, const gpu::Buffer& classes,
                            gpu::Buffer& filtered, gpu::Buffer& edges, ImageSize size, ImageSize cells,

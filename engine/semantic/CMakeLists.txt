@@ -1,5 +1,10 @@
-target_sources(semap PRIVATE
-  segment_fusion.cpp
+semap_layer(semantic DEPENDS segment SOURCES
+  block_fusion.cpp
+  fusion.cpp
+  frame_only_fusion.cpp
+  map_labels.cpp
+  per_surfel_fusion.cpp
+  segment_wise_fusion.cpp
   semantic_metrics.cpp
   semantic_render.cpp
   surfel_fusion.cpp)

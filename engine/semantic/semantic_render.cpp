@@ -7,8 +7,8 @@ namespace semap::shader {
 namespace semap::semantic {
 
 SemanticRender::SemanticRender(gpu::Context& ctx)
-    : label_map_(ctx, "semantic/label_map", gpu::image_workgroup(ctx)),
-      class_map_(ctx, "semantic/class_map", gpu::image_workgroup(ctx)) {}
+    : label_map_(ctx, kernels::semantic_label_map, gpu::image_workgroup(ctx)),
+      class_map_(ctx, kernels::semantic_class_map, gpu::image_workgroup(ctx)) {}
 
 void SemanticRender::record_label_map(gpu::CommandStream& s, const gpu::Buffer& index, const gpu::Buffer& surfels,
                                       const gpu::Buffer& resolve, gpu::Buffer& label_map, ImageSize size,
@@ -16,7 +16,10 @@ void SemanticRender::record_label_map(gpu::CommandStream& s, const gpu::Buffer& 
   index.check_range(0, size.pixels() * 4, "semantic/label_map index");
   resolve.check_range(0, std::size_t{label_capacity} * 4, "semantic/label_map resolve");
   label_map.check_range(0, size.pixels() * 4, "semantic/label_map output");
-  const shader::LabelRenderParams p{size.width, size.height, 0u, label_capacity};
+  const shader::LabelRenderParams p{.width = size.width,
+                                    .height = size.height,
+                                    .classes = 0u,
+                                    .label_capacity = label_capacity};
   s.dispatch(label_map_, {gpu::reads(index), gpu::reads(surfels), gpu::reads(resolve), gpu::writes(label_map)}, p,
              label_map_.groups_for(size.width, size.height));
 }
@@ -26,7 +29,10 @@ void SemanticRender::record_class_map(gpu::CommandStream& s, const gpu::Buffer& 
   label_map.check_range(0, size.pixels() * 4, "semantic/class_map labels");
   classes.check_range(0, size.pixels() * 4, "semantic/class_map classes");
   class_prob.check_range(0, size.pixels() * 4, "semantic/class_map probabilities");
-  const shader::LabelRenderParams p{size.width, size.height, t.classes(), t.capacity()};
+  const shader::LabelRenderParams p{.width = size.width,
+                                    .height = size.height,
+                                    .classes = t.classes(),
+                                    .label_capacity = t.capacity()};
   s.dispatch(class_map_,
              {gpu::reads(label_map), gpu::reads(t.probabilities()), gpu::reads(t.confidence()), gpu::writes(classes),
               gpu::writes(class_prob)},

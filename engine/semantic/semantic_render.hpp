@@ -5,8 +5,8 @@
 
 #include "gpu/command_stream.hpp"
 #include "semantic/fusion_params.hpp"
-#include "semantic/segment_fusion.hpp"
-#include "slam/image_size.hpp"
+#include "semantic/block_fusion.hpp"
+#include "base/image_size.hpp"
 #include "slam/slam_params.hpp"
 
 #include <span>

@@ -15,9 +15,9 @@ SurfelFusion::SurfelFusion(gpu::Context& ctx, std::uint32_t surfel_capacity, std
       classes_(classes),
       cell_(cell),
       visibility_(visibility),
-      update_(ctx, "semantic/surfel_fusion", gpu::linear_workgroup(ctx)),
-      compact_(ctx, "semantic/surfel_compact", gpu::linear_workgroup(ctx)),
-      class_map_(ctx, "semantic/surfel_class_map", gpu::image_workgroup(ctx)),
+      update_(ctx, kernels::semantic_surfel_fusion, gpu::linear_workgroup(ctx)),
+      compact_(ctx, kernels::semantic_surfel_compact, gpu::linear_workgroup(ctx)),
+      class_map_(ctx, kernels::semantic_surfel_class_map, gpu::image_workgroup(ctx)),
       probabilities_{gpu::TypedBuffer<float>(ctx, std::size_t{surfel_capacity} * classes, "per-surfel probabilities A"),
                      gpu::TypedBuffer<float>(ctx, std::size_t{surfel_capacity} * classes, "per-surfel probabilities B")},
       stamps_{gpu::TypedBuffer<std::uint32_t>(ctx, surfel_capacity, "per-surfel stamps A"),
@@ -35,8 +35,20 @@ void SurfelFusion::record_update(gpu::CommandStream& s, const gpu::Buffer& surfe
   depth.check_range(0, size.pixels() * 4, "semantic/surfel_fusion depth");
   prob.check_range(0, cells.pixels() * classes_ * 4, "semantic/surfel_fusion probabilities");
   surfels.check_range(0, std::size_t{surfel_count} * sizeof(shader::Surfel), "semantic/surfel_fusion surfels");
-  const shader::SurfelFusionParams p{world_to_camera, intrinsics, size.width, size.height, cells.width, cells.height,
-                                     classes_, surfel_count, cell_, 0u, visibility_.abs, visibility_.rel, 0u, 0u};
+  const shader::SurfelFusionParams p{.world_to_camera = world_to_camera,
+                                     .intrinsics = intrinsics,
+                                     .width = size.width,
+                                     .height = size.height,
+                                     .cells_x = cells.width,
+                                     .cells_y = cells.height,
+                                     .classes = classes_,
+                                     .surfel_count = surfel_count,
+                                     .cell = cell_,
+                                     .pad0 = 0u,
+                                     .depth_tol_abs = visibility_.abs,
+                                     .depth_tol_rel = visibility_.rel,
+                                     .pad1 = 0u,
+                                     .pad2 = 0u};
   s.dispatch(update_,
              {gpu::reads(surfels), gpu::reads(depth), gpu::reads(prob), gpu::reads_writes(probabilities()),
               gpu::reads_writes(stamps())},
@@ -48,7 +60,10 @@ void SurfelFusion::record_compact(gpu::CommandStream& s, const gpu::Buffer& rema
   const int next = 1 - current_;
   if (remap_count > 0) {
     remap.check_range(0, std::size_t{remap_count} * 4, "semantic/surfel_compact remap");
-    const shader::LabelUpdateParams p{remap_count, classes_, 0u, 0u};
+    const shader::LabelUpdateParams p{.label_count = remap_count,
+                                      .classes = classes_,
+                                      .pad0 = 0u,
+                                      .pad1 = 0u};
     s.dispatch(compact_,
                {gpu::reads(remap), gpu::reads(probabilities_[current_]), gpu::reads(stamps_[current_]),
                 gpu::writes(probabilities_[next]), gpu::writes(stamps_[next])},
@@ -59,7 +74,10 @@ void SurfelFusion::record_compact(gpu::CommandStream& s, const gpu::Buffer& rema
 
 void SurfelFusion::record_class_map(gpu::CommandStream& s, const gpu::Buffer& index, const gpu::Buffer& surfels,
                                     gpu::Buffer& classes, gpu::Buffer& class_prob, ImageSize size) {
-  const shader::LabelRenderParams p{size.width, size.height, classes_, capacity_};
+  const shader::LabelRenderParams p{.width = size.width,
+                                    .height = size.height,
+                                    .classes = classes_,
+                                    .label_capacity = capacity_};
   s.dispatch(class_map_,
              {gpu::reads(index), gpu::reads(surfels), gpu::reads(probabilities()), gpu::reads(stamps()),
               gpu::writes(classes), gpu::writes(class_prob)},

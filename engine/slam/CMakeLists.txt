@@ -1,4 +1,4 @@
-target_sources(semap PRIVATE
+semap_layer(slam DEPENDS gpu SOURCES
   bilateral.cpp
   dense_slam.cpp
   depth_metric.cpp

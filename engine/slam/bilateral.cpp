@@ -7,18 +7,18 @@ namespace semap::shader {
 namespace semap::slam {
 
 shader::BilateralParams bilateral_params(const BilateralConfig& c, ImageSize size) {
-  return {size.width,
-          size.height,
-          c.radius,
-          1.0f / (2.0f * c.sigma_space_px * c.sigma_space_px),
-          1.0f / (2.0f * c.sigma_depth_m * c.sigma_depth_m),
-          3.0f * c.sigma_depth_m,
-          0u,
-          0u};
+  return {.width = size.width,
+          .height = size.height,
+          .radius = c.radius,
+          .inv_2ss = 1.0f / (2.0f * c.sigma_space_px * c.sigma_space_px),
+          .inv_2sd = 1.0f / (2.0f * c.sigma_depth_m * c.sigma_depth_m),
+          .max_diff = 3.0f * c.sigma_depth_m,
+          .pad0 = 0u,
+          .pad1 = 0u};
 }
 
 Bilateral::Bilateral(gpu::Context& ctx, BilateralConfig config)
-    : kernel_(ctx, "slam/bilateral", gpu::image_workgroup(ctx)), config_(config) {}
+    : kernel_(ctx, kernels::slam_bilateral, gpu::image_workgroup(ctx)), config_(config) {}
 
 void Bilateral::record(gpu::CommandStream& s, const gpu::Buffer& depth_in, gpu::Buffer& depth_out,
                        ImageSize size) const {

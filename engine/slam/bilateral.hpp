@@ -2,7 +2,7 @@
 #pragma once
 
 #include "gpu/command_stream.hpp"
-#include "slam/image_size.hpp"
+#include "base/image_size.hpp"
 #include "slam/slam_params.hpp"
 
 #include <span>

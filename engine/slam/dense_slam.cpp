@@ -1,5 +1,8 @@
 #include "slam/dense_slam.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace semap::slam {
 
 DenseSlam::DenseSlam(gpu::Context& ctx, ImageSize size, glm::vec4 intrinsics, SlamConfig config,
@@ -13,10 +16,18 @@ DenseSlam::DenseSlam(gpu::Context& ctx, ImageSize size, glm::vec4 intrinsics, Sl
       stream_(ctx),
       stats_(config.warmup_frames),
       last_good_(initial_pose),
-      initial_(initial_pose) {}
+      initial_(initial_pose) {
+  const auto& range = config.preprocess.range;
+  if (!(config.map.near_m <= range.min_m && config.map.far_m >= range.max_m))
+    throw std::invalid_argument("slam: the map's render range [" + std::to_string(config.map.near_m) + ", " +
+                                std::to_string(config.map.far_m) + "] m must contain the valid depth range [" +
+                                std::to_string(range.min_m) + ", " + std::to_string(range.max_m) + "] m");
+}
 
-void DenseSlam::collect(gpu::CommandStream& s) {
-  frame_times_.insert(frame_times_.end(), s.timings().begin(), s.timings().end());
+void DenseSlam::submit_and_collect() {
+  stream_.submit();
+  stream_.wait();
+  frame_times_.insert(frame_times_.end(), stream_.timings().begin(), stream_.timings().end());
 }
 
 FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const std::uint32_t> rgba,
@@ -27,6 +38,9 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
   preprocess_.upload(depth_m, rgba);
   const std::size_t valid = pixels_in_range(depth_m, config_.preprocess.range);
 
+  // The SLAM stages record; submissions are made here and in track_frame (the preprocessing goes
+  // with the first tracking iteration, one submission per Gauss-Newton iteration), then fusion and
+  // the model maps for the next frame go in one more.
   stream_.begin();
   stream_.begin_stage("preprocess");
   preprocess_.record(stream_);
@@ -36,8 +50,7 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
     r.tracked = true;
   } else {
     const Eigen::Isometry3d guess = config_.constant_velocity ? last_good_ * velocity_ : last_good_;
-    r.tracking = tracker_.track(stream_, preprocess_, model_, last_good_, guess, valid,
-                                [this](gpu::CommandStream& s) { collect(s); });
+    r.tracking = track_frame(tracker_, stream_, preprocess_, model_, last_good_, guess, valid, &frame_times_);
     r.tracked = r.tracking.ok;
     if (r.tracked) {
       velocity_ = last_good_.inverse() * r.tracking.pose;
@@ -52,7 +65,6 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
       velocity_ = last_good_.inverse() * *known_pose;
       r.pose = *known_pose;
     }
-    if (r.tracked) stream_.begin();
   }
   if (r.tracked) {
     const glm::mat4 c2w = to_glm(r.pose);
@@ -67,9 +79,10 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
     map_.record_render(stream_, model_, glm::inverse(c2w), min_conf, config_.render_footprint_px,
                        config_.model_blend_rel);
     stream_.end_stage();
-    stream_.submit();
-    stream_.wait();
-    collect(stream_);
+  }
+  // Also when the frame failed: the preprocessing must run when no iteration took it along.
+  submit_and_collect();
+  if (r.tracked) {
     map_.sync();
     last_good_ = r.pose;
     r.fused = true;

@@ -78,7 +78,8 @@ public:
                                         float min_conf);
 
 private:
-  void collect(gpu::CommandStream& s);
+  // Submits the recording, waits, and keeps its stage times: the SLAM stages' only submission point.
+  void submit_and_collect();
 
   gpu::Context& ctx_;
   SlamConfig config_;

@@ -8,12 +8,18 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-DepthMetric::DepthMetric(gpu::Context& ctx) : kernel_(ctx, "slam/depth_metric", gpu::image_workgroup(ctx)) {}
+DepthMetric::DepthMetric(gpu::Context& ctx) : kernel_(ctx, kernels::slam_depth_metric, gpu::image_workgroup(ctx)) {}
 
 void DepthMetric::record_raw(gpu::CommandStream& s, const gpu::Buffer& depth_raw, gpu::Buffer& depth_m,
                              ImageSize size, RawDepthFormat format, DepthRange range) const {
-  const shader::DepthMetricParams p{size.width, size.height, 1u, format.invalid_raw, format.scale,
-                                    range.min_m, range.max_m, 0u};
+  const shader::DepthMetricParams p{.width = size.width,
+                                    .height = size.height,
+                                    .raw_u16 = 1u,
+                                    .invalid_raw = format.invalid_raw,
+                                    .scale = format.scale,
+                                    .min_m = range.min_m,
+                                    .max_m = range.max_m,
+                                    .pad0 = 0u};
   depth_raw.check_range(0, (size.pixels() + 1) / 2 * 4, "slam/depth_metric raw input");
   depth_m.check_range(0, size.pixels() * 4, "slam/depth_metric output");
   s.dispatch(kernel_, {gpu::reads(depth_raw), gpu::writes(depth_m)}, p, kernel_.groups_for(size.width, size.height));
@@ -21,7 +27,14 @@ void DepthMetric::record_raw(gpu::CommandStream& s, const gpu::Buffer& depth_raw
 
 void DepthMetric::record_float(gpu::CommandStream& s, const gpu::Buffer& depth_in, gpu::Buffer& depth_m,
                                ImageSize size, DepthRange range) const {
-  const shader::DepthMetricParams p{size.width, size.height, 0u, 0u, 1.0f, range.min_m, range.max_m, 0u};
+  const shader::DepthMetricParams p{.width = size.width,
+                                    .height = size.height,
+                                    .raw_u16 = 0u,
+                                    .invalid_raw = 0u,
+                                    .scale = 1.0f,
+                                    .min_m = range.min_m,
+                                    .max_m = range.max_m,
+                                    .pad0 = 0u};
   depth_in.check_range(0, size.pixels() * 4, "slam/depth_metric input");
   depth_m.check_range(0, size.pixels() * 4, "slam/depth_metric output");
   s.dispatch(kernel_, {gpu::reads(depth_in), gpu::writes(depth_m)}, p, kernel_.groups_for(size.width, size.height));

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "gpu/command_stream.hpp"
-#include "slam/image_size.hpp"
+#include "base/image_size.hpp"
 #include "slam/preprocess_params.hpp"
 
 #include <span>

@@ -48,7 +48,7 @@ IcpSystem unpack_icp_system(std::span<const float> sums) { return unpack(sums); 
 IcpSystem unpack_icp_system(std::span<const double> sums) { return unpack(sums); }
 
 IcpReduce::IcpReduce(gpu::Context& ctx, float photometric_huber, std::uint32_t max_groups)
-    : kernel_(ctx, "slam/icp_reduce", gpu::linear_workgroup(ctx), gpu::SpecConstants().add(photometric_huber)),
+    : kernel_(ctx, kernels::slam_icp_reduce, gpu::linear_workgroup(ctx), gpu::SpecConstants().set(kernels::slam_icp_reduce.PHOTO_HUBER, photometric_huber)),
       reduce_(ctx, kIcpRowFloats),
       partials_(ctx, std::size_t{max_groups} * kIcpRowFloats * sizeof(float), "icp partials"),
       max_groups_(max_groups),

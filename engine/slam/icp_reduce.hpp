@@ -4,7 +4,7 @@
 
 #include "gpu/command_stream.hpp"
 #include "gpu/reduce.hpp"
-#include "slam/image_size.hpp"
+#include "base/image_size.hpp"
 #include "slam/slam_params.hpp"
 
 #include <Eigen/Core>

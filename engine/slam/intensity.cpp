@@ -8,7 +8,7 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-Intensity::Intensity(gpu::Context& ctx) : kernel_(ctx, "slam/intensity", gpu::image_workgroup(ctx)) {}
+Intensity::Intensity(gpu::Context& ctx) : kernel_(ctx, kernels::slam_intensity, gpu::image_workgroup(ctx)) {}
 
 void Intensity::record(gpu::CommandStream& s, const gpu::Buffer& color, gpu::Buffer& intensity, ImageSize in,
                        std::uint32_t stride) const {
@@ -16,7 +16,14 @@ void Intensity::record(gpu::CommandStream& s, const gpu::Buffer& color, gpu::Buf
   const ImageSize out{in.width / stride, in.height / stride};
   color.check_range(0, in.pixels() * 4, "slam/intensity colour");
   intensity.check_range(0, out.pixels() * 4, "slam/intensity output");
-  const shader::IntensityParams p{in.width, in.height, out.width, out.height, stride, 0u, 0u, 0u};
+  const shader::IntensityParams p{.in_width = in.width,
+                                  .in_height = in.height,
+                                  .out_width = out.width,
+                                  .out_height = out.height,
+                                  .stride = stride,
+                                  .pad0 = 0u,
+                                  .pad1 = 0u,
+                                  .pad2 = 0u};
   s.dispatch(kernel_, {gpu::reads(color), gpu::writes(intensity)}, p, kernel_.groups_for(out.width, out.height));
 }
 

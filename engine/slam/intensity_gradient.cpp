@@ -7,13 +7,20 @@ namespace semap::shader {
 namespace semap::slam {
 
 IntensityGradient::IntensityGradient(gpu::Context& ctx)
-    : kernel_(ctx, "slam/intensity_gradient", gpu::image_workgroup(ctx)) {}
+    : kernel_(ctx, kernels::slam_intensity_gradient, gpu::image_workgroup(ctx)) {}
 
 void IntensityGradient::record(gpu::CommandStream& s, const gpu::Buffer& intensity, gpu::Buffer& gradient,
                                ImageSize size) const {
   intensity.check_range(0, size.pixels() * 4, "slam/intensity_gradient input");
   gradient.check_range(0, size.pixels() * 16, "slam/intensity_gradient output");
-  const shader::IntensityParams p{size.width, size.height, size.width, size.height, 1u, 0u, 0u, 0u};
+  const shader::IntensityParams p{.in_width = size.width,
+                                  .in_height = size.height,
+                                  .out_width = size.width,
+                                  .out_height = size.height,
+                                  .stride = 1u,
+                                  .pad0 = 0u,
+                                  .pad1 = 0u,
+                                  .pad2 = 0u};
   s.dispatch(kernel_, {gpu::reads(intensity), gpu::writes(gradient)}, p, kernel_.groups_for(size.width, size.height));
 }
 

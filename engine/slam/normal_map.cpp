@@ -6,13 +6,17 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-NormalMap::NormalMap(gpu::Context& ctx) : kernel_(ctx, "slam/normal_map", gpu::image_workgroup(ctx)) {}
+NormalMap::NormalMap(gpu::Context& ctx) : kernel_(ctx, kernels::slam_normal_map, gpu::image_workgroup(ctx)) {}
 
 void NormalMap::record(gpu::CommandStream& s, const gpu::Buffer& vertices, gpu::Buffer& normals,
                        ImageSize size) const {
   vertices.check_range(0, size.pixels() * 16, "slam/normal_map vertices");
   normals.check_range(0, size.pixels() * 16, "slam/normal_map output");
-  const shader::ImageParams p{glm::vec4(0.0f), size.width, size.height, 0u, 0u};
+  const shader::ImageParams p{.intrinsics = glm::vec4(0.0f),
+                              .width = size.width,
+                              .height = size.height,
+                              .pad0 = 0u,
+                              .pad1 = 0u};
   s.dispatch(kernel_, {gpu::reads(vertices), gpu::writes(normals)}, p, kernel_.groups_for(size.width, size.height));
 }
 

@@ -19,7 +19,7 @@
 namespace semap::slam {
 
 struct PreprocessConfig {
-  DepthRange range{0.1f, 8.0f};
+  DepthRange range{};  // valid depth (slam/depth_metric); the map renders out to SurfelMapConfig::far_m
   bool bilateral = true;
   BilateralConfig bilateral_config{};
   float pyramid_max_diff_m = 0.03f;  // vertex pyramid: depth-edge test (slam/vertex_pyramid)

@@ -36,12 +36,12 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
       config_(config),
       frame_size_(frame_size),
       intrinsics_(intrinsics),
-      splat_(ctx, "slam/surfel_splat", gpu::linear_workgroup(ctx)),
-      blend_(ctx, "slam/surfel_blend", gpu::linear_workgroup(ctx)),
-      resolve_(ctx, "slam/surfel_resolve", gpu::image_workgroup(ctx)),
-      fuse_(ctx, "slam/surfel_fuse", gpu::image_workgroup(ctx),
-            gpu::SpecConstants().add(static_cast<int>(config.search_margin))),
-      cleanup_(ctx, "slam/surfel_cleanup", gpu::linear_workgroup(ctx)),
+      splat_(ctx, kernels::slam_surfel_splat, gpu::linear_workgroup(ctx)),
+      blend_(ctx, kernels::slam_surfel_blend, gpu::linear_workgroup(ctx)),
+      resolve_(ctx, kernels::slam_surfel_resolve, gpu::image_workgroup(ctx)),
+      fuse_(ctx, kernels::slam_surfel_fuse, gpu::image_workgroup(ctx),
+            gpu::SpecConstants().set(kernels::slam_surfel_fuse.SEARCH_MARGIN, static_cast<int>(config.search_margin))),
+      cleanup_(ctx, kernels::slam_surfel_cleanup, gpu::linear_workgroup(ctx)),
       gradient_(ctx),
       surfels_{gpu::TypedBuffer<Surfel>(ctx, std::max(1u, config.capacity), "surfels A"),
                gpu::TypedBuffer<Surfel>(ctx, std::max(1u, config.capacity), "surfels B")},
@@ -64,8 +64,20 @@ void SurfelMap::record_render(gpu::CommandStream& s, RenderTarget& t, const glm:
   if (!(blend_rel >= 0.0f && blend_rel <= 0.1f))
     throw std::invalid_argument("slam::SurfelMap::record_render: blend window " + std::to_string(blend_rel) +
                                 " outside [0, 0.1] (a fraction of the depth)");
-  shader::SurfelRenderParams p{world_to_camera, t.intrinsics, t.size.width, t.size.height, config_.capacity,
-                               current_, min_conf, config_.near_m, config_.far_m, 0u, max_footprint_px, blend_rel, 0u, 0u};
+  shader::SurfelRenderParams p{.world_to_camera = world_to_camera,
+                               .intrinsics = t.intrinsics,
+                               .width = t.size.width,
+                               .height = t.size.height,
+                               .capacity = config_.capacity,
+                               .count_slot = current_,
+                               .min_conf = min_conf,
+                               .near_m = config_.near_m,
+                               .far_m = config_.far_m,
+                               .mode = 0u,
+                               .max_footprint = max_footprint_px,
+                               .blend_rel = blend_rel,
+                               .pad1 = 0u,
+                               .pad2 = 0u};
   s.fill(t.depth, kNone);
   s.fill(t.index, kNone);
   if (blend_rel > 0.0f) s.fill(t.blend, 0u);
@@ -96,8 +108,20 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
   const ImageSize index_size{frame_size_.width * scale, frame_size_.height * scale};
   const glm::vec4 k = intrinsics_;
   const glm::vec4 index_k{k.x * scale, k.y * scale, (k.z + 0.5f) * scale - 0.5f, (k.w + 0.5f) * scale - 0.5f};
-  shader::SurfelRenderParams rp{glm::inverse(camera_to_world), index_k, index_size.width, index_size.height,
-                                config_.capacity, current_, 0.0f, config_.near_m, config_.far_m, 0u, 0.0f, 0u, 0u, 0u};
+  shader::SurfelRenderParams rp{.world_to_camera = glm::inverse(camera_to_world),
+                                .intrinsics = index_k,
+                                .width = index_size.width,
+                                .height = index_size.height,
+                                .capacity = config_.capacity,
+                                .count_slot = current_,
+                                .min_conf = 0.0f,
+                                .near_m = config_.near_m,
+                                .far_m = config_.far_m,
+                                .mode = 0u,
+                                .max_footprint = 0.0f,
+                                .blend_rel = 0.0f,
+                                .pad1 = 0u,
+                                .pad2 = 0u};
   s.fill(index_depth_, kNone);
   s.fill(index_map_, kNone);
   const auto groups = splat_.groups_for(std::max(1u, upper_bound_));
@@ -107,9 +131,20 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
   s.dispatch(splat_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(index_depth_), gpu::reads_writes(index_map_)},
              rp, groups);
 
-  shader::SurfelFuseParams fp{camera_to_world, k, frame_size_.width, frame_size_.height, config_.capacity, current_,
-                              float(frame), config_.max_depth_diff_m, config_.depth_diff_rel, config_.min_normal_cos,
-                              0u, scale, config_.sigma, config_.coarsen_ratio};
+  shader::SurfelFuseParams fp{.camera_to_world = camera_to_world,
+                              .intrinsics = k,
+                              .width = frame_size_.width,
+                              .height = frame_size_.height,
+                              .capacity = config_.capacity,
+                              .count_slot = current_,
+                              .frame = float(frame),
+                              .max_depth_diff = config_.max_depth_diff_m,
+                              .depth_diff_rel = config_.depth_diff_rel,
+                              .min_normal_cos = config_.min_normal_cos,
+                              .mode = 0u,
+                              .index_scale = scale,
+                              .sigma = config_.sigma,
+                              .coarsen_ratio = config_.coarsen_ratio};
   const auto fgroups = fuse_.groups_for(frame_size_.width, frame_size_.height);
   for (std::uint32_t mode = 0; mode < 2; ++mode) {
     fp.mode = mode;
@@ -126,8 +161,14 @@ void SurfelMap::record_cleanup(gpu::CommandStream& s, std::uint32_t frame) {
   const std::uint32_t src = current_, dst = 1 - current_;
   s.fill(counters_, 0u, dst * 4, 4);
   const std::uint32_t dispatched = std::max(1u, upper_bound_);
-  const shader::SurfelCleanupParams p{config_.capacity, src, dst, frame, config_.stable_conf, config_.max_unseen,
-                                      dispatched, 0u};
+  const shader::SurfelCleanupParams p{.capacity = config_.capacity,
+                                      .src_slot = src,
+                                      .dst_slot = dst,
+                                      .frame = frame,
+                                      .stable_conf = config_.stable_conf,
+                                      .max_unseen = config_.max_unseen,
+                                      .dispatched = dispatched,
+                                      .pad1 = 0u};
   s.dispatch(cleanup_,
              {gpu::reads(surfels_[src]), gpu::writes(surfels_[dst]), gpu::reads_writes(counters_), gpu::writes(remap_)}, p,
              cleanup_.groups_for(dispatched));
@@ -167,8 +208,20 @@ namespace {
 template <class Visit>
 void for_each_splat(const Surfel& s, ImageSize size, glm::vec4 k, const glm::mat4& w2c, float min_conf,
                     float max_footprint, float near_m, float far_m, Visit&& visit) {
-  const shader::SurfelRenderParams p{w2c, k, size.width, size.height, 0u, 0u, min_conf, near_m, far_m, 0u,
-                                     max_footprint, 0.0f, 0u, 0u};
+  const shader::SurfelRenderParams p{.world_to_camera = w2c,
+                                     .intrinsics = k,
+                                     .width = size.width,
+                                     .height = size.height,
+                                     .capacity = 0u,
+                                     .count_slot = 0u,
+                                     .min_conf = min_conf,
+                                     .near_m = near_m,
+                                     .far_m = far_m,
+                                     .mode = 0u,
+                                     .max_footprint = max_footprint,
+                                     .blend_rel = 0.0f,
+                                     .pad1 = 0u,
+                                     .pad2 = 0u};
   const shader::SplatFootprint f = shader::splat_footprint(s, p);
   if (!f.drawn) return;
   for (int dy = -f.reach; dy <= f.reach; ++dy)

@@ -7,7 +7,7 @@
 
 #include "gpu/buffer.hpp"
 #include "gpu/command_stream.hpp"
-#include "slam/image_size.hpp"
+#include "base/image_size.hpp"
 #include "slam/intensity_gradient.hpp"
 #include "slam/slam_params.hpp"
 
@@ -34,6 +34,8 @@ struct SurfelMapConfig {
   float stable_conf = 10.0f;           // c_stable
   std::uint32_t max_unseen = 30;       // t_max
   std::uint32_t cleanup_interval = 1;  // frames between removals of stale surfels
+  // Rendering's depth range. Beyond the input's valid depth (PreprocessConfig::range, 8 m) on
+  // purpose: a surfel fused at 8 m from one pose is further from the next, and must still render.
   float near_m = 0.1f;
   float far_m = 10.0f;
 };

@@ -3,7 +3,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace semap::slam {
 
@@ -43,66 +45,82 @@ Tracker::Tracker(gpu::Context& ctx, TrackerConfig config)
       reduce_(ctx, config.photometric_huber),
       sums_(ctx, kIcpRowFloats, "icp sums", gpu::MemoryUse::readback) {}
 
-TrackResult Tracker::track(gpu::CommandStream& stream, const Preprocess& frame, const RenderTarget& model,
-                           const Eigen::Isometry3d& model_pose, const Eigen::Isometry3d& guess,
-                           std::size_t valid, const std::function<void(gpu::CommandStream&)>& on_submitted) {
-  TrackResult result;
+void Tracker::start(const Preprocess& frame, const RenderTarget& model, const Eigen::Isometry3d& model_pose,
+                    const Eigen::Isometry3d& guess) {
+  frame_ = &frame;
+  model_ = &model;
+  model_pose_ = model_pose;
+  guess_ = guess;
   // The unknown: frame camera -> model camera, refined by left increments in the model camera.
-  Eigen::Isometry3d rel = model_pose.inverse() * guess;
-  const IcpModel m{model.vertices, model.normals, model.gradient, model.size};
-  IcpSystem last;
-  bool first = true;
-  const int levels = static_cast<int>(std::min<std::size_t>(frame.levels(), config_.iterations.size()));
-  for (int level = levels - 1; level >= 0; --level) {
-    const FrameLevel& fl = frame.level(level);
-    const IcpFrame f{fl.vertices, fl.normals, fl.intensity, fl.size};
-    for (int it = 0; it < config_.iterations[level]; ++it) {
-      if (!first) stream.begin();
-      first = false;
-      shader::IcpParams p{to_glm(rel),
-                          fl.intrinsics,
-                          model.intrinsics,
-                          fl.size.width,
-                          fl.size.height,
-                          model.size.width,
-                          model.size.height,
-                          config_.max_dist_m * float(1 << level),
-                          config_.min_normal_cos,
-                          config_.huber_m,
-                          config_.rgb_weight};
-      stream.begin_stage("tracking");
-      reduce_.record(stream, f, m, p, sums_);
-      stream.end_stage();
-      stream.submit();
-      stream.wait();
-      if (on_submitted) on_submitted(stream);
-      ++result.iterations;
-      const auto sums = sums_.download();
-      last = unpack_icp_system(sums);
-      if (last.inliers < 6) break;
-      const Eigen::Matrix<double, 6, 1> xi = last.H.ldlt().solve(-last.b);
-      if (!xi.allFinite()) break;
-      rel = twist_exp(xi) * rel;
-      if (xi.norm() < config_.convergence) break;
-    }
+  rel_ = model_pose.inverse() * guess;
+  last_ = {};
+  level_ = static_cast<int>(std::min<std::size_t>(frame.levels(), config_.iterations.size())) - 1;
+  iteration_ = 0;
+  iterations_ = 0;
+  level_done_ = false;
+}
+
+bool Tracker::record_iteration(gpu::CommandStream& s) {
+  if (!frame_) throw std::logic_error("Tracker::record_iteration without start()");
+  // Coarse to fine: a level ends after its iterations, on too few inliers or on convergence.
+  while (level_ >= 0 && (level_done_ || iteration_ >= config_.iterations[level_])) {
+    --level_;
+    iteration_ = 0;
+    level_done_ = false;
   }
-  if (first) {  // no iterations configured: still run what was recorded
-    stream.submit();
-    stream.wait();
-    if (on_submitted) on_submitted(stream);
+  if (level_ < 0) return false;
+  const FrameLevel& fl = frame_->level(level_);
+  const IcpFrame f{fl.vertices, fl.normals, fl.intensity, fl.size};
+  const IcpModel m{model_->vertices, model_->normals, model_->gradient, model_->size};
+  const shader::IcpParams p{.frame_to_model = to_glm(rel_),
+                            .intrinsics = fl.intrinsics,
+                            .model_intrinsics = model_->intrinsics,
+                            .width = fl.size.width,
+                            .height = fl.size.height,
+                            .model_width = model_->size.width,
+                            .model_height = model_->size.height,
+                            .max_dist = config_.max_dist_m * float(1 << level_),
+                            .min_normal_cos = config_.min_normal_cos,
+                            .huber = config_.huber_m,
+                            .rgb_weight = config_.rgb_weight};
+  s.begin_stage("tracking");
+  reduce_.record(s, f, m, p, sums_);
+  s.end_stage();
+  return true;
+}
+
+void Tracker::update() {
+  ++iterations_;
+  ++iteration_;
+  last_ = unpack_icp_system(sums_.download());
+  if (last_.inliers < 6) {
+    level_done_ = true;
+    return;
   }
+  const Eigen::Matrix<double, 6, 1> xi = last_.H.ldlt().solve(-last_.b);
+  if (!xi.allFinite()) {
+    level_done_ = true;
+    return;
+  }
+  rel_ = twist_exp(xi) * rel_;
+  if (xi.norm() < config_.convergence) level_done_ = true;
+}
+
+TrackResult Tracker::result(std::size_t valid) const {
+  TrackResult result;
+  result.iterations = iterations_;
   // Re-orthonormalised: Isometry3d::inverse() transposes the rotation, so a rotation off by ε
   // comes back from P · (P⁻¹ · guess) off by about 3ε; chained over frames that grew from
   // rounding (1e-16) to centimetre pose errors in ~25 frames (benchmarks/RESULTS.md, SLAM).
-  result.pose = orthonormalized(model_pose * rel);
+  result.pose = orthonormalized(model_pose_ * rel_);
 
   // Quality of the final iteration at the finest level (DESIGN.md: inliers, residual, condition, jump).
-  result.inlier_ratio = valid ? last.inliers / double(valid) : 0.0;
-  result.rms_m = last.inliers > 0 ? std::sqrt(last.error / last.inliers) : INFINITY;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(last.H, Eigen::EigenvaluesOnly);
+  result.inlier_ratio = valid ? last_.inliers / double(valid) : 0.0;
+  result.rms_m = last_.inliers > 0 ? std::sqrt(last_.error / last_.inliers) : INFINITY;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(last_.H, Eigen::EigenvaluesOnly);
   const double lo = eig.eigenvalues()(0), hi = eig.eigenvalues()(5);
   result.condition = lo > 0 ? hi / lo : INFINITY;
-  const Eigen::Isometry3d jump = guess.inverse() * result.pose;
+  const Eigen::Isometry3d jump = guess_.inverse() * result.pose;
   const double jump_t = jump.translation().norm();
   const double jump_r = Eigen::AngleAxisd(jump.linear()).angle() * 180.0 / M_PI;
   if (!result.pose.matrix().allFinite()) result.failure = "non-finite pose";
@@ -112,6 +130,20 @@ TrackResult Tracker::track(gpu::CommandStream& stream, const Preprocess& frame, 
   else if (jump_t > config_.max_translation_m || jump_r > config_.max_rotation_deg) result.failure = "implausible jump";
   result.ok = result.failure.empty();
   return result;
+}
+
+TrackResult track_frame(Tracker& tracker, gpu::CommandStream& s, const Preprocess& frame, const RenderTarget& model,
+                        const Eigen::Isometry3d& model_pose, const Eigen::Isometry3d& guess, std::size_t valid_pixels,
+                        std::vector<gpu::StageTime>* times) {
+  tracker.start(frame, model, model_pose, guess);
+  while (tracker.record_iteration(s)) {
+    s.submit();
+    s.wait();
+    if (times) times->insert(times->end(), s.timings().begin(), s.timings().end());
+    tracker.update();
+    s.begin();
+  }
+  return tracker.result(valid_pixels);
 }
 
 }  // namespace semap::slam

@@ -2,7 +2,8 @@
 // coarse-to-fine Gauss-Newton over the frame's pyramid against model maps rendered at a
 // reference pose, point-to-plane ICP plus a weighted photometric term, Huber weights, the
 // normal equations reduced on the GPU (slam/icp_reduce) and the 6×6 system solved with Eigen's
-// LDLT on the host: one submission per iteration. Failure is detected and reported.
+// LDLT on the host: one submission per iteration, made by the caller. Failure is detected and
+// reported.
 #pragma once
 
 #include "gpu/command_stream.hpp"
@@ -13,8 +14,8 @@
 #include <Eigen/Geometry>
 
 #include <array>
-#include <functional>
 #include <string>
+#include <vector>
 
 namespace semap::slam {
 
@@ -44,24 +45,50 @@ struct TrackResult {
   int iterations = 0;
 };
 
+// Gauss-Newton over the pyramid, one iteration at a time: the tracker records each iteration's
+// reduction into a stream it is given and never submits, so the caller owns the submissions
+// (one per iteration: the 6×6 solve needs the sums on the host).
+// track_frame() below is that loop.
 class Tracker {
 public:
   Tracker(gpu::Context& ctx, TrackerConfig config = {});
 
-  // `stream` is recording (e.g. the preprocessing of this frame); the tracker submits it with
-  // the first iteration and records one submission per further iteration. After each submission
-  // `on_submitted` receives the stream (for its timings). model: rendered at model_pose.
+  // A new solve for `frame` against `model`, rendered at model_pose, from `guess`
+  // (camera-to-world). frame and model must outlive the solve.
+  void start(const Preprocess& frame, const RenderTarget& model, const Eigen::Isometry3d& model_pose,
+             const Eigen::Isometry3d& guess);
+  // Records the next iteration into s; false when the solve has finished (nothing recorded).
+  bool record_iteration(gpu::CommandStream& s);
+  // After the recorded iteration completed: solves the normal equations and updates the estimate.
+  void update();
+  // The estimate and its quality (inliers, residual, condition, jump from the guess).
   // valid_pixels: pixels with valid depth at level 0 (the base of the inlier ratio).
-  TrackResult track(gpu::CommandStream& stream, const Preprocess& frame, const RenderTarget& model,
-                    const Eigen::Isometry3d& model_pose, const Eigen::Isometry3d& guess, std::size_t valid_pixels,
-                    const std::function<void(gpu::CommandStream&)>& on_submitted = {});
+  TrackResult result(std::size_t valid_pixels) const;
+
   const TrackerConfig& config() const { return config_; }
 
 private:
   TrackerConfig config_;
   IcpReduce reduce_;
   gpu::TypedBuffer<float> sums_;
+  // The solve in progress.
+  const Preprocess* frame_ = nullptr;
+  const RenderTarget* model_ = nullptr;
+  Eigen::Isometry3d model_pose_ = Eigen::Isometry3d::Identity(), guess_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d rel_ = Eigen::Isometry3d::Identity();  // frame camera -> model camera
+  IcpSystem last_;
+  int level_ = -1, iteration_ = 0, iterations_ = 0;
+  bool level_done_ = false;
 };
+
+// The Gauss-Newton loop with its submissions, the one place where tracking submits: `s` is
+// recording (this frame's preprocessing goes with the first iteration), each iteration is one
+// submission and a wait (its 6×6 solve needs the sums on the host), and `s` is recording again on
+// return, for what follows (fusion). Each completed submission's stage times are appended to
+// `times` when given.
+TrackResult track_frame(Tracker& tracker, gpu::CommandStream& s, const Preprocess& frame, const RenderTarget& model,
+                        const Eigen::Isometry3d& model_pose, const Eigen::Isometry3d& guess, std::size_t valid_pixels,
+                        std::vector<gpu::StageTime>* times = nullptr);
 
 // Left-multiplied increment exp(ξ) for ξ = (t, ω) (rotation by the axis-angle ω).
 Eigen::Isometry3d twist_exp(const Eigen::Matrix<double, 6, 1>& xi);

@@ -6,13 +6,17 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-VertexMap::VertexMap(gpu::Context& ctx) : kernel_(ctx, "slam/vertex_map", gpu::image_workgroup(ctx)) {}
+VertexMap::VertexMap(gpu::Context& ctx) : kernel_(ctx, kernels::slam_vertex_map, gpu::image_workgroup(ctx)) {}
 
 void VertexMap::record(gpu::CommandStream& s, const gpu::Buffer& depth_m, gpu::Buffer& vertices, ImageSize size,
                        glm::vec4 intrinsics) const {
   depth_m.check_range(0, size.pixels() * 4, "slam/vertex_map depth");
   vertices.check_range(0, size.pixels() * 16, "slam/vertex_map output");
-  const shader::ImageParams p{intrinsics, size.width, size.height, 0u, 0u};
+  const shader::ImageParams p{.intrinsics = intrinsics,
+                              .width = size.width,
+                              .height = size.height,
+                              .pad0 = 0u,
+                              .pad1 = 0u};
   s.dispatch(kernel_, {gpu::reads(depth_m), gpu::writes(vertices)}, p, kernel_.groups_for(size.width, size.height));
 }
 

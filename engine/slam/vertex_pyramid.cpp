@@ -7,7 +7,7 @@ namespace semap::shader {
 namespace semap::slam {
 
 VertexPyramid::VertexPyramid(gpu::Context& ctx, float max_diff_m)
-    : kernel_(ctx, "slam/vertex_pyramid", gpu::image_workgroup(ctx)), max_diff_(max_diff_m) {}
+    : kernel_(ctx, kernels::slam_vertex_pyramid, gpu::image_workgroup(ctx)), max_diff_(max_diff_m) {}
 
 void VertexPyramid::record(gpu::CommandStream& s, const gpu::Buffer& vertices_in, gpu::Buffer& vertices_out,
                            ImageSize in) const {
@@ -15,7 +15,14 @@ void VertexPyramid::record(gpu::CommandStream& s, const gpu::Buffer& vertices_in
   if (out.pixels() == 0) throw std::invalid_argument("slam/vertex_pyramid: input smaller than 2×2");
   vertices_in.check_range(0, in.pixels() * 16, "slam/vertex_pyramid input");
   vertices_out.check_range(0, out.pixels() * 16, "slam/vertex_pyramid output");
-  const shader::PyramidParams p{in.width, in.height, out.width, out.height, max_diff_, 0u, 0u, 0u};
+  const shader::PyramidParams p{.in_width = in.width,
+                                .in_height = in.height,
+                                .out_width = out.width,
+                                .out_height = out.height,
+                                .max_diff = max_diff_,
+                                .pad0 = 0u,
+                                .pad1 = 0u,
+                                .pad2 = 0u};
   s.dispatch(kernel_, {gpu::reads(vertices_in), gpu::writes(vertices_out)}, p, kernel_.groups_for(out.width, out.height));
 }
 

@@ -9,13 +9,13 @@
 namespace semap::exporter {
 namespace {
 
-bool same(io::Rgb8 a, io::Rgb8 b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
+bool same(Rgb8 a, Rgb8 b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
 
 TEST(Colours, ClassesUseThePalette) {
-  EXPECT_TRUE(same(class_colour(io::cls::chair), {52, 62, 246}));
-  EXPECT_TRUE(same(class_colour(io::cls::wall), {150, 150, 150}));
+  EXPECT_TRUE(same(class_colour(cls::chair), {52, 62, 246}));
+  EXPECT_TRUE(same(class_colour(cls::wall), {150, 150, 150}));
   EXPECT_TRUE(same(class_colour(200), {0, 0, 0}));  // outside the palette: unknown
-  const std::uint8_t ids[] = {io::cls::floor, 0};
+  const std::uint8_t ids[] = {cls::floor, 0};
   const auto rgb = colourise_classes(ids);
   ASSERT_EQ(rgb.size(), 6u);
   EXPECT_EQ(rgb[0], 230);
@@ -26,7 +26,7 @@ TEST(Colours, ClassesUseThePalette) {
 TEST(Colours, LabelsAreStableBrightAndDistinct) {
   std::set<std::tuple<int, int, int>> seen;
   for (std::uint32_t l = 0; l < 1000; ++l) {
-    const io::Rgb8 c = label_colour(l);
+    const Rgb8 c = label_colour(l);
     EXPECT_TRUE(same(c, label_colour(l)));
     EXPECT_GE(std::min({c.r, c.g, c.b}), 64) << "label " << l;
     if (l > 0) {

@@ -31,7 +31,7 @@ protected:
 TEST_F(SemanticPly, ClassColouredRecordsHoldEveryField) {
   const auto s = surfels();
   const std::uint32_t labels[] = {5, 0xFFFFFFFFu, 7};
-  const std::uint8_t classes[] = {io::cls::chair, 0, io::cls::wall};
+  const std::uint8_t classes[] = {cls::chair, 0, cls::wall};
   const float confidence[] = {0.75f, 0.0f, 0.5f};
   write_labelled_ply(file_, {s, labels, classes, confidence}, PlyColouring::by_class);
   const auto ply = test::read_ply(file_);
@@ -41,7 +41,7 @@ TEST_F(SemanticPly, ClassColouredRecordsHoldEveryField) {
   EXPECT_EQ(ply.file_bytes, ply.header_bytes + 3 * ply.record_bytes);
   const auto& r0 = ply.rows[0];
   EXPECT_EQ(r0.at("label"), 5);
-  EXPECT_EQ(r0.at("class"), io::cls::chair);
+  EXPECT_EQ(r0.at("class"), cls::chair);
   EXPECT_FLOAT_EQ(r0.at("class_confidence"), 0.75);
   EXPECT_EQ(r0.at("red"), 52);
   EXPECT_EQ(r0.at("blue"), 246);

@@ -10,7 +10,7 @@ namespace semap::exporter {
 namespace {
 
 TEST(StatsJson, DesignKeysAndNulls) {
-  pipeline::RunStats s;
+  exporter::RunStats s;
   s.frames = 12;
   s.fps = NAN;
   s.stages_ms = {{"cnn", 120.5}, {"map update", 1.25}};
@@ -50,7 +50,7 @@ TEST(StatsJson, DesignKeysAndNulls) {
 }
 
 TEST(StatsJson, WithoutGroundTruthTheOptionalKeysAreLeftOut) {
-  pipeline::RunStats s;
+  exporter::RunStats s;
   const auto j = nlohmann::json::parse(stats_json(s));
   EXPECT_FALSE(j.contains("semantic"));
   EXPECT_FALSE(j.contains("ate_rmse_m"));

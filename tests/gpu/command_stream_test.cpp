@@ -19,7 +19,7 @@ struct CopyPush {
 
 class StreamTest : public GpuTest {
 protected:
-  StreamTest() : copy_(ctx(), "gpu/copy", linear_workgroup(ctx())) {}
+  StreamTest() : copy_(ctx(), kernels::gpu_copy, linear_workgroup(ctx())) {}
   void copy(CommandStream& s, const Buffer& a, Buffer& b) {
     const auto n = static_cast<std::uint32_t>(a.bytes() / 16);
     s.dispatch(copy_, {reads(a), writes(b)}, CopyPush{n}, copy_.groups_for(n));
@@ -154,7 +154,7 @@ TEST(PipelineCache, IsSavedAndReloaded) {
     ContextConfig config;
     config.pipeline_cache = path;
     Context ctx(config);
-    TypedKernel<CopyPush> k(ctx, "gpu/copy", linear_workgroup(ctx));
+    TypedKernel<CopyPush> k(ctx, kernels::gpu_copy, linear_workgroup(ctx));
   }
   ASSERT_TRUE(std::filesystem::exists(path));
   EXPECT_GT(std::filesystem::file_size(path), 16u);
@@ -162,7 +162,7 @@ TEST(PipelineCache, IsSavedAndReloaded) {
     ContextConfig config;
     config.pipeline_cache = path;
     Context ctx(config);
-    TypedKernel<CopyPush> k(ctx, "gpu/copy", linear_workgroup(ctx));
+    TypedKernel<CopyPush> k(ctx, kernels::gpu_copy, linear_workgroup(ctx));
   }
   // A corrupt cache is ignored, not fatal.
   { std::ofstream(path, std::ios::binary) << std::string(100, 'x'); }

@@ -44,17 +44,50 @@ TEST(Reflect, ReadsBindingsPushConstantsAndSpecIds) {
 }
 
 TEST_F(GpuTest, PushConstantMismatchIsAnError) {
-  EXPECT_THROW(Kernel(ctx(), "gpu/copy", 0, linear_workgroup(ctx())), std::invalid_argument);
-  EXPECT_NO_THROW(TypedKernel<CopyPush>(ctx(), "gpu/copy", linear_workgroup(ctx())));
+  EXPECT_THROW(Kernel(ctx(), kernels::gpu_copy, 0, linear_workgroup(ctx())), std::invalid_argument);
+  EXPECT_NO_THROW(TypedKernel<CopyPush>(ctx(), kernels::gpu_copy, linear_workgroup(ctx())));
+}
+
+// Kernel ids and their constants come from the build's scan of shaders/: the table and the
+// SPIR-V agree, and a constant works only on the kernel that declares it.
+TEST(KernelIds, GeneratedConstantsMatchTheSpirv) {
+  EXPECT_EQ(kernels::slam_icp_reduce.name, "slam/icp_reduce");
+  EXPECT_EQ(kernels::slam_icp_reduce.PHOTO_HUBER.id, 3u);
+  // id 9 means one thing per kernel: the subgroup size in one, a weight count in the other.
+  EXPECT_EQ(kernels::cnn_conv2d_broadcast.SG.id, 9u);
+  EXPECT_EQ(kernels::cnn_conv2d_uniform.WEIGHT_VECS.id, 9u);
+  for (const auto& k : embedded::all_kernels()) {
+    const auto reflected = reflect({k.words, k.word_count}, k.name).spec_ids;
+    for (const std::uint32_t id : reflected) {
+      if (id >= 3) {
+        EXPECT_THAT(k.spec_ids, ::testing::Contains(id)) << k.name;
+      }
+    }
+  }
+}
+
+TEST_F(GpuTest, SpecializationConstantsAreCheckedByKernel) {
+  EXPECT_NO_THROW(Kernel(ctx(), kernels::gpu_reduce, 16, linear_workgroup(ctx()),
+                         SpecConstants().set(kernels::gpu_reduce.K, 1u)));
+  try {
+    Kernel(ctx(), kernels::gpu_reduce, 16, linear_workgroup(ctx()),
+           SpecConstants().set(kernels::semantic_block_fusion.CELL, 8u));
+    FAIL() << "another kernel's constant was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("CELL belongs to kernel 'semantic/block_fusion'"));
+  }
+  EXPECT_THROW(Kernel(ctx(), kernels::gpu_reduce, 16, linear_workgroup(ctx()),
+                      SpecConstants().set(kernels::gpu_reduce.K, 1u).set(kernels::gpu_reduce.K, 2u)),
+               std::invalid_argument);
 }
 
 TEST_F(GpuTest, WorkgroupOverTheDeviceLimitIsAnError) {
-  EXPECT_THROW(TypedKernel<CopyPush>(ctx(), "gpu/copy", {ctx().limits().maxComputeWorkGroupInvocations + 1, 1, 1}),
+  EXPECT_THROW(TypedKernel<CopyPush>(ctx(), kernels::gpu_copy, {ctx().limits().maxComputeWorkGroupInvocations + 1, 1, 1}),
                std::invalid_argument);
 }
 
 TEST_F(GpuTest, DispatchChecksBindingCountAndRange) {
-  TypedKernel<CopyPush> copy(ctx(), "gpu/copy", linear_workgroup(ctx()));
+  TypedKernel<CopyPush> copy(ctx(), kernels::gpu_copy, linear_workgroup(ctx()));
   TypedBuffer<std::uint32_t> a(ctx(), 64, "a"), b(ctx(), 64, "b");
   CommandStream s(ctx());
   s.begin();
@@ -68,7 +101,7 @@ TEST_F(GpuTest, DispatchChecksBindingCountAndRange) {
 TEST_F(GpuTest, SpecializedWorkgroupSizeIsUsed) {
   // 1000 uvec4 copied by exactly ceil(1000 / 8) groups of 8: a workgroup size other than 8
   // would leave words uncopied (smaller) or is caught by the bounds check (larger).
-  TypedKernel<CopyPush> copy(ctx(), "gpu/copy", {8, 1, 1});
+  TypedKernel<CopyPush> copy(ctx(), kernels::gpu_copy, {8, 1, 1});
   const std::size_t n = 1000;
   TypedBuffer<std::uint32_t> a(ctx(), 4 * n, "a"), b(ctx(), 4 * n, "b");
   std::vector<std::uint32_t> in(4 * n);

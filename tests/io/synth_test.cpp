@@ -1,7 +1,7 @@
 // Synthetic rooms: ground truth checked against an independent brute-force ray caster, labels,
 // trajectories, the sensor model, determinism, and the written folders read back through the
 // TUM source.
-#include "io/classes.hpp"
+#include "base/classes.hpp"
 #include "io/contact_sheet.hpp"
 #include "io/synth_source.hpp"
 #include "io/tum_source.hpp"

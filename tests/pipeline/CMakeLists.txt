@@ -1,5 +1,5 @@
 semap_add_test(test_pipeline
-  semantic_mapping_test.cpp)
+  semantic_stage_test.cpp)
 semap_add_test(test_pipeline_run
   pipeline_test.cpp
   scheduler_test.cpp)

@@ -19,7 +19,7 @@ TEST_F(GpuTest, EveryStageRunsOnEveryFrame) {
   io::SyntheticSource source(so);
   PipelineConfig config;
   config.slam.map.capacity = 300000;
-  config.semantic.label_capacity = 2048;
+  config.semantic.fusion.label_capacity = 2048;
   Pipeline pipeline(ctx(), source.intrinsics(), config, source.pose_at(0));
   EXPECT_EQ(pipeline.two_queues(), ctx().queues().size() > 1);
   semantic::SemanticMetrics metrics;

@@ -68,7 +68,7 @@ protected:
   static RunnerConfig config() {
     RunnerConfig c;
     c.pipeline.slam.map.capacity = 300000;
-    c.pipeline.semantic.label_capacity = 2048;
+    c.pipeline.semantic.fusion.label_capacity = 2048;
     c.pipeline.slam.warmup_frames = 1;
     return c;
   }
@@ -94,7 +94,7 @@ TEST_F(RunnerTest, SkipsUnreadableAndRefusedFrames) {
   EXPECT_EQ(seen, (std::vector<std::size_t>{0, 2, 4}));
   EXPECT_TRUE(warned("skipping an unreadable frame: rgb/1.png: cannot decode"));
   EXPECT_TRUE(warned("skipping frame 3"));
-  const RunStats s = runner.stats();
+  const exporter::RunStats s = runner.stats();
   EXPECT_EQ(s.frames, 3u);
   EXPECT_EQ(s.skipped_frames, 2u);
   EXPECT_EQ(s.warnings_total, 2u);
@@ -112,7 +112,7 @@ TEST_F(RunnerTest, StopsAfterTooManyUnreadableFramesAndWritesTheResults) {
   collect(runner);
   EXPECT_EQ(runner.run(), StopReason::unreadable_input);
   EXPECT_TRUE(warned("3 unreadable frames in a row: stopping"));
-  const RunStats s = write_results(dir_, runner);
+  const exporter::RunStats s = write_results(dir_, runner);
   EXPECT_EQ(s.frames, 1u);
   EXPECT_EQ(s.stop_reason, "unreadable input");
   for (const auto& f : s.outputs) EXPECT_TRUE(std::filesystem::exists(dir_ / f)) << f;
@@ -125,7 +125,7 @@ TEST_F(RunnerTest, AnErrorEndsTheRunAndTheResultsAreStillWritten) {
   collect(runner);
   EXPECT_EQ(runner.run(), StopReason::error);
   EXPECT_TRUE(warned("reading the input failed: the camera went away: stopping"));
-  const RunStats s = write_results(dir_, runner);
+  const exporter::RunStats s = write_results(dir_, runner);
   EXPECT_EQ(s.frames, 2u);
   const auto ply = test::read_ply(dir_ / "semantic_map.ply");
   EXPECT_EQ(ply.vertices, s.surfels);
@@ -148,14 +148,14 @@ TEST_F(RunnerTest, AFullMapIsWarnedAboutAndStopsTheRunWhenAsked) {
   FaultySource source(3, {});
   RunnerConfig c = config();
   c.pipeline.slam.map.capacity = 5000;
-  c.pipeline.semantic.label_capacity = 16;
+  c.pipeline.semantic.fusion.label_capacity = 16;
   c.stop_when_full = true;
   Runner runner(ctx(), source, c);
   collect(runner);
   EXPECT_EQ(runner.run(), StopReason::map_full);
   EXPECT_TRUE(warned("the surfel map is full (capacity 5000)"));
   EXPECT_TRUE(warned("the map is full: stopping"));
-  const RunStats s = runner.stats();
+  const exporter::RunStats s = runner.stats();
   EXPECT_EQ(s.frames, 1u);
   EXPECT_GT(s.surfels_refused, 0u);
   EXPECT_LE(s.surfels, 5000u);

@@ -27,7 +27,7 @@ RunResult run(gpu::Context& ctx, bool separate_queues) {
   PipelineConfig config;
   config.separate_queues = separate_queues;
   config.slam.map.capacity = 300000;
-  config.semantic.label_capacity = 2048;
+  config.semantic.fusion.label_capacity = 2048;
   Pipeline pipeline(ctx, source.intrinsics(), config, source.pose_at(0));
   RunResult r;
   r.two_queues = pipeline.two_queues();

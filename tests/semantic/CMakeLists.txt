@@ -1,5 +1,5 @@
 semap_add_test(test_semantic
   render_test.cpp
-  segment_fusion_test.cpp
+  block_fusion_test.cpp
   semantic_metrics_test.cpp
   surfel_compact_test.cpp)

@@ -50,7 +50,7 @@ TrackResult track_once(gpu::Context& ctx, ImageSize size, glm::vec4 k, const tes
   gpu::CommandStream s(ctx);
   s.begin();
   pre.record(s);
-  return tracker.track(s, pre, model, model_pose, guess, count_valid(frame.depth));
+  return track_frame(tracker, s, pre, model, model_pose, guess, count_valid(frame.depth));
 }
 
 TEST_F(GpuTest, IcpReduceMatchesReference) {
@@ -66,8 +66,17 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
   gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums");
   for (std::uint32_t level = 0; level < 2; ++level) {
     const FrameLevel& fl = pre.level(level);
-    shader::IcpParams p{to_glm(test::synthetic_pose(0.02, 0, 0.01, 1, 0)), fl.intrinsics, k, fl.size.width,
-                        fl.size.height, size.width, size.height, 0.2f, 0.7f, 0.01f, 0.5f};
+    shader::IcpParams p{.frame_to_model = to_glm(test::synthetic_pose(0.02, 0, 0.01, 1, 0)),
+                        .intrinsics = fl.intrinsics,
+                        .model_intrinsics = k,
+                        .width = fl.size.width,
+                        .height = fl.size.height,
+                        .model_width = size.width,
+                        .model_height = size.height,
+                        .max_dist = 0.2f,
+                        .min_normal_cos = 0.7f,
+                        .huber = 0.01f,
+                        .rgb_weight = 0.5f};
     sums.poison();
     gpu::CommandStream s(ctx());
     s.begin();
@@ -151,7 +160,7 @@ TEST_F(GpuTest, ChainedTrackingOfAStaticCameraStaysRigid) {
     gpu::CommandStream s(ctx());
     s.begin();
     pre.record(s);
-    pose = tracker.track(s, pre, model, pose, pose, count_valid(f.depth)).pose;
+    pose = track_frame(tracker, s, pre, model, pose, pose, count_valid(f.depth)).pose;
   }
   const Eigen::Isometry3d err = truth.inverse() * pose;
   EXPECT_LT(err.translation().norm(), 0.5e-3);

@@ -2,7 +2,7 @@
 // its own process with --validation (any validation message is a warning and exit status 1,
 // and the tests also look for them in stderr), on a few frames so that the suite stays fast.
 #include "cli_process.hpp"
-#include "io/classes.hpp"
+#include "base/classes.hpp"
 #include "io/synth_source.hpp"
 #include "support/ply_reader.hpp"
 
@@ -72,13 +72,13 @@ void expect_labelled_ply(const fs::path& file, bool coloured_by_class) {
   for (const auto& row : ply.rows) {
     const int c = int(row.at("class"));
     ASSERT_GE(c, 0);
-    ASSERT_LT(c, io::class_count);
+    ASSERT_LT(c, class_count);
     labelled += row.at("label") >= 0;
     classified += c > 0;
     EXPECT_GE(row.at("class_confidence"), 0.0);
     EXPECT_LE(row.at("class_confidence"), 1.0 + 1e-5);
     if (coloured_by_class) {
-      const auto& colour = io::class_colours[std::size_t(c)];
+      const auto& colour = class_colours[std::size_t(c)];
       EXPECT_EQ(row.at("red"), colour.r);
       EXPECT_EQ(row.at("green"), colour.g);
       EXPECT_EQ(row.at("blue"), colour.b);

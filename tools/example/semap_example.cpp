@@ -2,7 +2,7 @@
 // reads works the same: a TUM folder, "openni", an .oni file) go through the whole pipeline;
 // the program prints each frame's pose and, at the end, how many surfels the map holds per class.
 //   semap_example [FRAMES] [--validation]
-#include "io/classes.hpp"
+#include "base/classes.hpp"
 #include "io/frame_source.hpp"
 #include "pipeline/pipeline.hpp"
 
@@ -47,13 +47,14 @@ int main(int argc, char** argv) try {
     return 1;
   }
 
-  const auto [classes, confidence] = pipeline->semantic().surfel_classes(pipeline->slam().map());
-  std::size_t count[semap::io::class_count] = {};
-  for (const auto c : classes) ++count[c < semap::io::class_count ? c : 0];
+  const auto map = pipeline->surfel_semantics();
+  const auto& classes = map.classes;
+  std::size_t count[semap::class_count] = {};
+  for (const auto c : classes) ++count[c < semap::class_count ? c : 0];
   std::printf("%zu surfels, %u segment labels; surfels per class:\n", classes.size(),
               pipeline->semantic().counts().labels);
-  for (int c = 0; c < semap::io::class_count; ++c)
-    if (count[c]) std::printf("  %-10s %zu\n", std::string(semap::io::class_names[c]).c_str(), count[c]);
+  for (int c = 0; c < semap::class_count; ++c)
+    if (count[c]) std::printf("  %-10s %zu\n", std::string(semap::class_names[c]).c_str(), count[c]);
 
   if (validation && !ctx.validation_messages().empty()) {
     std::fprintf(stderr, "%zu validation message(s), first: %s\n", ctx.validation_messages().size(),

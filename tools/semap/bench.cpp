@@ -22,7 +22,7 @@ constexpr const char* kStageOrder[] = {"cnn",           "geometric edge map", "s
                                        "preprocess",    "tracking",           "fusion",
                                        "rendering",     "label propagation (host)"};
 
-std::string table(const pipeline::RunStats& s) {
+std::string table(const exporter::RunStats& s) {
   std::vector<std::pair<std::string, double>> rows;
   for (const char* name : kStageOrder)
     if (const auto it = s.stages_ms.find(name); it != s.stages_ms.end()) rows.emplace_back(it->first, it->second);

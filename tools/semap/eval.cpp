@@ -36,7 +36,7 @@ int eval(std::span<const std::string> argv) {
 
   cli::SessionHooks hooks;
   hooks.after = [&](pipeline::Runner& runner, cli::ProgressLine& progress) {
-    pipeline::RunStats stats = results ? pipeline::write_results(*results, runner) : runner.stats();
+    exporter::RunStats stats = results ? pipeline::write_results(*results, runner) : runner.stats();
     if (json) exporter::write_stats_json(*json, stats);
     if (!stats.semantic) {
       progress.note("error: no processed frame had ground-truth labels: nothing to evaluate");

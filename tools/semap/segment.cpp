@@ -5,7 +5,7 @@
 #include "cnn/embedded_model.hpp"
 #include "cnn/network.hpp"
 #include "gpu/stage_statistics.hpp"
-#include "io/classes.hpp"
+#include "base/classes.hpp"
 #include "io/frame_source.hpp"
 #include "semantic/semantic_metrics.hpp"
 #include "semap/args.hpp"
@@ -29,7 +29,7 @@ cv::Mat colourise(const cv::Mat& ids) {
   cv::Mat bgr(ids.size(), CV_8UC3);
   for (int y = 0; y < ids.rows; ++y)
     for (int x = 0; x < ids.cols; ++x) {
-      const auto c = io::class_colours[std::min<int>(ids.at<std::uint8_t>(y, x), io::class_count - 1)];
+      const auto c = class_colours[std::min<int>(ids.at<std::uint8_t>(y, x), class_count - 1)];
       bgr.at<cv::Vec3b>(y, x) = {c.b, c.g, c.r};
     }
   return bgr;
@@ -166,7 +166,7 @@ int segment(std::span<const std::string> argv) {
     const auto s = full_metrics.summary();
     for (std::size_t c = 1; c < s.per_class_acc.size(); ++c)
       if (s.per_class_acc[c] == s.per_class_acc[c])
-        report << "  " << std::left << std::setw(10) << io::class_names[c] << std::right << std::setprecision(4)
+        report << "  " << std::left << std::setw(10) << class_names[c] << std::right << std::setprecision(4)
                << " accuracy " << s.per_class_acc[c] << "  IoU " << s.per_class_iou[c] << "\n";
   } else {
     report << "no labels in the sequence: no metrics\n";

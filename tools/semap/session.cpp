@@ -73,12 +73,12 @@ SessionOptions read_session_options(Args& args, const SessionDefaults& defaults)
   o.quiet = args.flag("quiet", "no progress line");
   o.validation = args.flag("validation", "run with the Vulkan validation layer (messages are warnings; exit status 1)");
   try {
-    o.runner.pipeline.semantic.mode = pipeline::parse_mode(mode);
+    o.runner.pipeline.semantic.fusion.mode = semantic::parse_mode(mode);
   } catch (const std::invalid_argument& e) {
     throw UsageError(args.command() + ": --mode: " + e.what());
   }
   o.runner.pipeline.slam.map.capacity = std::uint32_t(capacity);
-  o.runner.pipeline.semantic.label_capacity = std::uint32_t(labels);
+  o.runner.pipeline.semantic.fusion.label_capacity = std::uint32_t(labels);
   o.runner.pipeline.slam.warmup_frames = std::size_t(warmup);
   if (model) o.runner.pipeline.model = *model;
   o.runner.eval_every = std::size_t(eval_every);
@@ -136,7 +136,7 @@ int run_session(const std::string& command, const SessionOptions& o, const Sessi
   };
   gpu::Context ctx(cc);
   progress.note(source->description() + " on " + ctx.info().name + ", mode " +
-                pipeline::mode_name(o.runner.pipeline.semantic.mode));
+                semantic::mode_name(o.runner.pipeline.semantic.fusion.mode));
 
   pipeline::Runner runner(ctx, *source, o.runner);
   runner.on_warning = [&](const std::string& m) { progress.warn(m); };

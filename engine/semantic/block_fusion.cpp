@@ -1,4 +1,4 @@
-#include "semantic/segment_fusion.hpp"
+#include "semantic/block_fusion.hpp"
 
 #include <map>
 
@@ -23,12 +23,12 @@ LabelProbabilities::LabelProbabilities(gpu::Context& ctx, std::uint32_t capacity
   gamma_sum_.raw().fill_bytes(0);
 }
 
-SegmentFusion::SegmentFusion(gpu::Context& ctx, std::uint32_t cell)
+BlockFusion::BlockFusion(gpu::Context& ctx, std::uint32_t cell)
     : cell_(cell),
-      block_(ctx, "semantic/block_fusion", gpu::linear_workgroup(ctx), gpu::SpecConstants().add(cell)),
-      update_(ctx, "semantic/label_update", gpu::linear_workgroup(ctx)) {}
+      block_(ctx, kernels::semantic_block_fusion, gpu::linear_workgroup(ctx), gpu::SpecConstants().set(kernels::semantic_block_fusion.CELL, cell)),
+      update_(ctx, kernels::semantic_label_update, gpu::linear_workgroup(ctx)) {}
 
-void SegmentFusion::record(gpu::CommandStream& s, const gpu::Buffer& label_map, const gpu::Buffer& prob,
+void BlockFusion::record(gpu::CommandStream& s, const gpu::Buffer& label_map, const gpu::Buffer& prob,
                            LabelProbabilities& t, ImageSize size, std::uint32_t label_count) const {
   if (size.width % cell_ || size.height % cell_)
     throw std::invalid_argument("semantic/block_fusion: image " + std::to_string(size.width) + "x" +
@@ -38,17 +38,27 @@ void SegmentFusion::record(gpu::CommandStream& s, const gpu::Buffer& label_map, 
   const ImageSize cells{size.width / cell_, size.height / cell_};
   label_map.check_range(0, size.pixels() * 4, "semantic/block_fusion label map");
   prob.check_range(0, cells.pixels() * t.classes() * 4, "semantic/block_fusion probabilities");
-  const shader::BlockFusionParams bp{size.width, size.height, cells.width, cells.height, t.classes(), t.capacity(), 0u, 0u};
+  const shader::BlockFusionParams bp{.width = size.width,
+                                     .height = size.height,
+                                     .cells_x = cells.width,
+                                     .cells_y = cells.height,
+                                     .classes = t.classes(),
+                                     .label_capacity = t.capacity(),
+                                     .pad0 = 0u,
+                                     .pad1 = 0u};
   s.dispatch(block_, {gpu::reads(label_map), gpu::reads(prob), gpu::reads_writes(t.weighted_sum()), gpu::reads_writes(t.gamma_sum())},
              bp, block_.groups_for(static_cast<std::uint32_t>(cells.pixels())));
   if (label_count == 0) return;
-  const shader::LabelUpdateParams up{label_count, t.classes(), 0u, 0u};
+  const shader::LabelUpdateParams up{.label_count = label_count,
+                                     .classes = t.classes(),
+                                     .pad0 = 0u,
+                                     .pad1 = 0u};
   s.dispatch(update_, {gpu::reads_writes(t.weighted_sum()), gpu::reads_writes(t.gamma_sum()),
                        gpu::reads_writes(t.probabilities()), gpu::reads_writes(t.confidence())},
              up, update_.groups_for(label_count));
 }
 
-void segment_fusion_cpu(std::span<const std::uint32_t> L, std::span<const float> prob, ImageSize size,
+void block_fusion_cpu(std::span<const std::uint32_t> L, std::span<const float> prob, ImageSize size,
                         std::uint32_t cell, std::uint32_t classes, std::span<float> P, std::span<float> gamma) {
   const ImageSize cells{size.width / cell, size.height / cell};
   const std::size_t capacity = gamma.size();

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
-namespace semap::io {
+namespace semap {
 
 inline constexpr int class_count = 14;
 
@@ -28,4 +28,4 @@ inline constexpr std::array<Rgb8, class_count> class_colours{{{0, 0, 0},       {
                                                              {221, 180, 143}, {65, 248, 68},   {254, 213, 48},
                                                              {150, 150, 150}, {45, 255, 254}}};
 
-}  // namespace semap::io
+}  // namespace semap

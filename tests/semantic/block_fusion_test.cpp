@@ -1,4 +1,4 @@
-#include "semantic/segment_fusion.hpp"
+#include "semantic/block_fusion.hpp"
 #include "support/compare.hpp"
 #include "support/gpu_fixture.hpp"
 
@@ -32,7 +32,7 @@ TEST_F(GpuTest, SegmentFusionMatchesEquationsFiveToEightOverFrames) {
   const ImageSize size{320, 240};
   const std::uint32_t capacity = 50, labels = 50;
   LabelProbabilities table(ctx(), capacity, kClasses);
-  SegmentFusion fusion(ctx());
+  BlockFusion fusion(ctx());
   TypedBuffer<std::uint32_t> L(ctx(), size.pixels(), "label map");
   TypedBuffer<float> prob(ctx(), 40 * 30 * kClasses, "prob");
   std::vector<float> P(capacity * kClasses, 0.0f), gamma(capacity, 0.0f);
@@ -46,7 +46,7 @@ TEST_F(GpuTest, SegmentFusionMatchesEquationsFiveToEightOverFrames) {
     fusion.record(s, L, prob, table, size, labels);
     s.submit();
     s.wait();
-    segment_fusion_cpu(l, p, size, 8, kClasses, P, gamma);
+    block_fusion_cpu(l, p, size, 8, kClasses, P, gamma);
     // Fixed-point accumulation (1/65536 per block term) bounds the difference.
     ASSERT_TRUE(test::all_close(table.probabilities().download(), P, 2e-4f)) << "frame " << frame;
     ASSERT_TRUE(test::all_close(table.confidence().download(), gamma, 1e-3f, 1e-4f)) << "frame " << frame;
@@ -77,7 +77,7 @@ TEST_F(GpuTest, BlockWeightsSplitAMixedBlock) {
   std::vector<float> p(kClasses, 0.0f);
   p[5] = 1.0f;
   LabelProbabilities table(ctx(), 4, kClasses);
-  SegmentFusion fusion(ctx());
+  BlockFusion fusion(ctx());
   TypedBuffer<std::uint32_t> L(ctx(), 64, "label map");
   TypedBuffer<float> prob(ctx(), kClasses, "prob");
   L.upload(l);
@@ -118,7 +118,7 @@ TEST(LabelMerge, ConservesGammaWeightedMass) {
 
 TEST_F(GpuTest, SegmentFusionRejectsBadShapes) {
   LabelProbabilities table(ctx(), 4, kClasses);
-  SegmentFusion fusion(ctx());
+  BlockFusion fusion(ctx());
   TypedBuffer<std::uint32_t> L(ctx(), 100 * 80, "label map");
   TypedBuffer<float> prob(ctx(), 12 * 10 * kClasses, "prob");
   gpu::CommandStream s(ctx());

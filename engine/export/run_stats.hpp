@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace semap::pipeline {
+namespace semap::exporter {
 
 struct RunStats {
   std::string source, device, mode;
@@ -29,11 +29,11 @@ struct RunStats {
   std::uint64_t surfels_refused = 0, labels_refused = 0;
   std::size_t prob_bytes_segment = 0, prob_bytes_surfel = 0;
   std::uint64_t device_bytes = 0;
-  std::optional<exporter::TrajectoryErrors> trajectory;  // when frames had ground-truth poses
+  std::optional<TrajectoryErrors> trajectory;  // when frames had ground-truth poses
   std::optional<semantic::SemanticSummary> semantic;     // when frames had labels
   std::vector<std::string> warnings;  // the first ones (warnings_total counts all)
   std::size_t warnings_total = 0;
   std::vector<std::string> outputs;   // files written, relative to the results folder
 };
 
-}  // namespace semap::pipeline
+}  // namespace semap::exporter

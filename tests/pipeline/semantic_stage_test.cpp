@@ -4,7 +4,7 @@
 // network: the map's class at the current pose must agree with the ground truth. The map is
 // fused at the ground-truth poses (tracking is tested on its own in tests/slam).
 #include "io/synth_source.hpp"
-#include "pipeline/semantic_mapping.hpp"
+#include "pipeline/semantic_stage.hpp"
 #include "semantic/semantic_metrics.hpp"
 #include "slam/tracker.hpp"
 #include "support/gpu_fixture.hpp"
@@ -47,10 +47,10 @@ struct Run {
   double pixel_acc = 0;
   std::uint32_t labels = 0, surfels = 0;
   std::size_t segment_bytes = 0, surfel_bytes = 0;
-  SemanticCounts counts;
+  semantic::FusionCounts counts;
 };
 
-Run run_mode(gpu::Context& ctx, SemanticMode mode, std::size_t frames) {
+Run run_mode(gpu::Context& ctx, semantic::FusionMode mode, std::size_t frames) {
   io::SynthOptions so;
   so.seed = 5;
   so.frames = frames;
@@ -68,9 +68,9 @@ Run run_mode(gpu::Context& ctx, SemanticMode mode, std::size_t frames) {
   slam::SurfelMap map(ctx, kSize, intrinsics, map_config);
   slam::Preprocess frame_maps(ctx, kSize, intrinsics);
   SemanticConfig config;
-  config.mode = mode;
-  config.label_capacity = 4096;
-  SemanticMapping mapping(ctx, kSize, intrinsics, map_config.capacity, config);
+  config.fusion.mode = mode;
+  config.fusion.label_capacity = 4096;
+  SemanticStage mapping(ctx, kSize, intrinsics, kClasses, map_config.capacity, config);
   OracleCnn cnn(ctx);
   semantic::SemanticMetrics metrics(kClasses);
   gpu::CommandStream s(ctx);
@@ -100,13 +100,13 @@ Run run_mode(gpu::Context& ctx, SemanticMode mode, std::size_t frames) {
   run.counts = mapping.counts();
   run.surfels = map.counts().surfels;
   run.labels = mapping.counts().labels;
-  run.segment_bytes = mapping.prob_bytes_segment();
-  run.surfel_bytes = mapping.prob_bytes_surfel(run.surfels);
+  run.segment_bytes = mapping.fusion().prob_bytes();
+  run.surfel_bytes = semantic::per_surfel_prob_bytes(run.surfels, kClasses);
   return run;
 }
 
 TEST_F(GpuTest, SegmentModeLabelsTheMapLikeTheGroundTruth) {
-  const auto run = run_mode(ctx(), SemanticMode::segment, 12);
+  const auto run = run_mode(ctx(), semantic::FusionMode::segment, 12);
   EXPECT_GT(run.pixel_acc, 0.75) << "labels " << run.labels << ", surfels " << run.surfels;
   EXPECT_GT(run.labels, 5u);
   EXPECT_LT(run.labels, 2000u);
@@ -115,12 +115,12 @@ TEST_F(GpuTest, SegmentModeLabelsTheMapLikeTheGroundTruth) {
 }
 
 TEST_F(GpuTest, OtherModesRunOnTheSameMap) {
-  for (const auto mode : {SemanticMode::geometric, SemanticMode::surfel, SemanticMode::frame}) {
+  for (const auto mode : {semantic::FusionMode::geometric, semantic::FusionMode::surfel, semantic::FusionMode::frame}) {
     const auto run = run_mode(ctx(), mode, 6);
-    EXPECT_GT(run.pixel_acc, 0.6) << mode_name(mode);
+    EXPECT_GT(run.pixel_acc, 0.6) << semantic::mode_name(mode);
   }
-  EXPECT_THROW(parse_mode("voxel"), std::invalid_argument);
-  EXPECT_EQ(parse_mode("surfel"), SemanticMode::surfel);
+  EXPECT_THROW(semantic::parse_mode("voxel"), std::invalid_argument);
+  EXPECT_EQ(semantic::parse_mode("surfel"), semantic::FusionMode::surfel);
 }
 
 }  // namespace

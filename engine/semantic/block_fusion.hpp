@@ -6,7 +6,7 @@
 
 #include "gpu/command_stream.hpp"
 #include "semantic/fusion_params.hpp"
-#include "slam/image_size.hpp"
+#include "base/image_size.hpp"
 
 #include <span>
 #include <vector>
@@ -34,9 +34,9 @@ private:
   gpu::TypedBuffer<std::uint32_t> weighted_sum_, gamma_sum_;
 };
 
-class SegmentFusion {
+class BlockFusion {
 public:
-  explicit SegmentFusion(gpu::Context& ctx, std::uint32_t cell = 8);
+  explicit BlockFusion(gpu::Context& ctx, std::uint32_t cell = 8);
   // label_map: L (size.pixels() uint, kNoLabel = φ); prob: S̃ as N × cells (NCHW floats).
   // Labels 0..label_count-1 are updated.
   void record(gpu::CommandStream& s, const gpu::Buffer& label_map, const gpu::Buffer& prob, LabelProbabilities& table,
@@ -50,7 +50,7 @@ private:
 
 // CPU reference of eqs. 5–8 applied literally, block by block in raster order, with the
 // renormalisation 1/Z after every update. P: capacity × N, gamma: capacity (updated in place).
-void segment_fusion_cpu(std::span<const std::uint32_t> label_map, std::span<const float> prob, ImageSize size,
+void block_fusion_cpu(std::span<const std::uint32_t> label_map, std::span<const float> prob, ImageSize size,
                         std::uint32_t cell, std::uint32_t classes, std::span<float> P, std::span<float> gamma);
 
 // Merge label b into a on the host (Γ-weighted, common/fusion.glsl merge_probability).
