@@ -1,9 +1,11 @@
 // The Vulkan instance, the chosen physical device, its logical device and every
-// compute-capable queue it offers. One Context per process is the normal case; tests make
-// one with validation and synchronization validation on.
+// compute-capable queue it offers, and the pipeline cache. One Context per process is the
+// normal case; tests make one with validation and synchronization validation on.
 #pragma once
 
-#include "gpu/handle.hpp"
+#include "gpu/device_choice.hpp"
+#include "gpu/instance.hpp"
+#include "gpu/pipeline_cache.hpp"
 
 #include <atomic>
 #include <cstdint>
@@ -11,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,9 +37,6 @@ struct ContextConfig {
   bool force_staging = false;
 };
 
-// $XDG_CACHE_HOME/semap/pipeline-cache.bin (or ~/.cache/...); empty if neither is set.
-std::filesystem::path default_pipeline_cache_path();
-
 struct QueueInfo {
   std::uint32_t family = 0;
   std::uint32_t index = 0;  // within the family
@@ -45,33 +45,6 @@ struct QueueInfo {
   std::uint32_t timestamp_valid_bits = 0;
 };
 
-// Facts about a physical device that semap cares about, for `semap devices` and for choosing.
-struct DeviceInfo {
-  std::uint32_t index = 0;
-  std::string name;
-  VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
-  std::uint32_t api_version = 0;
-  std::string driver;
-  std::uint32_t compute_queue_families = 0;
-  std::uint32_t compute_queues = 0;
-  std::uint32_t subgroup_size = 0;
-  std::uint32_t max_shared_memory = 0;
-  std::uint32_t max_workgroup_invocations = 0;
-  std::uint32_t max_workgroup_size[3] = {0, 0, 0};
-  std::uint32_t max_storage_buffer_range = 0;
-  std::uint32_t max_push_constants = 0;
-  std::uint64_t device_local_bytes = 0;
-  float timestamp_period_ns = 0;
-  bool timestamps = false;
-  bool timeline_semaphores = false;
-  bool push_descriptors = false;
-  bool float_atomic_add = false;  // VK_EXT_shader_atomic_float, buffer float32 add
-  bool float16 = false;           // shaderFloat16 + 16-bit storage buffers
-  bool subgroup_arithmetic = false;
-};
-
-const char* device_type_name(VkPhysicalDeviceType type);
-
 class Context {
 public:
   explicit Context(const ContextConfig& config = {});
@@ -79,9 +52,9 @@ public:
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
 
-  VkInstance instance() const { return instance_; }
+  VkInstance instance() const { return instance_.get(); }
   VkPhysicalDevice physical_device() const { return physical_; }
-  VkDevice device() const { return device_; }
+  VkDevice device() const { return device_.get(); }
   const DeviceInfo& info() const { return info_; }
   const std::vector<DeviceInfo>& all_devices() const { return devices_; }
   const VkPhysicalDeviceLimits& limits() const { return limits_; }
@@ -100,13 +73,13 @@ public:
                   VkMemoryPropertyFlags preferred) const;
   const VkPhysicalDeviceMemoryProperties& memory_properties() const { return memory_; }
 
-  VkPipelineCache pipeline_cache() const { return pipeline_cache_.get(); }
-  void save_pipeline_cache() const;
+  VkPipelineCache pipeline_cache() const { return pipeline_cache_->get(); }
+  void save_pipeline_cache() const { pipeline_cache_->save(); }
 
   // Validation messages collected since the last clear (tests fail on any).
-  std::vector<std::string> validation_messages() const;
-  void clear_validation_messages();
-  bool validation_enabled() const { return validation_; }
+  std::vector<std::string> validation_messages() const { return instance_.messages(); }
+  void clear_validation_messages() { instance_.clear_messages(); }
+  bool validation_enabled() const { return instance_.validation_enabled(); }
   bool force_staging() const { return force_staging_; }
 
   // Bytes currently allocated from device memory by semap's buffers.
@@ -116,37 +89,26 @@ public:
   PFN_vkCmdPushDescriptorSetKHR cmd_push_descriptor_set = nullptr;
 
 private:
-  static VKAPI_ATTR VkBool32 VKAPI_CALL on_debug_message(
-      VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT types,
-      const VkDebugUtilsMessengerCallbackDataEXT* data, void* self);
-
-  void create_instance(const ContextConfig& config);
-  void choose_device(const ContextConfig& config);
+  struct DestroyDevice {
+    void operator()(VkDevice device) const { vkDestroyDevice(device, nullptr); }
+  };
   void create_device();
-  void load_pipeline_cache();
 
-  VkInstance instance_ = VK_NULL_HANDLE;
-  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
-  VkPhysicalDevice physical_ = VK_NULL_HANDLE;
-  VkDevice device_ = VK_NULL_HANDLE;
-  DeviceInfo info_;
+  // Declared in the order they are created; members are destroyed in reverse, so the cache
+  // goes before the device and the device before the instance.
+  Instance instance_;
   std::vector<DeviceInfo> devices_;
+  DeviceInfo info_;
+  VkPhysicalDevice physical_ = VK_NULL_HANDLE;
   VkPhysicalDeviceLimits limits_{};
   VkPhysicalDeviceMemoryProperties memory_{};
+  std::unique_ptr<VkDevice_T, DestroyDevice> device_;
   std::vector<QueueInfo> queues_;
   std::vector<std::unique_ptr<std::mutex>> queue_mutexes_;
   std::vector<std::uint32_t> families_;
-  Handle<VkPipelineCache> pipeline_cache_;
-  std::filesystem::path pipeline_cache_path_;
-  bool validation_ = false;
+  std::optional<PipelineCache> pipeline_cache_;
   bool force_staging_ = false;
-  std::function<void(std::string_view)> on_message_;
-  mutable std::mutex messages_mutex_;
-  std::vector<std::string> messages_;
   std::atomic<std::int64_t> allocated_bytes_{0};
 };
-
-// Describes what a device offers, whether or not it was chosen (`semap devices`).
-std::vector<DeviceInfo> enumerate_devices(VkInstance instance);
 
 }  // namespace semap::gpu
