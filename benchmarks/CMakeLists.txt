@@ -4,7 +4,7 @@ find_package(benchmark REQUIRED)
 
 function(semap_add_benchmark name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE semap benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE semap semap_tool_options benchmark::benchmark)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/benchmarks)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
   semap_target_options(${name})

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "gpu/context.hpp"
+#include "options/environment.hpp"
 
 #include <cstdio>
 #include <memory>
@@ -11,7 +12,7 @@ namespace semap::bench {
 
 inline gpu::Context& context() {
   static auto ctx = [] {
-    auto c = std::make_unique<gpu::Context>();
+    auto c = std::make_unique<gpu::Context>(cli::default_context_config());
     std::fprintf(stderr, "device: %s\n", c->info().name.c_str());
     return c;
   }();

@@ -3,7 +3,7 @@ find_package(GTest REQUIRED)
 # Shared test support: the validated GPU context fixture and comparison helpers.
 add_library(semap_test_support STATIC support/gpu_fixture.cpp support/compare.cpp support/ply_reader.cpp)
 target_include_directories(semap_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(semap_test_support PUBLIC semap GTest::gmock GTest::gtest)
+target_link_libraries(semap_test_support PUBLIC semap semap_tool_options GTest::gmock GTest::gtest)
 semap_target_options(semap_test_support)
 
 # semap_add_test(NAME sources...): one test program per engine stage, run by ctest as one test.

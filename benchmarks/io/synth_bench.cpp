@@ -3,6 +3,7 @@
 #include "io/frame_source.hpp"
 #include "io/synth_raycast.hpp"
 #include "io/synth_source.hpp"
+#include "options/environment.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -34,7 +35,7 @@ BENCHMARK(BM_SynthRender)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRea
 // The geometry pass alone (depth + face per pixel) as a brute-force ray cast on the Vulkan
 // device: submit + wait per frame, 320x240, every triangle tested at every pixel.
 void BM_SynthRaycastDevice(benchmark::State& state) {
-  semap::gpu::Context ctx{semap::gpu::ContextConfig{}};
+  semap::gpu::Context ctx{semap::cli::default_context_config()};
   const SyntheticSource src(options(false));
   const auto triangles = semap::io::synth::triangulate(src.room());
   semap::gpu::TypedBuffer<semap::shader::SynthTriangle> tri(ctx, triangles.size(), "triangles");

@@ -11,6 +11,7 @@
 // from its own seed, so these rooms are held out.
 #include "io/classes.hpp"
 #include "io/synth_source.hpp"
+#include "options/environment.hpp"
 #include "pipeline/runner.hpp"
 #include "semantic/semantic_metrics.hpp"
 
@@ -83,7 +84,7 @@ void run_room(pipeline::SemanticMode mode, std::uint64_t seed, const Options& o,
   so.frames = o.frames;
   io::SyntheticSource source(so);
   gpu::Context& ctx = *[] {
-    static gpu::Context c;
+    static gpu::Context c{cli::default_context_config()};
     return &c;
   }();
   // The run and the evaluation protocol are the engine's (pipeline::Runner, SemanticEvaluation),

@@ -9,6 +9,7 @@
 //   (default ../shared/data/7scenes-a, pairs (A, A+S), (A, A+2S), ... up to B)
 #include "depth_agreement.hpp"
 #include "gpu/context.hpp"
+#include "options/environment.hpp"
 #include "sequences.hpp"
 #include "slam/preprocess.hpp"
 #include "slam/surfel_map.hpp"
@@ -45,7 +46,7 @@ int run(int argc, char** argv) {
   const auto seq = bench::open_tum_layout(dir, to + 1);
   if (seq->size() <= to) throw std::invalid_argument(dir.string() + " has only " + std::to_string(seq->size()) + " frames");
 
-  gpu::Context ctx{gpu::ContextConfig{}};
+  gpu::Context ctx{cli::default_context_config()};
   const slam::PreprocessConfig pre_config{};
   slam::Preprocess pre(ctx, seq->image_size, seq->intrinsics, pre_config);
   slam::TrackerConfig tc;  // the SLAM defaults, with the plausibility limits opened for wide baselines

@@ -9,6 +9,7 @@
 #include "depth_agreement.hpp"
 #include "export/trajectory.hpp"
 #include "gpu/context.hpp"
+#include "options/environment.hpp"
 #include "sequences.hpp"
 #include "slam/dense_slam.hpp"
 
@@ -40,7 +41,7 @@ std::size_t frame_limit(std::size_t fallback) {
 }
 
 gpu::Context& context() {
-  static gpu::Context ctx{gpu::ContextConfig{}};
+  static gpu::Context ctx{cli::default_context_config()};
   return ctx;
 }
 

@@ -3,7 +3,6 @@
 #include "gpu/vk_check.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #include <stdexcept>
 
 namespace semap::gpu {
@@ -13,16 +12,8 @@ Context::Context(const ContextConfig& config)
                                .synchronization_validation = config.synchronization_validation,
                                .on_message = config.on_validation_message}),
       force_staging_(config.force_staging) {
-  std::string wanted = config.device;
-  std::string origin = "config device";
-  if (wanted.empty()) {
-    if (const char* env = std::getenv("SEMAP_DEVICE"); env && *env) {
-      wanted = env;
-      origin = "SEMAP_DEVICE";
-    }
-  }
   devices_ = enumerate_devices(instance_.get());
-  info_ = choose_device(devices_, wanted, origin);
+  info_ = choose_device(devices_, config.device, config.device_origin);
   physical_ = gpu::physical_device(instance_.get(), info_.index);
   VkPhysicalDeviceProperties props;
   vkGetPhysicalDeviceProperties(physical_, &props);

@@ -26,8 +26,11 @@ struct ContextConfig {
   bool validation = false;
   bool synchronization_validation = false;
   // Device override: an index ("1") or a case-insensitive substring of the device name
-  // ("llvmpipe"). Empty: the SEMAP_DEVICE environment variable, else the best device.
+  // ("llvmpipe"). Empty: the best device. The engine reads no environment; the programs in
+  // tools/ fill this from SEMAP_DEVICE (tools/options/environment.hpp).
   std::string device;
+  // Where `device` came from, for the errors that reject it ("SEMAP_DEVICE='x' matches no ...").
+  std::string device_origin = "config device";
   // Where the pipeline cache is loaded from and saved to; empty disables it.
   std::filesystem::path pipeline_cache;
   // Called for every validation message (warning or error) in addition to collecting it.

@@ -2,7 +2,6 @@
 
 #include "gpu/vk_check.hpp"
 
-#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -10,14 +9,6 @@
 #include <vector>
 
 namespace semap::gpu {
-
-std::filesystem::path default_pipeline_cache_path() {
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
-    return std::filesystem::path(xdg) / "semap" / "pipeline-cache.bin";
-  if (const char* home = std::getenv("HOME"); home && *home)
-    return std::filesystem::path(home) / ".cache" / "semap" / "pipeline-cache.bin";
-  return {};
-}
 
 PipelineCache::PipelineCache(VkDevice device, std::filesystem::path file)
     : device_(device), file_(std::move(file)) {

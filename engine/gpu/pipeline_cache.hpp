@@ -8,13 +8,10 @@
 
 namespace semap::gpu {
 
-// $XDG_CACHE_HOME/semap/pipeline-cache.bin (or ~/.cache/...); empty if neither is set.
-std::filesystem::path default_pipeline_cache_path();
-
 class PipelineCache {
 public:
   // Starts from `file` when it holds a cache this driver accepts, else empty; an empty path
-  // keeps the cache in memory only.
+  // keeps the cache in memory only. (The programs in tools/ default to the user's cache folder.)
   PipelineCache(VkDevice device, std::filesystem::path file);
 
   VkPipelineCache get() const { return cache_.get(); }

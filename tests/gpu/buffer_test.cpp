@@ -1,4 +1,5 @@
 #include "gpu/buffer.hpp"
+#include "options/environment.hpp"
 #include "support/gpu_fixture.hpp"
 
 #include <gmock/gmock.h>
@@ -59,7 +60,7 @@ TEST_F(GpuTest, AllocationsAreCounted) {
 
 // The staging path (discrete GPUs without host-visible device memory), forced on any device.
 TEST(BufferStaging, RoundTripsAndPoisonsThroughStagingCopies) {
-  ContextConfig config;
+  ContextConfig config = cli::default_context_config();
   config.validation = config.synchronization_validation = true;
   config.force_staging = true;
   Context staged(config);

@@ -1,5 +1,6 @@
 #include "gpu/command_stream.hpp"
 #include "gpu/stage_statistics.hpp"
+#include "options/environment.hpp"
 #include "support/gpu_fixture.hpp"
 
 #include <cmath>
@@ -151,7 +152,7 @@ TEST(PipelineCache, IsSavedAndReloaded) {
   const auto path = std::filesystem::temp_directory_path() / ("semap_cache_test_" + std::to_string(::getpid())) / "cache.bin";
   std::filesystem::remove_all(path.parent_path());
   {
-    ContextConfig config;
+    ContextConfig config = cli::default_context_config();
     config.pipeline_cache = path;
     Context ctx(config);
     TypedKernel<CopyPush> k(ctx, "gpu/copy", linear_workgroup(ctx));
@@ -159,14 +160,14 @@ TEST(PipelineCache, IsSavedAndReloaded) {
   ASSERT_TRUE(std::filesystem::exists(path));
   EXPECT_GT(std::filesystem::file_size(path), 16u);
   {
-    ContextConfig config;
+    ContextConfig config = cli::default_context_config();
     config.pipeline_cache = path;
     Context ctx(config);
     TypedKernel<CopyPush> k(ctx, "gpu/copy", linear_workgroup(ctx));
   }
   // A corrupt cache is ignored, not fatal.
   { std::ofstream(path, std::ios::binary) << std::string(100, 'x'); }
-  ContextConfig config;
+  ContextConfig config = cli::default_context_config();
   config.pipeline_cache = path;
   EXPECT_NO_THROW(Context{config});
   std::filesystem::remove_all(path.parent_path());

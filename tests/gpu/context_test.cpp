@@ -1,5 +1,6 @@
 #include "gpu/context.hpp"
 #include "gpu/vk_check.hpp"
+#include "options/environment.hpp"
 #include "support/gpu_fixture.hpp"
 
 #include <gmock/gmock.h>
@@ -48,10 +49,21 @@ TEST_F(GpuTest, NameSubstringChoosesThatDeviceCaseInsensitively) {
   EXPECT_EQ(other.info().name.substr(0, 4), ctx().info().name.substr(0, 4));
 }
 
-TEST_F(GpuTest, EnvironmentVariableOverridesTheDefault) {
+// SEMAP_DEVICE is read by the programs (tools/options), never by the engine.
+TEST_F(GpuTest, EnvironmentVariableOverridesTheDefaultInThePrograms) {
   const std::string previous = std::getenv("SEMAP_DEVICE") ? std::getenv("SEMAP_DEVICE") : "";
   setenv("SEMAP_DEVICE", "nonexistent", 1);
-  EXPECT_THROW(Context other{ContextConfig{}}, std::runtime_error);
+  try {
+    Context other{cli::default_context_config()};
+    ADD_FAILURE() << "SEMAP_DEVICE=nonexistent was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("SEMAP_DEVICE='nonexistent' matches no Vulkan device"));
+  }
+  EXPECT_NO_THROW(Context{ContextConfig{}});
+  ContextConfig named;
+  named.device = ctx().info().name;
+  cli::apply_device_environment(named);  // a device the program was told wins over the variable
+  EXPECT_EQ(named.device, ctx().info().name);
   if (previous.empty()) unsetenv("SEMAP_DEVICE"); else setenv("SEMAP_DEVICE", previous.c_str(), 1);
 }
 

@@ -1,5 +1,7 @@
 #include "support/gpu_fixture.hpp"
 
+#include "options/environment.hpp"
+
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -8,7 +10,7 @@ namespace semap::test {
 
 gpu::Context& gpu_context() {
   static std::unique_ptr<gpu::Context> ctx = [] {
-    gpu::ContextConfig config;
+    gpu::ContextConfig config = cli::default_context_config();  // SEMAP_DEVICE, as the CLI
     config.validation = true;
     config.synchronization_validation = true;
     config.on_validation_message = [](std::string_view m) { std::cerr << "[validation] " << m << "\n"; };

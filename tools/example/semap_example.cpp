@@ -21,6 +21,8 @@ int main(int argc, char** argv) try {
   }
 
   semap::gpu::ContextConfig device;
+  // The engine reads no environment; like the semap programs, this one lets SEMAP_DEVICE choose.
+  if (const char* name = std::getenv("SEMAP_DEVICE")) device.device = name;
   device.validation = device.synchronization_validation = validation;
   semap::gpu::Context ctx(device);
 

@@ -1,5 +1,6 @@
 // `semap devices`: the Vulkan devices, the one semap would choose, and what semap uses of it.
 #include "gpu/context.hpp"
+#include "options/environment.hpp"
 #include "semap/args.hpp"
 #include "semap/command.hpp"
 
@@ -27,8 +28,9 @@ int devices(std::span<const std::string> argv) {
 
   semap::gpu::ContextConfig config;
   config.device = device;
+  semap::cli::apply_device_environment(config);
   config.validation = config.synchronization_validation = validation;
-  config.pipeline_cache = semap::gpu::default_pipeline_cache_path();
+  config.pipeline_cache = semap::cli::default_pipeline_cache_path();
   semap::gpu::Context ctx(config);
 
   std::cout << "Vulkan devices:\n";

@@ -7,6 +7,7 @@
 #include "gpu/stage_statistics.hpp"
 #include "io/classes.hpp"
 #include "io/frame_source.hpp"
+#include "options/environment.hpp"
 #include "semantic/semantic_metrics.hpp"
 #include "semap/args.hpp"
 #include "semap/command.hpp"
@@ -98,7 +99,8 @@ int segment(std::span<const std::string> argv) {
 
   gpu::ContextConfig config;
   config.device = device;
-  config.pipeline_cache = gpu::default_pipeline_cache_path();
+  cli::apply_device_environment(config);
+  config.pipeline_cache = cli::default_pipeline_cache_path();
   gpu::Context ctx(config);
   std::optional<cnn::Model> check_model;
   if (check) check_model = model;

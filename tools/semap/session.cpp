@@ -2,6 +2,7 @@
 
 #include "gpu/context.hpp"
 #include "io/frame_source.hpp"
+#include "options/environment.hpp"
 #include "semap/stop_signals.hpp"
 
 #include <unistd.h>
@@ -128,8 +129,9 @@ int run_session(const std::string& command, const SessionOptions& o, const Sessi
   std::atomic<std::size_t> validation_messages{0};
   gpu::ContextConfig cc;
   cc.device = o.device;
+  apply_device_environment(cc);
   cc.validation = cc.synchronization_validation = o.validation;
-  cc.pipeline_cache = gpu::default_pipeline_cache_path();
+  cc.pipeline_cache = default_pipeline_cache_path();
   cc.on_validation_message = [&](std::string_view m) {
     ++validation_messages;
     progress.warn("validation: " + std::string(m));
