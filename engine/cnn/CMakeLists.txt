@@ -3,11 +3,18 @@ find_package(Protobuf REQUIRED)
 find_package(ONNX REQUIRED CONFIG)
 
 target_sources(semap PRIVATE
+  argmax.cpp
+  conv2d.cpp
+  conv_transpose.cpp
+  eltwise.cpp
   embedded_model.cpp
-  layers.cpp
+  layer_support.cpp
+  max_pool.cpp
   model.cpp
   network.cpp
-  onnx_model.cpp)
+  onnx_model.cpp
+  preprocess.cpp
+  softmax.cpp)
 target_link_libraries(semap PRIVATE onnx_proto protobuf::libprotobuf)
 
 # The shipped model is embedded byte for byte (assembler .incbin) when it exists; CMake

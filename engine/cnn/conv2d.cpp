@@ -1,0 +1,174 @@
+#include "cnn/conv2d.hpp"
+
+#include <glm/gtc/packing.hpp>
+
+#include <algorithm>
+#include <bit>
+#include <stdexcept>
+#include <string>
+
+namespace semap::cnn {
+
+namespace {
+
+// Checked before any pipeline is built: a bad block would give invalid specialised SPIR-V.
+const ConvBlocking& checked(const gpu::Context& ctx, const ConvBlocking& b) {
+  const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
+  if (b.pixels == 0 || b.pixels > 16) throw std::invalid_argument("cnn/conv2d: pixels per invocation must be 1..16");
+  if (b.kernel != ConvKernel::broadcast && (b.channels == 0 || b.channels % 4 || b.channels > 32))
+    throw std::invalid_argument("cnn/conv2d: channels per invocation must be 4, 8, ... 32");
+  if (b.kernel == ConvKernel::broadcast) {
+    if (!supports_broadcast(ctx)) throw std::invalid_argument("cnn/conv2d_broadcast: the device lacks subgroup ballot");
+    if (b.channels == 0 || b.channels % sub || b.channels / sub > 4)
+      throw std::invalid_argument("cnn/conv2d_broadcast: channels must be 1..4 subgroups");
+    if (b.workgroup % sub) throw std::invalid_argument("cnn/conv2d_broadcast: workgroup must be whole subgroups");
+  }
+  if (b.half_weights && (b.kernel != ConvKernel::uniform || b.channels != 8))
+    throw std::invalid_argument("cnn/conv2d: fp16 weights need the uniform kernel with 8 channels per invocation");
+  return b;
+}
+
+gpu::SpecConstants conv_constants(const gpu::Context& ctx, const Layer& l, const ConvBlocking& b,
+                                  std::uint32_t in_vecs, std::uint32_t in_w) {
+  gpu::SpecConstants c;
+  const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
+  c.add(l.kernel).add(l.stride).add(b.pixels);
+  c.add(b.kernel != ConvKernel::broadcast ? b.channels / 4 : b.channels / sub);
+  c.add(l.relu ? 1u : 0u).add(l.inputs.size() == 2 ? 1u : 0u);
+  if (b.kernel == ConvKernel::broadcast) c.add(sub);
+  if (b.kernel == ConvKernel::broadcast) return c;
+  // id 9: WEIGHT_VECS (uniform kernel only; uvec4s of 8 halves with fp16 weights)
+  c.add(b.kernel == ConvKernel::uniform ? (b.half_weights ? in_vecs / 2 : in_vecs) : 0u);
+  // Only for 8+ pixels: with 4 the 6-float span costs 3 vec4 loads (measured slower on lavapipe).
+  const bool vec4_rows = b.vec4_rows && l.stride == 1 && in_w % 4 == 0 && b.pixels % 4 == 0 && b.pixels >= 8 && l.pad <= 4;
+  c.add(vec4_rows ? 1u : 0u).add(l.pad);
+  if (b.kernel == ConvKernel::uniform) c.add(b.half_weights ? 1u : 0u);
+  return c;
+}
+
+// Vec4s of one output-channel block's weights (what cnn/conv2d_uniform binds per dispatch).
+std::uint32_t block_vecs(const Layer& l, TensorShape in, const ConvBlocking& b) {
+  return in.c * l.kernel * l.kernel * (b.channels / 4);
+}
+
+// Pairs of floats as fp16 pairs in one 32-bit word (GLSL unpackHalf2x16 order: first in
+// the low half), kept in a float vector only as a carrier of bits.
+std::vector<float> pack_half(const std::vector<float>& w) {
+  std::vector<float> out(w.size() / 2);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = std::bit_cast<float>(glm::packHalf2x16(glm::vec2(w[2 * i], w[2 * i + 1])));
+  return out;
+}
+
+const char* conv_kernel_name(ConvKernel k) {
+  switch (k) {
+    case ConvKernel::direct: return "cnn/conv2d";
+    case ConvKernel::broadcast: return "cnn/conv2d_broadcast";
+    case ConvKernel::uniform: return "cnn/conv2d_uniform";
+  }
+  return "?";
+}
+
+}  // namespace
+
+bool supports_broadcast(const gpu::Context& ctx) {
+  VkPhysicalDeviceSubgroupProperties sub{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+  VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+  props.pNext = &sub;
+  vkGetPhysicalDeviceProperties2(ctx.physical_device(), &props);
+  return (sub.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) && (sub.supportedOperations & VK_SUBGROUP_FEATURE_BALLOT_BIT) &&
+         sub.subgroupSize > 0;
+}
+
+ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out,
+                             std::uint32_t in_c) {
+  ConvBlocking b;
+  b.workgroup = gpu::linear_workgroup(ctx).x;
+  (void)stride;
+  // Register blocks measured on lavapipe (benchmarks/cnn, RESULTS.md): 8 pixels × 8 channels,
+  // weights from a uniform buffer (about twice the direct kernel there); the 7×7 stem, with
+  // only 3 input channels, takes all of its (up to 24) channels in one block. The broadcast
+  // kernel lost everywhere on lavapipe, so it is only used on request.
+  // Pixels per invocation: 8 where that divides the row, else 4 (no idle lanes at row ends
+  // when the width is a multiple of 4; multiples of 4 also let stride-1 rows load as vec4s).
+  b.pixels = out.w % 8 == 0 ? 8 : 4;
+  b.channels = out.c <= 4 ? 4 : 8;
+  if (kernel >= 7) b.channels = std::min(24u, (out.c + 3) / 4 * 4);
+  const std::size_t block_bytes = std::size_t{in_c} * kernel * kernel * b.channels * 4;
+  if (block_bytes <= ctx.limits().maxUniformBufferRange) b.kernel = ConvKernel::uniform;
+  return b;
+}
+
+Conv2d::Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking)
+    : blocking_(checked(ctx, blocking)),
+      residual_(layer.inputs.size() == 2),
+      block_bytes_(blocking.kernel == ConvKernel::uniform
+                       ? uniform_stride(ctx, block_vecs(layer, in, blocking) / (blocking.half_weights ? 2 : 1))
+                       : 0),
+      kernel_(ctx, conv_kernel_name(blocking.kernel),
+              blocking.kernel == ConvKernel::uniform ? sizeof(shader::ConvBlockParams) : sizeof(shader::ConvParams),
+              {blocking.workgroup, 1, 1}, conv_constants(ctx, layer, blocking, block_vecs(layer, in, blocking), in.w)) {
+  if (layer.op != LayerOp::conv) throw std::invalid_argument("cnn/conv2d: layer '" + layer.name + "' is not a conv");
+  if (blocking.kernel == ConvKernel::uniform && block_bytes_ > ctx.limits().maxUniformBufferRange)
+    throw std::invalid_argument("cnn/conv2d_uniform: layer '" + layer.name + "' has " + std::to_string(block_bytes_) +
+                                " bytes of weights per block, over maxUniformBufferRange");
+  auto packed = pack_weights(layer.weights, out.c, in.c, layer.kernel, blocking.channels, false);
+  if (blocking.half_weights) packed = pack_half(packed);
+  if (block_bytes_)
+    packed = pack_uniform(packed, std::size_t{block_vecs(layer, in, blocking)} * 4 / (blocking.half_weights ? 2 : 1),
+                          block_bytes_ / 4);
+  weights_ = upload_floats(ctx, packed, layer.name + " weights");
+  bias_ = upload_floats(ctx, pack_bias(layer.bias, blocking.channels), layer.name + " bias");
+  params_ = {in.c, in.h, in.w, layer.pad, out.c, out.h, out.w, div_up(out.c, blocking.channels)};
+}
+
+void Conv2d::record(gpu::CommandStream& s, TensorView in, TensorView out, TensorView residual) const {
+  const std::size_t in_count = std::size_t{params_.in_c} * params_.in_h * params_.in_w;
+  const std::size_t out_count = std::size_t{params_.out_c} * params_.out_h * params_.out_w;
+  check_view(in, in_count, "conv2d input");
+  check_view(out, out_count, "conv2d output");
+  if (in.offset % 16) throw std::invalid_argument("cnn/conv2d: input view not 16-byte aligned");
+  if (residual_) check_view(residual, out_count, "conv2d residual");
+  const TensorView res = residual_ ? residual : in;  // bound but unread without a residual
+  const std::uint32_t blocks = div_up(params_.out_w, blocking_.pixels) * params_.out_h;
+  const std::uint32_t groups = div_up(blocks, blocking_.workgroup);
+  if (!block_bytes_) {
+    const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_), gpu::reads(bias_), res.read(), out.write()};
+    s.dispatch(kernel_, uses, &params_, sizeof(params_), {groups, params_.oc_blocks, 1});
+    return;
+  }
+  for (std::uint32_t b = 0; b < params_.oc_blocks; ++b) {
+    const shader::ConvBlockParams push{params_, b, 0u, 0u, 0u};
+    const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_, b * block_bytes_, block_bytes_), gpu::reads(bias_),
+                                   res.read(), out.write()};
+    s.dispatch(kernel_, uses, &push, sizeof(push), {groups, 1, 1});
+  }
+}
+
+std::vector<float> conv2d_cpu(std::span<const float> in, TensorShape is, const Layer& l, TensorShape os,
+                              std::span<const float> residual) {
+  std::vector<float> out(os.count());
+  const int k = int(l.kernel);
+  for (std::uint32_t o = 0; o < os.c; ++o)
+    for (std::uint32_t y = 0; y < os.h; ++y)
+      for (std::uint32_t x = 0; x < os.w; ++x) {
+        double acc = l.bias[o];
+        for (std::uint32_t i = 0; i < is.c; ++i)
+          for (int ky = 0; ky < k; ++ky) {
+            const int iy = int(y * l.stride) - int(l.pad) + ky;
+            if (iy < 0 || iy >= int(is.h)) continue;
+            for (int kx = 0; kx < k; ++kx) {
+              const int ix = int(x * l.stride) - int(l.pad) + kx;
+              if (ix < 0 || ix >= int(is.w)) continue;
+              acc += double(in[(std::size_t{i} * is.h + iy) * is.w + ix]) *
+                     l.weights[((std::size_t{o} * is.c + i) * k + ky) * k + kx];
+            }
+          }
+        const std::size_t oi = (std::size_t{o} * os.h + y) * os.w + x;
+        if (!residual.empty()) acc += residual[oi];
+        out[oi] = float(l.relu ? std::max(acc, 0.0) : acc);
+      }
+  return out;
+}
+
+}  // namespace semap::cnn

@@ -1,0 +1,61 @@
+// cnn/conv2d and its variants cnn/conv2d_broadcast and cnn/conv2d_uniform: convolution with
+// stride and padding (+bias) (+residual) (+ReLU), the register blocking that picks the variant,
+// and the CPU reference.
+#pragma once
+
+#include "cnn/cnn_params.hpp"
+#include "cnn/layer_support.hpp"
+#include "cnn/model.hpp"
+#include "gpu/command_stream.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace semap::cnn {
+
+// Which convolution kernel runs a layer and its register block: each invocation computes
+// `pixels` outputs along x for `channels` output channels; `workgroup` invocations per group
+// (a multiple of the subgroup). direct (cnn/conv2d): channels a multiple of 4, weights read as
+// vec4s. broadcast (cnn/conv2d_broadcast): channels a multiple of the subgroup size, each lane
+// loads one weight and subgroupBroadcast shares it (for devices where loads dominate, such as
+// lavapipe). uniform (cnn/conv2d_uniform): as direct, but each output-channel block's weights
+// come from a uniform buffer, one dispatch per block (lavapipe gathers uniform loads as
+// vectors). Chosen per device and layer shape by choose_blocking; measured in benchmarks/cnn.
+enum class ConvKernel { direct, broadcast, uniform };
+struct ConvBlocking {
+  ConvKernel kernel = ConvKernel::direct;
+  std::uint32_t pixels = 4;
+  std::uint32_t channels = 8;
+  std::uint32_t workgroup = 64;
+  bool vec4_rows = true;  // stride-1 rows as vec4 loads where the row width allows
+  // Weights stored as fp16 (uniform kernel, 8 channels): half the weight loads and bytes, at
+  // the accuracy cost measured in tests/cnn and benchmarks/cnn. Activations stay fp32.
+  bool half_weights = false;
+};
+ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out,
+                             std::uint32_t in_c);
+// Whether the device runs cnn/conv2d_broadcast (compute subgroups with ballot operations).
+bool supports_broadcast(const gpu::Context& ctx);
+
+// cnn/conv2d: conv (+bias) (+residual) (+ReLU); layer.inputs.size() == 2 means a residual input.
+class Conv2d {
+public:
+  Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking);
+  void record(gpu::CommandStream& s, TensorView in, TensorView out, TensorView residual = {}) const;
+  const ConvBlocking& blocking() const { return blocking_; }
+
+private:
+  shader::ConvParams params_{};
+  ConvBlocking blocking_;
+  bool residual_;
+  std::size_t block_bytes_ = 0;  // uniform kernel: bytes between blocks' weights
+  gpu::Kernel kernel_;
+  gpu::TypedBuffer<float> weights_, bias_;
+};
+
+// CPU reference (plain loops, double accumulation).
+std::vector<float> conv2d_cpu(std::span<const float> in, TensorShape in_shape, const Layer& layer,
+                              TensorShape out_shape, std::span<const float> residual = {});
+
+}  // namespace semap::cnn

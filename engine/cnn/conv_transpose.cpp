@@ -1,0 +1,85 @@
+#include "cnn/conv_transpose.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace semap::cnn {
+
+namespace {
+
+// Same-phase outputs per invocation of cnn/conv_transpose.
+constexpr std::uint32_t kTransposePixels = 4;
+
+gpu::SpecConstants transpose_constants(const Layer& l, TensorShape in, bool uniform) {
+  gpu::SpecConstants c;
+  c.add(l.kernel).add(l.stride).add(2u).add(l.relu ? 1u : 0u).add(kTransposePixels);
+  if (uniform) c.add(in.c * l.kernel * l.kernel * 2);
+  return c;
+}
+
+}  // namespace
+
+ConvTranspose::ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out)
+    : stride_(layer.stride),
+      block_bytes_(std::size_t{in.c} * layer.kernel * layer.kernel * 8 * 4 <= ctx.limits().maxUniformBufferRange
+                       ? uniform_stride(ctx, in.c * layer.kernel * layer.kernel * 2)
+                       : 0),
+      kernel_(ctx, block_bytes_ ? "cnn/conv_transpose_uniform" : "cnn/conv_transpose",
+              block_bytes_ ? sizeof(shader::ConvBlockParams) : sizeof(shader::ConvParams),
+              {gpu::linear_workgroup(ctx).x, 1, 1}, transpose_constants(layer, in, block_bytes_ != 0)) {
+  if (layer.op != LayerOp::conv_transpose)
+    throw std::invalid_argument("cnn/conv_transpose: layer '" + layer.name + "' is not a transposed conv");
+  auto packed = pack_weights(layer.weights, out.c, in.c, layer.kernel, 8, true);
+  if (block_bytes_) packed = pack_uniform(packed, std::size_t{in.c} * layer.kernel * layer.kernel * 8, block_bytes_ / 4);
+  weights_ = upload_floats(ctx, packed, layer.name + " weights");
+  bias_ = upload_floats(ctx, pack_bias(layer.bias, 8), layer.name + " bias");
+  params_ = {in.c, in.h, in.w, layer.pad, out.c, out.h, out.w, div_up(out.c, 8)};
+}
+
+void ConvTranspose::record(gpu::CommandStream& s, TensorView in, TensorView out) const {
+  check_view(in, std::size_t{params_.in_c} * params_.in_h * params_.in_w, "conv_transpose input");
+  check_view(out, std::size_t{params_.out_c} * params_.out_h * params_.out_w, "conv_transpose output");
+  const std::size_t blocks = div_up(div_up(params_.out_w, stride_), kTransposePixels);
+  const std::uint32_t groups = div_up(blocks * stride_ * params_.out_h, kernel_.workgroup().x);
+  if (!block_bytes_) {
+    const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_), gpu::reads(bias_), out.write()};
+    s.dispatch(kernel_, uses, &params_, sizeof(params_), {groups, params_.oc_blocks, 1});
+    return;
+  }
+  for (std::uint32_t b = 0; b < params_.oc_blocks; ++b) {
+    const shader::ConvBlockParams push{params_, b, 0u, 0u, 0u};
+    const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_, b * block_bytes_, block_bytes_), gpu::reads(bias_),
+                                   out.write()};
+    s.dispatch(kernel_, uses, &push, sizeof(push), {groups, 1, 1});
+  }
+}
+
+std::vector<float> conv_transpose_cpu(std::span<const float> in, TensorShape is, const Layer& l, TensorShape os) {
+  // Scatter form (the definition), independent of the kernel's gather.
+  std::vector<double> acc(os.count());
+  for (std::uint32_t o = 0; o < os.c; ++o)
+    for (std::size_t p = 0; p < std::size_t{os.h} * os.w; ++p) acc[o * std::size_t{os.h} * os.w + p] = l.bias[o];
+  const int k = int(l.kernel);
+  for (std::uint32_t i = 0; i < is.c; ++i)
+    for (std::uint32_t y = 0; y < is.h; ++y)
+      for (std::uint32_t x = 0; x < is.w; ++x) {
+        const double v = in[(std::size_t{i} * is.h + y) * is.w + x];
+        for (std::uint32_t o = 0; o < os.c; ++o)
+          for (int ky = 0; ky < k; ++ky) {
+            const int oy = int(y * l.stride) - int(l.pad) + ky;
+            if (oy < 0 || oy >= int(os.h)) continue;
+            for (int kx = 0; kx < k; ++kx) {
+              const int ox = int(x * l.stride) - int(l.pad) + kx;
+              if (ox < 0 || ox >= int(os.w)) continue;
+              acc[(std::size_t{o} * os.h + oy) * os.w + ox] +=
+                  v * l.weights[((std::size_t{i} * os.c + o) * k + ky) * k + kx];
+            }
+          }
+      }
+  std::vector<float> out(acc.size());
+  for (std::size_t j = 0; j < acc.size(); ++j) out[j] = float(l.relu ? std::max(acc[j], 0.0) : acc[j]);
+  return out;
+}
+
+}  // namespace semap::cnn

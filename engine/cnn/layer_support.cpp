@@ -1,0 +1,57 @@
+#include "cnn/layer_support.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace semap::cnn {
+
+void check_view(const TensorView& v, std::size_t floats, const char* what) {
+  if (!v.buffer) throw std::invalid_argument(std::string("cnn: ") + what + " has no buffer");
+  v.buffer->check_range(v.offset, floats * 4, what);
+  if (v.bytes && v.bytes < floats * 4) throw std::invalid_argument(std::string("cnn: ") + what + " view too small");
+}
+
+gpu::TypedBuffer<float> upload_floats(gpu::Context& ctx, const std::vector<float>& values, std::string name) {
+  gpu::TypedBuffer<float> b(ctx, values.size(), std::move(name));
+  b.upload(values);
+  return b;
+}
+
+TensorView whole(gpu::Buffer& b) { return {&b, 0, b.bytes()}; }
+
+std::vector<float> pack_weights(std::span<const float> w, std::uint32_t oc, std::uint32_t ic, std::uint32_t k,
+                                std::uint32_t block, bool transposed) {
+  const std::uint32_t blocks = div_up(oc, block);
+  const std::size_t kk = std::size_t{k} * k;
+  if (w.size() != std::size_t{oc} * ic * kk) throw std::invalid_argument("cnn: weight count does not match the shape");
+  std::vector<float> packed(std::size_t{blocks} * ic * kk * block, 0.0f);
+  for (std::uint32_t o = 0; o < oc; ++o)
+    for (std::uint32_t i = 0; i < ic; ++i)
+      for (std::size_t t = 0; t < kk; ++t) {
+        const std::size_t src = transposed ? (std::size_t{i} * oc + o) * kk + t : (std::size_t{o} * ic + i) * kk + t;
+        const std::size_t dst = ((std::size_t{o / block} * ic + i) * kk + t) * block + o % block;
+        packed[dst] = w[src];
+      }
+  return packed;
+}
+
+std::vector<float> pack_bias(std::span<const float> b, std::uint32_t block) {
+  std::vector<float> packed(std::size_t{div_up(b.size(), block)} * block, 0.0f);
+  std::copy(b.begin(), b.end(), packed.begin());
+  return packed;
+}
+
+std::vector<float> pack_uniform(const std::vector<float>& packed, std::size_t block_floats, std::size_t stride_floats) {
+  const std::size_t blocks = packed.size() / block_floats;
+  std::vector<float> out(blocks * stride_floats, 0.0f);
+  for (std::size_t b = 0; b < blocks; ++b)
+    std::copy_n(packed.begin() + std::ptrdiff_t(b * block_floats), block_floats, out.begin() + std::ptrdiff_t(b * stride_floats));
+  return out;
+}
+
+std::size_t uniform_stride(const gpu::Context& ctx, std::uint32_t vecs) {
+  const std::size_t a = std::max<std::size_t>(16, ctx.limits().minUniformBufferOffsetAlignment);
+  return (std::size_t{vecs} * 16 + a - 1) / a * a;
+}
+
+}  // namespace semap::cnn

@@ -1,0 +1,27 @@
+// cnn/max_pool and its CPU reference.
+#pragma once
+
+#include "cnn/cnn_params.hpp"
+#include "cnn/layer_support.hpp"
+#include "cnn/model.hpp"
+#include "gpu/command_stream.hpp"
+
+#include <span>
+#include <vector>
+
+namespace semap::cnn {
+
+class MaxPool {
+public:
+  MaxPool(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out);
+  void record(gpu::CommandStream& s, TensorView in, TensorView out) const;
+
+private:
+  shader::PoolParams params_{};
+  gpu::TypedKernel<shader::PoolParams> kernel_;
+};
+
+std::vector<float> max_pool_cpu(std::span<const float> in, TensorShape in_shape, const Layer& layer,
+                                TensorShape out_shape);
+
+}  // namespace semap::cnn
