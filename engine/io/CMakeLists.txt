@@ -6,9 +6,15 @@ target_sources(semap PRIVATE
   open_source.cpp
   openni_source.cpp
   prefetch_source.cpp
+  synth_geometry.cpp
   synth_noise.cpp
+  synth_palette.cpp
   synth_raycast.cpp
   synth_render.cpp
+  synth_room.cpp
+  synth_room_furniture.cpp
+  synth_room_objects.cpp
+  synth_room_shell.cpp
   synth_scene.cpp
   synth_source.cpp
   synth_trajectory.cpp
