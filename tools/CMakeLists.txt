@@ -1,8 +1,10 @@
-# How semap's programs (the CLI, the tests, the benchmarks) turn the environment into the
-# engine's configuration; the engine itself reads none.
-add_library(semap_tool_options STATIC options/environment.cpp)
+# How semap's programs (the CLI, the tests, the benchmarks) read their options: command lines,
+# configuration files and the environment, turned into the engine's configuration structs (the
+# engine itself reads none of them).
+find_package(nlohmann_json 3 REQUIRED)
+add_library(semap_tool_options STATIC options/args.cpp options/config_file.cpp options/environment.cpp)
 target_include_directories(semap_tool_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(semap_tool_options PUBLIC semap)
+target_link_libraries(semap_tool_options PUBLIC semap PRIVATE nlohmann_json::nlohmann_json)
 semap_target_options(semap_tool_options)
 
 # The `semap` program: every tools/semap/*.cpp is part of it; each sub-command registers itself.
@@ -10,6 +12,5 @@ file(GLOB semap_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/semap/
 add_executable(semap_cli ${semap_cli_sources})
 set_target_properties(semap_cli PROPERTIES OUTPUT_NAME semap RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(semap_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(semap_cli PRIVATE semap semap_tool_options nlohmann_json::nlohmann_json)
 semap_target_options(semap_cli)

@@ -1,10 +1,11 @@
 # What the SLAM benchmark programs share: the sequences (synthetic ones from the tests' analytic
-# scene) and the depth-agreement check, compiled once.
+# scene), the depth-agreement check and their options, compiled once.
 add_library(semap_bench_slam STATIC
+  bench_options.cpp
   sequences.cpp
   depth_agreement.cpp
   ${PROJECT_SOURCE_DIR}/tests/slam/synthetic_scene.cpp)
-target_link_libraries(semap_bench_slam PUBLIC semap)
+target_link_libraries(semap_bench_slam PUBLIC semap semap_tool_options)
 target_include_directories(semap_bench_slam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/slam)
 target_compile_definitions(semap_bench_slam PUBLIC SEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 semap_target_options(semap_bench_slam)

@@ -6,9 +6,12 @@
 // shows up as a large move towards a pose where the two depth images agree much better.
 //
 //   build/benchmarks/bench_gt_pairs [SEQUENCE_DIR] [--from A] [--step S] [--to B]
-//   (default ../shared/data/7scenes-a, pairs (A, A+S), (A, A+2S), ... up to B)
+//   (default ../shared/data/7scenes-a, pairs (A, A+S), (A, A+2S), ... up to B; --help lists the
+//   sequence options it shares with bench_slam)
+#include "bench_options.hpp"
 #include "depth_agreement.hpp"
 #include "gpu/context.hpp"
+#include "options/args.hpp"
 #include "options/environment.hpp"
 #include "sequences.hpp"
 #include "slam/preprocess.hpp"
@@ -20,6 +23,7 @@
 #include <cstring>
 #include <iostream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -28,22 +32,22 @@ using namespace semap;
 double degrees(const Eigen::Isometry3d& p) { return Eigen::AngleAxisd(p.linear()).angle() * 180.0 / M_PI; }
 
 int run(int argc, char** argv) {
-  std::filesystem::path dir = std::filesystem::path(SEMAP_SOURCE_DIR) / ".." / "shared" / "data" / "7scenes-a";
-  std::size_t from = 0, step = 10, to = 150;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const auto value = [&]() -> std::size_t {
-      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a frame number");
-      return std::stoul(argv[++i]);
-    };
-    if (arg == "--from") from = value();
-    else if (arg == "--step") step = value();
-    else if (arg == "--to") to = value();
-    else if (arg.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + arg);
-    else dir = arg;
+  const std::vector<std::string> arguments(argv + 1, argv + argc);
+  cli::Args args("bench_gt_pairs", "[SEQUENCE_DIR] [--from A] [--step S] [--to B] [OPTIONS]", arguments, "");
+  const bench::SequenceOptions sequence = bench::read_sequence_options(args);
+  constexpr long kMany = 1L << 30;
+  const auto from = std::size_t(args.integer("from", 0, "frame a of every pair", 0, kMany));
+  const auto step = std::size_t(args.integer("step", 10, "frames between the b of successive pairs", 1, kMany));
+  const auto to = std::size_t(args.integer("to", 150, "last frame b", 0, kMany));
+  const std::filesystem::path dir = args.positional("SEQUENCE_DIR", "TUM-layout folder (default ../shared/data/7scenes-a)")
+                                        .value_or((std::filesystem::path(SEMAP_SOURCE_DIR) / ".." / "shared" / "data" / "7scenes-a").string());
+  if (args.help_requested()) {
+    std::cout << args.help();
+    return 0;
   }
-  if (step == 0 || to <= from) throw std::invalid_argument("need --step > 0 and --to > --from");
-  const auto seq = bench::open_tum_layout(dir, to + 1);
+  args.finish();
+  if (to <= from) throw std::invalid_argument("need --to > --from");
+  const auto seq = bench::open_tum_layout(dir, to + 1, sequence);
   if (seq->size() <= to) throw std::invalid_argument(dir.string() + " has only " + std::to_string(seq->size()) + " frames");
 
   gpu::Context ctx{cli::default_context_config()};

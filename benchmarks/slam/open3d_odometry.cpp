@@ -36,7 +36,7 @@ std::shared_ptr<open3d::geometry::RGBDImage> to_rgbd(const BenchFrame& f, const 
 
 }  // namespace
 
-Open3dOdometry open3d_odometry(const Sequence& seq) {
+Open3dOdometry open3d_odometry(const Sequence& seq, bool verbose) {
   Open3dOdometry out;
   if (seq.size() == 0) return out;
   const open3d::camera::PinholeCameraIntrinsic intrinsic(int(seq.image_size.width), int(seq.image_size.height),
@@ -47,7 +47,6 @@ Open3dOdometry open3d_odometry(const Sequence& seq) {
   // Open3D warns on every pair it cannot register; failures are counted here instead.
   const auto verbosity = open3d::utility::GetVerbosityLevel();
   open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
-  const bool verbose = std::getenv("SEMAP_BENCH_VERBOSE") != nullptr;
 
   BenchFrame f = seq.frame(0);
   // The estimate starts where the ground truth does, so its positions are directly comparable

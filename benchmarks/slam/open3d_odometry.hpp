@@ -20,6 +20,7 @@ struct Open3dOdometry {
   int threads = 0;                    // OpenMP threads Open3D ran with (OMP_NUM_THREADS)
 };
 
-Open3dOdometry open3d_odometry(const Sequence& seq);
+// `verbose`: one line per pair on stderr.
+Open3dOdometry open3d_odometry(const Sequence& seq, bool verbose = false);
 
 }  // namespace semap::bench

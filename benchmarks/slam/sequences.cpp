@@ -37,7 +37,7 @@ std::vector<std::pair<double, std::string>> read_list(const std::filesystem::pat
 
 class TumLayout final : public Sequence {
 public:
-  TumLayout(const std::filesystem::path& dir, std::size_t max_frames) : dir_(dir) {
+  TumLayout(const std::filesystem::path& dir, std::size_t max_frames, const SequenceOptions& options) : dir_(dir) {
     name = dir.filename().string();
     rgb_ = read_list(dir / "rgb.txt");
     depth_ = read_list(dir / "depth.txt");
@@ -63,13 +63,12 @@ public:
       if (s >> key >> v) cam[key] = v;
     }
     full_ = {static_cast<std::uint32_t>(cam.at("width")), static_cast<std::uint32_t>(cam.at("height"))};
-    // SEMAP_BENCH_FULL_RES=1 tracks and fuses at the recorded size instead of 320x240.
-    if (const char* e = std::getenv("SEMAP_BENCH_FULL_RES"); e && std::string(e) == "1") image_size = full_;
+    if (options.full_res) image_size = full_;
     scale_ = cam.count("depth_scale") ? cam.at("depth_scale") : 5000.0;
     const double f = double(image_size.width) / full_.width;
-    // Calibration probes: SEMAP_BENCH_FOCAL_SCALE multiplies the focal lengths, SEMAP_BENCH_DEPTH_SCALE the depths.
-    const double focal = std::getenv("SEMAP_BENCH_FOCAL_SCALE") ? std::stod(std::getenv("SEMAP_BENCH_FOCAL_SCALE")) : 1.0;
-    if (const char* e = std::getenv("SEMAP_BENCH_DEPTH_SCALE")) scale_ /= std::stod(e);
+    // Calibration probes (both 1 unless asked for).
+    const double focal = options.focal_scale;
+    scale_ /= options.depth_scale;
     cam.at("fx") *= focal;
     cam.at("fy") *= focal;
     intrinsics = glm::vec4(cam.at("fx") * f, cam.at("fy") * f, (cam.at("cx") + 0.5) * f - 0.5, (cam.at("cy") + 0.5) * f - 0.5);
@@ -114,7 +113,7 @@ private:
 
 class SyntheticHandheld final : public Sequence {
 public:
-  SyntheticHandheld(std::size_t frames, std::uint32_t seed) : frames_(frames), seed_(seed) {
+  SyntheticHandheld(std::size_t frames, std::uint32_t seed, bool noise) : frames_(frames), seed_(seed), noise_(noise) {
     name = "synthetic-handheld";
     intrinsics = glm::vec4(262.5f, 262.5f, 159.5f, 119.5f);
   }
@@ -136,9 +135,8 @@ public:
     std::mt19937 rng(seed_ * 7919u + static_cast<std::uint32_t>(i));
     std::normal_distribution<float> n01(0.0f, 1.0f);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    const bool noise = !std::getenv("SEMAP_BENCH_NO_NOISE");
     for (auto& d : s.depth) {
-      if (d <= 0.0f || !noise) continue;
+      if (d <= 0.0f || !noise_) continue;
       const float sigma = 0.0012f + 0.0019f * (d - 0.4f) * (d - 0.4f);
       d = u(rng) < 0.02f ? 0.0f : d + sigma * n01(rng);
     }
@@ -153,6 +151,7 @@ public:
 private:
   std::size_t frames_;
   std::uint32_t seed_;
+  bool noise_;
 };
 
 // A project room (engine/io synth: furniture, materials, the Kinect-like noise model with 2x2
@@ -195,12 +194,13 @@ std::unique_ptr<Sequence> synthetic_room(std::size_t frames, std::uint64_t seed)
   return std::make_unique<SynthRoom>(frames, seed);
 }
 
-std::unique_ptr<Sequence> open_tum_layout(const std::filesystem::path& dir, std::size_t max_frames) {
-  return std::make_unique<TumLayout>(dir, max_frames);
+std::unique_ptr<Sequence> open_tum_layout(const std::filesystem::path& dir, std::size_t max_frames,
+                                          const SequenceOptions& options) {
+  return std::make_unique<TumLayout>(dir, max_frames, options);
 }
 
-std::unique_ptr<Sequence> synthetic_handheld(std::size_t frames, std::uint32_t seed) {
-  return std::make_unique<SyntheticHandheld>(frames, seed);
+std::unique_ptr<Sequence> synthetic_handheld(std::size_t frames, const SequenceOptions& options, std::uint32_t seed) {
+  return std::make_unique<SyntheticHandheld>(frames, seed, options.noise);
 }
 
 }  // namespace semap::bench

@@ -25,6 +25,15 @@ struct BenchFrame {
   std::optional<Eigen::Isometry3d> gt; // camera-to-world
 };
 
+// How the sequences are read: settings for exploring a sequence's calibration and noise, all off
+// by default (the published figures use the defaults).
+struct SequenceOptions {
+  bool full_res = false;     // TUM layout: track and fuse at the recorded size instead of 320x240
+  double focal_scale = 1.0;  // TUM layout: multiplies the focal lengths
+  double depth_scale = 1.0;  // TUM layout: multiplies the depths
+  bool noise = true;         // synthetic handheld: the depth noise and dropouts below
+};
+
 class Sequence {
 public:
   virtual ~Sequence() = default;
@@ -36,9 +45,11 @@ public:
 };
 
 // TUM layout at `dir`, resampled to 320×240 (depth as engine/io halves it, colour area), first `max_frames`.
-std::unique_ptr<Sequence> open_tum_layout(const std::filesystem::path& dir, std::size_t max_frames);
+std::unique_ptr<Sequence> open_tum_layout(const std::filesystem::path& dir, std::size_t max_frames,
+                                          const SequenceOptions& options = {});
 // Analytic room, handheld-like motion, axial noise σ(z) = 0.0012 + 0.0019 (z - 0.4)² and 2% dropouts.
-std::unique_ptr<Sequence> synthetic_handheld(std::size_t frames, std::uint32_t seed = 1);
+std::unique_ptr<Sequence> synthetic_handheld(std::size_t frames, const SequenceOptions& options = {},
+                                             std::uint32_t seed = 1);
 
 // A project synthetic room (engine/io synth, seed `seed`) with its Kinect-like noise model.
 std::unique_ptr<Sequence> synthetic_room(std::size_t frames, std::uint64_t seed);

@@ -2,13 +2,16 @@
 // on the synthetic handheld sequence and on ../shared/data/7scenes-a, with Open3D's RGB-D
 // odometry chained frame to frame on the same frames for comparison when it was found at
 // configure time. Each sequence is one Google Benchmark run (one iteration) whose counters are
-// the figures; SEMAP_BENCH_FRAMES limits the frames, SEMAP_BENCH_JSON names a file for them,
-// SEMAP_BENCH_OPEN3D=0 leaves Open3D out and SEMAP_BENCH_OPEN3D=only runs Open3D alone (a quick
-// look at the reference without the minutes our loop takes on lavapipe). Open3D runs on OpenMP:
-// on a shared or small machine set OMP_NUM_THREADS=1 for its timing (see open3d_odometry.cpp).
+// the figures; --frames limits the frames, --json names a file for them, --open3d=off leaves
+// Open3D out and --open3d=only runs Open3D alone (a quick look at the reference without the
+// minutes our loop takes on lavapipe); `bench_slam --help` lists the SLAM settings it takes
+// (bench_options.hpp). Open3D runs on OpenMP: on a shared or small machine set
+// OMP_NUM_THREADS=1 for its timing (see open3d_odometry.cpp).
+#include "bench_options.hpp"
 #include "depth_agreement.hpp"
 #include "export/trajectory.hpp"
 #include "gpu/context.hpp"
+#include "options/args.hpp"
 #include "options/environment.hpp"
 #include "sequences.hpp"
 #include "slam/dense_slam.hpp"
@@ -35,10 +38,12 @@ std::filesystem::path data_dir() {
   return std::filesystem::path(SEMAP_SOURCE_DIR) / ".." / "shared" / "data";
 }
 
-std::size_t frame_limit(std::size_t fallback) {
-  if (const char* e = std::getenv("SEMAP_BENCH_FRAMES"); e && *e) return std::stoul(e);
-  return fallback;
+SlamBenchOptions& options() {
+  static SlamBenchOptions o;
+  return o;
 }
+
+std::size_t frame_limit(std::size_t fallback) { return options().frames ? options().frames : fallback; }
 
 gpu::Context& context() {
   static gpu::Context ctx{cli::default_context_config()};
@@ -50,34 +55,10 @@ std::map<std::string, std::map<std::string, double>>& figures() {
   return f;
 }
 
-double env_or(const char* name, double fallback) {
-  const char* e = std::getenv(name);
-  return e && *e ? std::stod(e) : fallback;
-}
-
-// Overrides for exploring the configuration (SEMAP_SLAM_<KNOB>); the defaults are the figures'.
-void tune(slam::SlamConfig& c) {
-  c.map.cleanup_interval = std::uint32_t(env_or("SEMAP_SLAM_CLEANUP", c.map.cleanup_interval));
-  c.track_min_conf = float(env_or("SEMAP_SLAM_TRACK_MIN_CONF", c.track_min_conf));
-  c.constant_velocity = env_or("SEMAP_SLAM_CV", 1) != 0;
-  c.preprocess.bilateral = env_or("SEMAP_SLAM_BILATERAL", 1) != 0;
-  c.render_footprint_px = float(env_or("SEMAP_SLAM_FOOTPRINT", c.render_footprint_px));
-  c.model_blend_rel = float(env_or("SEMAP_SLAM_BLEND", c.model_blend_rel));
-  c.tracker.rgb_weight = float(env_or("SEMAP_SLAM_RGB_WEIGHT", c.tracker.rgb_weight));
-  c.tracker.huber_m = float(env_or("SEMAP_SLAM_HUBER", c.tracker.huber_m));
-  c.tracker.max_dist_m = float(env_or("SEMAP_SLAM_MAX_DIST", c.tracker.max_dist_m));
-  c.map.min_normal_cos = float(env_or("SEMAP_SLAM_FUSE_NORMAL_COS", c.map.min_normal_cos));
-  c.map.depth_diff_rel = float(env_or("SEMAP_SLAM_FUSE_DEPTH_REL", c.map.depth_diff_rel));
-  c.map.coarsen_ratio = float(env_or("SEMAP_SLAM_COARSEN", c.map.coarsen_ratio));
-  c.map.max_unseen = std::uint32_t(env_or("SEMAP_SLAM_MAX_UNSEEN", c.map.max_unseen));
-  for (int l = 0; l < 3; ++l)
-    c.tracker.iterations[l] = int(env_or(("SEMAP_SLAM_ITERS" + std::to_string(l)).c_str(), c.tracker.iterations[l]));
-}
-
 #ifdef SEMAP_BENCH_OPEN3D
 // Evaluated exactly as ours (exporter::evaluate: TUM association, rigid Umeyama, RPE step 1).
 exporter::Trajectory run_open3d(benchmark::State& state, const Sequence& seq) {
-  const auto o = open3d_odometry(seq);
+  const auto o = open3d_odometry(seq, options().verbose);
   const auto e = exporter::evaluate(o.ground_truth, o.estimate);
   auto& fig = figures()[seq.name];
   fig["frames"] = double(seq.size());
@@ -97,10 +78,10 @@ exporter::Trajectory run_open3d(benchmark::State& state, const Sequence& seq) {
 #endif
 
 // Depth agreement (depth_agreement.hpp) of each trajectory at gaps of 10, 30 and 60 frames,
-// every 10th pair; SEMAP_BENCH_AGREEMENT=0 leaves it out.
+// every 10th pair; --no-agreement leaves it out.
 void report_agreement(benchmark::State& state, const Sequence& seq,
                       const std::map<std::string, const exporter::Trajectory*>& trajectories) {
-  if (env_or("SEMAP_BENCH_AGREEMENT", 1) == 0) return;
+  if (!options().agreement) return;
   auto& fig = figures()[seq.name];
   for (const std::size_t gap : {10, 30, 60})
     for (const auto& [who, trajectory] : trajectories) {
@@ -115,17 +96,14 @@ void report_agreement(benchmark::State& state, const Sequence& seq,
 }
 
 void run_sequence(benchmark::State& state, const Sequence& seq) {
-  // SEMAP_BENCH_OPEN3D: unset (or anything else) = both, "0" = ours only, "only" = Open3D only.
-  const char* mode_env = std::getenv("SEMAP_BENCH_OPEN3D");
-  const std::string mode = mode_env ? mode_env : "";
+  const SlamBenchOptions& o = options();
   for (auto _ : state) {
     exporter::Trajectory open3d;
 #ifdef SEMAP_BENCH_OPEN3D
-    if (mode != "0") open3d = run_open3d(state, seq);
+    if (o.open3d != Open3dMode::off) open3d = run_open3d(state, seq);
 #endif
-    if (mode == "only") continue;
-    slam::SlamConfig config;
-    tune(config);
+    if (o.open3d == Open3dMode::only) continue;
+    const slam::SlamConfig config = o.slam;
     const auto first = seq.frame(0);
     slam::DenseSlam slam(context(), seq.image_size, seq.intrinsics, config,
                          first.gt.value_or(Eigen::Isometry3d::Identity()));
@@ -135,7 +113,7 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
     for (std::size_t i = 0; i < seq.size(); ++i) {
       const auto f = i == 0 ? first : seq.frame(i);
       const auto t0 = std::chrono::steady_clock::now();
-      const bool gt_map = std::getenv("SEMAP_BENCH_GT_MAP") != nullptr && i < std::size_t(env_or("SEMAP_BENCH_GT_MAP", 0));
+      const bool gt_map = i < o.gt_map_frames;
       const auto r = slam.process(f.depth, f.rgba, gt_map ? f.gt : std::nullopt);
       const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (i >= config.warmup_frames) {
@@ -143,7 +121,7 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
         ++timed;
       }
       est.push_back({f.timestamp, r.pose});
-      if (std::getenv("SEMAP_BENCH_MODEL_CHECK")) {
+      if (o.model_check) {
         const auto mv = slam.model().vertices.download();
         double sum = 0, worst = 0;
         std::vector<double> all;
@@ -157,7 +135,7 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
         std::sort(all.begin(), all.end());
         std::cerr << "model " << i << " median dz " << all[all.size() / 2] << " p90 " << all[all.size() * 9 / 10] << " mean dz " << sum / n << " max " << worst << " holes " << holes << "\n";
       }
-      if (std::getenv("SEMAP_BENCH_VERBOSE"))
+      if (o.verbose)
         std::cerr << seq.name << " " << i << (r.tracked ? " ok " : " FAIL ") << r.tracking.failure << " inl "
                   << r.tracking.inlier_ratio << " rms " << r.tracking.rms_m << " cond " << r.tracking.condition
                   << " it " << r.tracking.iterations << " surfels " << slam.map().counts().surfels << " err "
@@ -190,8 +168,25 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
 
 int main(int argc, char** argv) {
   using namespace semap::bench;
-  benchmark::Initialize(&argc, argv);
-  static auto synthetic = synthetic_handheld(frame_limit(300));
+  // Ours first, then Google Benchmark's --benchmark_* flags.
+  auto split = split_arguments(argc, argv);
+  try {
+    semap::cli::Args args("bench_slam", "[OPTIONS] [--config FILE] [--benchmark_filter=REGEX ...]", split.ours, "");
+    options() = read_slam_bench_options(args);
+    if (args.help_requested()) {
+      std::cout << args.help() << "Google Benchmark's --benchmark_* flags are passed on to it.\n";
+      return 0;
+    }
+    args.finish();
+  } catch (const semap::cli::UsageError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+  int benchmark_argc = int(split.benchmark.size());
+  benchmark::Initialize(&benchmark_argc, split.benchmark.data());
+  if (benchmark::ReportUnrecognizedArguments(benchmark_argc, split.benchmark.data())) return 2;
+  const SequenceOptions& sequence = options().sequence;
+  static auto synthetic = synthetic_handheld(frame_limit(300), sequence);
   benchmark::RegisterBenchmark("slam/synthetic-handheld", [](benchmark::State& s) { run_sequence(s, *synthetic); })
       ->Iterations(1)->Unit(benchmark::kSecond);
   static auto room = synthetic_room(frame_limit(300), 101);
@@ -200,7 +195,7 @@ int main(int argc, char** argv) {
   const auto scenes = data_dir() / "7scenes-a";
   static std::unique_ptr<Sequence> seven;
   if (std::filesystem::is_directory(scenes)) {
-    seven = open_tum_layout(scenes, frame_limit(600));
+    seven = open_tum_layout(scenes, frame_limit(600), sequence);
     benchmark::RegisterBenchmark("slam/7scenes-a", [](benchmark::State& s) { run_sequence(s, *seven); })
         ->Iterations(1)->Unit(benchmark::kSecond);
   } else {
@@ -211,8 +206,8 @@ int main(int argc, char** argv) {
   std::cout << "device: " << context().info().name << "\n";
   std::ostream* out = &std::cout;
   std::ofstream file;
-  if (const char* j = std::getenv("SEMAP_BENCH_JSON"); j && *j) {
-    file.open(j);
+  if (options().json) {
+    file.open(*options().json);
     out = &file;
   }
   *out << "{\n  \"device\": \"" << context().info().name << "\"";

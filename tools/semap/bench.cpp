@@ -3,7 +3,7 @@
 // Prints the median GPU ms per stage (the rows of the paper's Table 3 first) and frames per
 // second after the warm-up; --json FILE writes them with the stats.json keys.
 #include "export/stats_json.hpp"
-#include "semap/args.hpp"
+#include "options/args.hpp"
 #include "semap/command.hpp"
 #include "semap/session.hpp"
 

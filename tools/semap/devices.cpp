@@ -1,7 +1,7 @@
 // `semap devices`: the Vulkan devices, the one semap would choose, and what semap uses of it.
 #include "gpu/context.hpp"
+#include "options/args.hpp"
 #include "options/environment.hpp"
-#include "semap/args.hpp"
 #include "semap/command.hpp"
 
 #include <iomanip>

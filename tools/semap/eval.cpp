@@ -5,9 +5,9 @@
 // coverage; --results DIR writes the whole results folder (as `semap run`), --json FILE only
 // stats.json's figures.
 #include "export/stats_json.hpp"
+#include "options/args.hpp"
 #include "pipeline/evaluation.hpp"
 #include "pipeline/results.hpp"
-#include "semap/args.hpp"
 #include "semap/command.hpp"
 #include "semap/session.hpp"
 

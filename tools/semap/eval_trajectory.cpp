@@ -1,7 +1,7 @@
 // `semap eval-trajectory --gt groundtruth.txt --est trajectory.txt [--json FILE]`: ATE RMSE after a
 // rigid Horn/Umeyama alignment and RPE, timestamps associated as the TUM tools do.
 #include "export/trajectory.hpp"
-#include "semap/args.hpp"
+#include "options/args.hpp"
 #include "semap/command.hpp"
 
 #include <fstream>

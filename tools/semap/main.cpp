@@ -1,5 +1,5 @@
 // semap: dense semantic mapping from RGB-D on Vulkan. One program, one sub-command per task.
-#include "semap/args.hpp"
+#include "options/args.hpp"
 #include "semap/command.hpp"
 
 #include <algorithm>

@@ -3,10 +3,10 @@
 // frame) over a sequence, writing the labelled map, pictures, trajectory and stats.json into a
 // results folder (pipeline/results.hpp lists the files). Without arguments it maps the embedded
 // default: a synthetic room rendered on the fly.
+#include "options/args.hpp"
 #include "pipeline/frame_log.hpp"
 #include "pipeline/map_views.hpp"
 #include "pipeline/results.hpp"
-#include "semap/args.hpp"
 #include "semap/command.hpp"
 #include "semap/session.hpp"
 

@@ -7,9 +7,9 @@
 #include "gpu/stage_statistics.hpp"
 #include "io/classes.hpp"
 #include "io/frame_source.hpp"
+#include "options/args.hpp"
 #include "options/environment.hpp"
 #include "semantic/semantic_metrics.hpp"
-#include "semap/args.hpp"
 #include "semap/command.hpp"
 
 #include <opencv2/imgcodecs.hpp>

@@ -4,8 +4,8 @@
 // its outputs (also after a stop).
 #pragma once
 
+#include "options/args.hpp"
 #include "pipeline/runner.hpp"
-#include "semap/args.hpp"
 #include "semap/progress.hpp"
 
 #include <filesystem>

@@ -2,7 +2,7 @@
 // contact sheets of any source.
 #include "io/contact_sheet.hpp"
 #include "io/synth_source.hpp"
-#include "semap/args.hpp"
+#include "options/args.hpp"
 #include "semap/command.hpp"
 
 #include <chrono>

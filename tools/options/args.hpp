@@ -20,9 +20,11 @@ struct UsageError : std::runtime_error {
 
 class Args {
 public:
-  Args(std::string command, std::string usage, std::span<const std::string> argv);
+  // `program` names the executable in help and errors ("semap" for the CLI's commands, empty
+  // for a program of its own such as a benchmark, whose `command` is then its name).
+  Args(std::string command, std::string usage, std::span<const std::string> argv, std::string program = "semap");
 
-  // Values for options not on the command line, from a config file (semap/config_file.hpp).
+  // Values for options not on the command line, from a config file (options/config_file.hpp).
   // Declare --config and call this before declaring the options it may set.
   void load_config(const std::filesystem::path& file);
 
@@ -60,8 +62,9 @@ private:
   std::optional<std::string> take(const std::string& name);
   ConfigValue* config_value(const std::string& name);
   std::string where(const std::string& name) const;  // "--name" or "'name' in FILE:LINE"
+  std::string invocation() const;  // "semap run", or "bench_slam" for a program of its own
 
-  std::string command_, usage_;
+  std::string command_, usage_, program_;
   std::vector<std::pair<std::string, std::optional<std::string>>> options_;  // name, value
   std::vector<bool> with_equals_;  // the value was given as --name=value
   std::vector<bool> used_;

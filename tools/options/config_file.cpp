@@ -1,6 +1,6 @@
-#include "semap/config_file.hpp"
+#include "options/config_file.hpp"
 
-#include "semap/args.hpp"
+#include "options/args.hpp"
 
 #include <nlohmann/json.hpp>
 

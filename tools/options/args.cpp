@@ -1,6 +1,6 @@
-#include "semap/args.hpp"
+#include "options/args.hpp"
 
-#include "semap/config_file.hpp"
+#include "options/config_file.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -9,8 +9,8 @@
 
 namespace semap::cli {
 
-Args::Args(std::string command, std::string usage, std::span<const std::string> argv)
-    : command_(std::move(command)), usage_(std::move(usage)) {
+Args::Args(std::string command, std::string usage, std::span<const std::string> argv, std::string program)
+    : command_(std::move(command)), usage_(std::move(usage)), program_(std::move(program)) {
   for (std::size_t i = 0; i < argv.size(); ++i) {
     const std::string& a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -181,13 +181,15 @@ std::optional<std::string> Args::positional(const std::string& name, const std::
     c->used = true;
     return c->value;
   }
-  if (required && !help_) throw UsageError(command_ + ": missing " + name + " (see semap " + command_ + " --help)");
+  if (required && !help_) throw UsageError(command_ + ": missing " + name + " (see " + invocation() + " --help)");
   return std::nullopt;
 }
 
+std::string Args::invocation() const { return program_.empty() ? command_ : program_ + " " + command_; }
+
 std::string Args::help() const {
   std::ostringstream out;
-  out << "usage: semap " << command_ << " " << usage_ << "\n";
+  out << "usage: " << invocation() << " " << usage_ << "\n";
   for (const auto& d : declared_) {
     out << "  " << (d.is_positional ? d.name : "--" + d.name + (d.is_flag ? "" : d.value_optional ? " [VALUE]" : " VALUE"));
     out << "\n      " << d.help;
@@ -199,12 +201,12 @@ std::string Args::help() const {
 
 void Args::finish() const {
   for (std::size_t i = 0; i < options_.size(); ++i)
-    if (!used_[i]) throw UsageError(command_ + ": unknown option --" + options_[i].first + " (see semap " + command_ + " --help)");
+    if (!used_[i]) throw UsageError(command_ + ": unknown option --" + options_[i].first + " (see " + invocation() + " --help)");
   for (const auto& c : config_)
     if (!c.used)
       throw UsageError(command_ + ": unknown key '" + c.key + "' in config " + config_file_ +
-                       (c.line ? ":" + std::to_string(c.line) : "") + " (the keys are the options of semap " +
-                       command_ + " --help)");
+                       (c.line ? ":" + std::to_string(c.line) : "") + " (the keys are the options of " +
+                       invocation() + " --help)");
   if (positional_used_ < positionals_.size())
     throw UsageError(command_ + ": unexpected argument '" + positionals_[positional_used_] + "'");
 }

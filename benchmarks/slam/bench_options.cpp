@@ -1,0 +1,86 @@
+#include "bench_options.hpp"
+
+#include "options/args.hpp"
+
+#include <limits>
+
+namespace semap::bench {
+namespace {
+
+constexpr long kMany = std::numeric_limits<int>::max();
+
+}  // namespace
+
+SplitArguments split_arguments(int argc, char** argv) {
+  SplitArguments out;
+  out.benchmark.push_back(argv[0]);
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]).rfind("--benchmark_", 0) == 0) out.benchmark.push_back(argv[i]);
+    else out.ours.emplace_back(argv[i]);
+  }
+  return out;
+}
+
+SequenceOptions read_sequence_options(cli::Args& args) {
+  if (const auto config = args.optional_text("config", "read options from this file (JSON or key = value lines)"))
+    args.load_config(*config);
+  SequenceOptions o;
+  o.full_res = args.flag("full-res", "track and fuse TUM-layout sequences at the recorded size instead of 320x240");
+  // Calibration probes: a wrong focal length or depth unit shows up as a scale error that the
+  // ground-truth poses alone cannot fuse away.
+  o.focal_scale = args.real("focal-scale", o.focal_scale, "multiply a TUM-layout sequence's focal lengths", 0.01, 100.0);
+  o.depth_scale = args.real("depth-scale", o.depth_scale, "multiply a TUM-layout sequence's depths", 0.01, 100.0);
+  return o;
+}
+
+slam::SlamConfig read_slam_config(cli::Args& args) {
+  slam::SlamConfig c;
+  c.map.cleanup_interval = std::uint32_t(args.integer("cleanup-interval", long(c.map.cleanup_interval),
+                                                      "frames between surfel-map cleanups", 1, kMany));
+  c.track_min_conf = float(args.real("track-min-conf", c.track_min_conf,
+                                     "confidence a surfel needs to be drawn into the tracking model", 0.0, 1e6));
+  c.constant_velocity = !args.flag("no-constant-velocity", "start tracking at the last pose, not at the extrapolated one");
+  c.preprocess.bilateral = !args.flag("no-bilateral", "leave the bilateral depth filter out");
+  c.render_footprint_px = float(args.real("render-footprint-px", c.render_footprint_px,
+                                          "splat disc radius cap of the tracking model in pixels (0: one pixel each)", 0.0, 64.0));
+  c.model_blend_rel = float(args.real("model-blend-rel", c.model_blend_rel,
+                                      "blend the tracking model's surfels within this fraction of the depth (0: closest only)",
+                                      0.0, 1.0));
+  c.tracker.rgb_weight = float(args.real("rgb-weight", c.tracker.rgb_weight, "weight of the photometric term", 0.0, 1e6));
+  c.tracker.huber_m = float(args.real("huber-m", c.tracker.huber_m, "Huber threshold of the ICP residuals, metres", 0.0, 10.0));
+  c.tracker.max_dist_m = float(args.real("max-dist-m", c.tracker.max_dist_m,
+                                         "largest point distance of an ICP association, metres", 0.0, 10.0));
+  c.map.min_normal_cos = float(args.real("fuse-normal-cos", c.map.min_normal_cos,
+                                         "least normal agreement (cosine) for a pixel to merge into a surfel", -1.0, 1.0));
+  c.map.depth_diff_rel = float(args.real("fuse-depth-rel", c.map.depth_diff_rel,
+                                         "largest relative depth difference for a pixel to merge into a surfel", 0.0, 10.0));
+  c.map.coarsen_ratio = float(args.real("coarsen-ratio", c.map.coarsen_ratio,
+                                        "radius ratio above which a merge only raises the confidence", 0.0, 100.0));
+  c.map.max_unseen = std::uint32_t(args.integer("max-unseen", long(c.map.max_unseen),
+                                                "frames an unstable surfel may go unseen before it is removed", 0, kMany));
+  for (int l = 0; l < 3; ++l)
+    c.tracker.iterations[l] = int(args.integer("iterations" + std::to_string(l), c.tracker.iterations[l],
+                                               "Gauss-Newton iterations at pyramid level " + std::to_string(l), 0, 1000));
+  return c;
+}
+
+SlamBenchOptions read_slam_bench_options(cli::Args& args) {
+  SlamBenchOptions o;
+  o.sequence = read_sequence_options(args);
+  o.sequence.noise = !args.flag("no-noise", "the synthetic handheld sequence without its depth noise and dropouts");
+  o.slam = read_slam_config(args);
+  o.frames = std::size_t(args.integer("frames", 0, "frames of each sequence (0: 300 synthetic, 600 of 7scenes-a)", 0, kMany));
+  if (const auto json = args.optional_text("json", "write the figures to this file instead of stdout")) o.json = *json;
+  const std::string open3d = args.text("open3d", "on", "Open3D's RGB-D odometry beside ours (on), left out (off) or alone (only)");
+  if (open3d == "on") o.open3d = Open3dMode::on;
+  else if (open3d == "off") o.open3d = Open3dMode::off;
+  else if (open3d == "only") o.open3d = Open3dMode::only;
+  else throw cli::UsageError(args.command() + ": --open3d expects on, off or only, got '" + open3d + "'");
+  o.agreement = !args.flag("no-agreement", "leave the depth agreement of the trajectories out");
+  o.gt_map_frames = std::size_t(args.integer("gt-map-frames", 0, "fuse the first N frames at their ground-truth poses", 0, kMany));
+  o.model_check = args.flag("model-check", "per frame: the model's depth against the input depth, on stderr");
+  o.verbose = args.flag("verbose", "per frame: the tracking result and pose errors, on stderr");
+  return o;
+}
+
+}  // namespace semap::bench
