@@ -21,6 +21,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import flops  # noqa: E402
 import lowres_net  # noqa: E402
 import onnx_check  # noqa: E402
+import seeds  # noqa: E402
 
 
 def main(argv=None):
@@ -29,6 +30,7 @@ def main(argv=None):
     p.add_argument("--model", required=True)
     p.add_argument("--metrics", required=True, help="evaluate.py --json output")
     p.add_argument("--dataset-command", required=True)
+    p.add_argument("--manifest", default="", help="make_data.py's manifest.json (rooms, seeds, histogram)")
     p.add_argument("--extra", default="", help="JSON object merged into the card")
     p.add_argument("--out", required=True)
     args = p.parse_args(argv)
@@ -38,9 +40,18 @@ def main(argv=None):
     with open(args.metrics) as fh:
         metrics = json.load(fh)
     targs = ck["args"]
+
+    def flag(k, v):
+        name = "--" + k.replace("_", "-")
+        if isinstance(v, bool):
+            return [name] if v else []
+        if isinstance(v, (list, tuple)):
+            return [f"{name} {x}" for x in v]
+        return [f"{name} {v}"]
+    skip = ("resume", "stop_after", "log_every", "checkpoint_minutes")
     train_cmd = ("/usr/bin/python3 tools/train/train.py " +
-                 " ".join(f"--{k.replace('_', '-')} {v}" for k, v in targs.items()
-                          if v not in ("", None, 0) or k in ("seed",)))
+                 " ".join(x for k, v in targs.items() if k not in skip
+                          and (v not in ("", None, 0, False, []) or k in ("seed",)) for x in flag(k, v)))
     with open(args.model, "rb") as fh:
         digest = hashlib.sha256(fh.read()).hexdigest()
 
@@ -69,12 +80,21 @@ def main(argv=None):
                             "note": "multiply-add = 2 FLOPs; conv includes ConvTranspose and biases"},
         "training": {"command": train_cmd, "arguments": targs, "epochs": ck["epoch"],
                      "history": ck["history"], "device": "CPU (torch %s)" % torch.__version__},
-        "dataset": {"command": args.dataset_command},
+        "dataset": {"command": args.dataset_command,
+                    "reserved_seeds": sorted(seeds.RESERVED_SEEDS),
+                    "reserved_seeds_note": "evaluation rooms (semap synth --seed S): no training or "
+                                           "validation frame comes from them; train.py refuses them"},
         "metrics_val": {"frames": metrics["frames"], "data": metrics["data"],
                         "evaluated_with": "OpenCV dnn on this ONNX file (tools/train/evaluate.py)",
                         "at_40x30": brief(metrics["at_40x30"]),
                         "at_320x240": brief(metrics["at_320x240"])},
     }
+    if args.manifest:
+        with open(args.manifest) as fh:
+            man = json.load(fh)
+        card["dataset"]["generation_times_s"] = man.get("times")
+        card["dataset"]["splits"] = {sp: {src: {k: v for k, v in e.items() if k != "seeds"}
+                                          for src, e in d.items()} for sp, d in man["splits"].items()}
     if args.extra:
         card.update(json.loads(args.extra))
     with open(args.out, "w") as fh:
