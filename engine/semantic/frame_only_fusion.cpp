@@ -1,7 +1,5 @@
 #include "semantic/frame_only_fusion.hpp"
 
-#include "segment/label_table.hpp"
-
 #include <algorithm>
 
 namespace semap::semantic {
@@ -33,17 +31,8 @@ std::vector<std::uint8_t> FrameOnlyFusion::read_class_map() {
 
 void FrameOnlyFusion::record_label_map(gpu::CommandStream&, slam::SurfelMap&, const glm::mat4&) {}
 
-std::vector<std::uint32_t> FrameOnlyFusion::read_label_map() {
-  return std::vector<std::uint32_t>(size_.pixels(), segment::LabelTable::kNone);
-}
+std::vector<std::uint32_t> FrameOnlyFusion::read_label_map() { return no_labels(size_); }
 
-SurfelSemantics FrameOnlyFusion::surfel_semantics(slam::SurfelMap& map) {
-  SurfelSemantics out;
-  out.surfels = map.download();
-  out.labels.assign(out.surfels.size(), segment::LabelTable::kNone);
-  out.classes.assign(out.surfels.size(), 0);
-  out.confidence.assign(out.surfels.size(), 0.0f);
-  return out;
-}
+SurfelSemantics FrameOnlyFusion::surfel_semantics(slam::SurfelMap& map) { return unlabelled_surfels(map); }
 
 }  // namespace semap::semantic

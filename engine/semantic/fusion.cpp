@@ -27,6 +27,20 @@ const char* mode_name(FusionMode mode) {
   return "?";
 }
 
+SurfelSemantics unlabelled_surfels(slam::SurfelMap& map) {
+  SurfelSemantics out;
+  out.surfels = map.download();
+  const std::size_t count = out.surfels.size();
+  out.labels.assign(count, segment::LabelTable::kNone);
+  out.classes.assign(count, 0);
+  out.confidence.assign(count, 0.0f);
+  return out;
+}
+
+std::vector<std::uint32_t> no_labels(ImageSize size) {
+  return std::vector<std::uint32_t>(size.pixels(), segment::LabelTable::kNone);
+}
+
 std::unique_ptr<MapFusion> make_fusion(gpu::Context& ctx, ImageSize size, glm::vec4 intrinsics, std::uint32_t classes,
                                        std::uint32_t surfel_capacity, const FusionConfig& config) {
   if (config.cell == 0 || size.width % config.cell || size.height % config.cell)

@@ -97,6 +97,11 @@ protected:
   FusionCounts counts_;
 };
 
+// The map's live surfels with no label, class or confidence yet (downloads; the map must be idle).
+SurfelSemantics unlabelled_surfels(slam::SurfelMap& map);
+// A label map with no label anywhere.
+std::vector<std::uint32_t> no_labels(ImageSize size);
+
 // Bytes the per-surfel baseline holds (or would hold) for `surfels` surfels: N floats each.
 inline std::size_t per_surfel_prob_bytes(std::uint32_t surfels, std::uint32_t classes) {
   return std::size_t{surfels} * classes * sizeof(float);

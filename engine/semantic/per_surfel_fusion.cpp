@@ -1,7 +1,5 @@
 #include "semantic/per_surfel_fusion.hpp"
 
-#include "segment/label_table.hpp"
-
 #include <stdexcept>
 
 namespace semap::semantic {
@@ -53,17 +51,11 @@ std::vector<std::uint8_t> PerSurfelFusion::read_class_map() {
 // Surfels hold no segment labels in this mode.
 void PerSurfelFusion::record_label_map(gpu::CommandStream&, slam::SurfelMap&, const glm::mat4&) {}
 
-std::vector<std::uint32_t> PerSurfelFusion::read_label_map() {
-  return std::vector<std::uint32_t>(size_.pixels(), segment::LabelTable::kNone);
-}
+std::vector<std::uint32_t> PerSurfelFusion::read_label_map() { return no_labels(size_); }
 
 SurfelSemantics PerSurfelFusion::surfel_semantics(slam::SurfelMap& map) {
-  SurfelSemantics out;
-  out.surfels = map.download();
+  SurfelSemantics out = unlabelled_surfels(map);
   const std::size_t count = out.surfels.size();
-  out.labels.assign(count, segment::LabelTable::kNone);
-  out.classes.assign(count, 0);
-  out.confidence.assign(count, 0.0f);
   const std::uint32_t n = fusion_.classes();
   const auto P = fusion_.probabilities().download();
   const auto stamps = fusion_.stamps().download();

@@ -101,12 +101,8 @@ void SegmentWiseFusion::record_label_map(gpu::CommandStream& s, slam::SurfelMap&
 std::vector<std::uint32_t> SegmentWiseFusion::read_label_map() { return rendered_.download(); }
 
 SurfelSemantics SegmentWiseFusion::surfel_semantics(slam::SurfelMap& map) {
-  SurfelSemantics out;
-  out.surfels = map.download();
+  SurfelSemantics out = unlabelled_surfels(map);
   const std::size_t count = out.surfels.size();
-  out.labels.assign(count, segment::LabelTable::kNone);
-  out.classes.assign(count, 0);
-  out.confidence.assign(count, 0.0f);
   const std::uint32_t n = labels_.classes();
   const auto P = labels_.probabilities().probabilities().download();
   const auto gamma = labels_.probabilities().confidence().download();
