@@ -6,14 +6,21 @@ target_include_directories(semap_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(semap_test_support PUBLIC semap GTest::gmock GTest::gtest)
 semap_target_options(semap_test_support)
 
-# semap_add_test(NAME sources...): one test program per engine stage, run by ctest as one test.
+include(GoogleTest)
+
+# semap_add_test(NAME sources...): one test program per engine stage; each of its test cases is a
+# ctest entry of its own, NAME.Suite.Case, so ctest's summary counts a GTEST_SKIP as skipped (one
+# entry per program showed a program with skipped cases as passed) and `ctest -R` picks cases.
+# The cases are listed by running the program with --gtest_list_tests after it is linked; that
+# needs no Vulkan device (the test context is made on first use) and takes a fraction of a second.
 function(semap_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE semap_test_support GTest::gtest_main)
   semap_target_options(${name})
-  add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
   # SEMAP_DATA: the real RGB-D data (../shared/data beside the project unless set).
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "SEMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name}
+    TEST_PREFIX "${name}."
+    PROPERTIES ENVIRONMENT "SEMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
 foreach(stage gpu io slam segment cnn semantic pipeline export tools)
