@@ -1,7 +1,8 @@
 // The scheduler: the CNN on its own queue (timeline semaphores between the queues) or on SLAM's
-// queue must give the same poses and the same map. On a device with one compute queue (lavapipe)
-// both configurations take the one-queue path and the test checks that the pipeline is
-// deterministic; on a device with two it compares the two schedules.
+// queue must give the same poses and the same map. That comparison needs a device with two compute
+// queues and is skipped elsewhere (lavapipe has one): asking for two queues there takes the
+// one-queue path again and would compare the schedule with itself. What any device can check is
+// that the one-queue schedule repeats itself: a second run on the same context gives the same map.
 #include "cnn/embedded_model.hpp"
 #include "io/synth_source.hpp"
 #include "pipeline/pipeline.hpp"
@@ -38,24 +39,40 @@ RunResult run(gpu::Context& ctx, bool separate_queues) {
   return r;
 }
 
+// Two runs agree in poses, map size, labels and the class map. Tolerance: the same kernels on the
+// same data; only the order of floating-point atomics (none in the CNN, some in fusion) may differ.
+void expect_same_run(const RunResult& a, const RunResult& b) {
+  ASSERT_EQ(a.poses.size(), b.poses.size());
+  for (std::size_t i = 0; i < a.poses.size(); ++i) {
+    EXPECT_LT((a.poses[i].translation() - b.poses[i].translation()).norm(), 1e-4) << "frame " << i;
+    EXPECT_LT(Eigen::AngleAxisd((a.poses[i].inverse() * b.poses[i]).linear()).angle(), 1e-4) << "frame " << i;
+  }
+  EXPECT_NEAR(double(a.surfels), double(b.surfels), 0.001 * a.surfels);
+  EXPECT_EQ(a.labels, b.labels);
+  ASSERT_EQ(a.classes.size(), b.classes.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.classes.size(); ++i) differ += a.classes[i] != b.classes[i];
+  EXPECT_LT(differ, a.classes.size() / 200) << "class maps differ in " << differ << " pixels";
+}
+
 TEST_F(GpuTest, OneQueueAndTwoQueuesGiveTheSameMapAndPoses) {
+  if (ctx().queues().size() < 2)
+    GTEST_SKIP() << "the device has " << ctx().queues().size()
+                 << " compute queue: both configurations would take the one-queue path";
   if (cnn::embedded_model_bytes().empty()) GTEST_SKIP() << "built without engine/cnn/models/lowres_net.onnx";
   const RunResult one = run(ctx(), false), two = run(ctx(), true);
-  EXPECT_FALSE(one.two_queues);
-  EXPECT_EQ(two.two_queues, ctx().queues().size() > 1);
-  ASSERT_EQ(one.poses.size(), two.poses.size());
-  // Tolerance: the same kernels on the same data; only the order of floating-point atomics
-  // (none in the CNN, some in fusion) may differ between schedules.
-  for (std::size_t i = 0; i < one.poses.size(); ++i) {
-    EXPECT_LT((one.poses[i].translation() - two.poses[i].translation()).norm(), 1e-4) << "frame " << i;
-    EXPECT_LT(Eigen::AngleAxisd((one.poses[i].inverse() * two.poses[i]).linear()).angle(), 1e-4) << "frame " << i;
-  }
-  EXPECT_NEAR(double(one.surfels), double(two.surfels), 0.001 * one.surfels);
-  EXPECT_EQ(one.labels, two.labels);
-  ASSERT_EQ(one.classes.size(), two.classes.size());
-  std::size_t differ = 0;
-  for (std::size_t i = 0; i < one.classes.size(); ++i) differ += one.classes[i] != two.classes[i];
-  EXPECT_LT(differ, one.classes.size() / 200) << "class maps differ in " << differ << " pixels";
+  ASSERT_FALSE(one.two_queues);
+  ASSERT_TRUE(two.two_queues) << "separate_queues on a two-queue device must use both";
+  expect_same_run(one, two);
+}
+
+// No state of one run (buffers, counters, label tables, the context's pipelines) leaks into the
+// next, and the one-queue schedule has no race that changes the result from run to run.
+TEST_F(GpuTest, OneQueueScheduleRepeatsItsMapAndPoses) {
+  if (cnn::embedded_model_bytes().empty()) GTEST_SKIP() << "built without engine/cnn/models/lowres_net.onnx";
+  const RunResult first = run(ctx(), false), second = run(ctx(), false);
+  ASSERT_FALSE(first.two_queues);
+  expect_same_run(first, second);
 }
 
 }  // namespace
