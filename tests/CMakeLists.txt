@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 
 # Shared test support: the validated GPU context fixture and comparison helpers.
-add_library(semap_test_support STATIC support/gpu_fixture.cpp support/compare.cpp support/ply_reader.cpp)
+add_library(semap_test_support STATIC support/gpu_fixture.cpp support/compare.cpp support/data.cpp support/ply_reader.cpp)
 target_include_directories(semap_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(semap_test_support PUBLIC semap GTest::gmock GTest::gtest)
 semap_target_options(semap_test_support)
@@ -17,7 +17,8 @@ function(semap_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE semap_test_support GTest::gtest_main)
   semap_target_options(${name})
-  # SEMAP_DATA: the real RGB-D data (../shared/data beside the project unless set).
+  # SEMAP_SOURCE_DIR: where support/data.cpp looks for the real RGB-D data (../shared/data beside
+  # the project) unless SEMAP_DATA is set.
   gtest_discover_tests(${name}
     TEST_PREFIX "${name}."
     PROPERTIES ENVIRONMENT "SEMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

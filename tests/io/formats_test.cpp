@@ -2,7 +2,7 @@
 // fixture folders, and the one real frame of each in ../shared/data/formats.
 #include "io/dataset_sources.hpp"
 #include "io_fixture.hpp"
-#include "support/gpu_fixture.hpp"
+#include "support/data.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -129,9 +129,8 @@ void expect_plausible(const Frame& f, double min_valid) {
 }
 
 TEST(RealFormats, TumNyuSunFrames) {
-  const auto data = semap::test::data_dir();
-  if (!data || !fs::exists(*data / "formats")) GTEST_SKIP() << semap::test::data_dir_hint();
-  const fs::path dir = *data / "formats";
+  SEMAP_NEEDS_DATA("formats");
+  const fs::path dir = semap::test::data_dir() / "formats";
   for (const char* colour : {"TUM_color.png", "NYU_color.ppm", "SUN_color.jpg"}) {
     SCOPED_TRACE(colour);
     auto src = open_source(dir / colour, {});

@@ -3,7 +3,7 @@
 // ../shared/data when present.
 #include "io/tum_source.hpp"
 #include "io_fixture.hpp"
-#include "support/gpu_fixture.hpp"
+#include "support/data.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -288,11 +288,10 @@ TEST_F(TumFolder, PrefetchingDeliversTheSameFramesErrorsAndWarnings) {
 // ---- the real data ----------------------------------------------------------------------
 
 TEST(RealData, SevenScenesFolder) {
-  const auto data = semap::test::data_dir();
-  if (!data || !fs::exists(*data / "7scenes-a" / "rgb.txt")) GTEST_SKIP() << semap::test::data_dir_hint();
+  SEMAP_NEEDS_DATA("7scenes-a/rgb.txt");
   SourceOptions o;
   o.max_frames = 40;
-  auto src = open_source(*data / "7scenes-a", o);
+  auto src = open_source(semap::test::data_dir() / "7scenes-a", o);
   EXPECT_FLOAT_EQ(src->intrinsics().fx, 292.5f);   // 585 / 2 from camera.txt
   EXPECT_FLOAT_EQ(src->intrinsics().cx, 159.75f);  // (320 + 0.5) / 2 - 0.5
   EXPECT_EQ(src->size(), std::optional<std::size_t>(40));
@@ -325,9 +324,8 @@ TEST(RealData, SevenScenesFolder) {
 }
 
 TEST(RealData, TumPair) {
-  const auto data = semap::test::data_dir();
-  if (!data || !fs::exists(*data / "tum-pairs" / "pair1")) GTEST_SKIP() << semap::test::data_dir_hint();
-  auto src = open_source(*data / "tum-pairs" / "pair1", {});
+  SEMAP_NEEDS_DATA("tum-pairs/pair1");
+  auto src = open_source(semap::test::data_dir() / "tum-pairs" / "pair1", {});
   ASSERT_EQ(src->size(), std::optional<std::size_t>(2));
   auto a = src->next(), b = src->next();
   ASSERT_TRUE(a && b);

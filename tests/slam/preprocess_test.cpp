@@ -5,6 +5,7 @@
 #include "slam/vertex_map.hpp"
 #include "slam/vertex_pyramid.hpp"
 #include "support/compare.hpp"
+#include "support/data.hpp"
 #include "support/gpu_fixture.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -198,9 +199,8 @@ TEST(VertexPyramidRule, CoarsePointsLieOnASteepPlane) {
 
 // A real Kinect frame through the GPU chain, compared with the CPU chain.
 TEST_F(GpuTest, RealTumFrameMatchesReference) {
-  const auto data = test::data_dir();
-  if (!data) GTEST_SKIP() << test::data_dir_hint();
-  const auto file = *data / "tum-pairs" / "pair1" / "dep_prev.png";
+  SEMAP_NEEDS_DATA("tum-pairs/pair1/dep_prev.png");
+  const auto file = test::data_dir() / "tum-pairs" / "pair1" / "dep_prev.png";
   const cv::Mat raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
   ASSERT_FALSE(raw.empty()) << file;
   ASSERT_EQ(raw.type(), CV_16UC1);

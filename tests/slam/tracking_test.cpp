@@ -9,6 +9,7 @@
 #include "slam/tracker.hpp"
 #include "slam/vertex_map.hpp"
 #include "support/compare.hpp"
+#include "support/data.hpp"
 #include "support/gpu_fixture.hpp"
 #include "synthetic_scene.hpp"
 
@@ -200,9 +201,8 @@ RgbdImage read_tum_frame(const std::filesystem::path& dir, const std::string& wh
 
 // The real pair: track the second frame against the map of the first (started at its true pose).
 TEST_F(GpuTest, RealTumPairMatchesGroundTruth) {
-  const auto data = test::data_dir();
-  if (!data) GTEST_SKIP() << test::data_dir_hint();
-  const auto dir = *data / "tum-pairs" / "pair1";
+  SEMAP_NEEDS_DATA("tum-pairs/pair1");
+  const auto dir = test::data_dir() / "tum-pairs" / "pair1";
   const auto prev = read_tum_frame(dir, "prev"), curr = read_tum_frame(dir, "curr");
   ASSERT_EQ(prev.depth.size(), 640u * 480u);
   ASSERT_EQ(curr.depth.size(), 640u * 480u);

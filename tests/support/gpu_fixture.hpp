@@ -8,9 +8,6 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <optional>
-
 namespace semap::test {
 
 gpu::Context& gpu_context();
@@ -31,10 +28,5 @@ void run_once(gpu::Context& ctx, Record record) {
   s.submit();
   s.wait();
 }
-
-// The real RGB-D data: $SEMAP_DATA, else ../shared/data beside the project root. Empty when
-// absent (tests then GTEST_SKIP with a message naming where they looked).
-std::optional<std::filesystem::path> data_dir();
-std::string data_dir_hint();
 
 }  // namespace semap::test
