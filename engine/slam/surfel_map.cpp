@@ -9,6 +9,7 @@ namespace semap::shader {
 #include "common/camera.glsl"
 #include "common/surfel_blend.glsl"
 #include "common/surfel_footprint.glsl"
+#include "common/surfel_fuse.glsl"
 }
 
 namespace semap::slam {
@@ -223,6 +224,91 @@ BlendedModel surfel_blend_cpu(std::span<const Surfel> surfels, ImageSize size, g
     out.normals[j] = glm::vec4(shader::blended_normal(glm::ivec3(shares[j].y, shares[j].z, shares[j].w)), 1.0f);
   }
   return out;
+}
+
+FuseReference surfel_fuse_cpu(std::span<const Surfel> surfels, std::span<const glm::vec4> vertices,
+                              std::span<const glm::vec4> normals, std::span<const std::uint32_t> rgba, ImageSize size,
+                              glm::vec4 k, const glm::mat4& camera_to_world, std::uint32_t frame,
+                              const SurfelMapConfig& config) {
+  if (vertices.size() != size.pixels() || normals.size() != size.pixels() || rgba.size() != size.pixels())
+    throw std::invalid_argument("slam::surfel_fuse_cpu: frame buffers do not match the frame size");
+  // The index map as record_fuse draws it: every surfel, one index pixel each, at 4× resolution.
+  const std::uint32_t scale = config.index_scale;
+  const glm::vec4 index_k{k.x * scale, k.y * scale, (k.z + 0.5f) * scale - 0.5f, (k.w + 0.5f) * scale - 0.5f};
+  const auto index = surfel_splat_cpu(surfels, {size.width * scale, size.height * scale}, index_k,
+                                      glm::inverse(camera_to_world), 0.0f, 0.0f, config.near_m, config.far_m);
+  const shader::SurfelFuseParams p{.camera_to_world = camera_to_world,
+                                   .intrinsics = k,
+                                   .width = size.width,
+                                   .height = size.height,
+                                   .capacity = config.capacity,
+                                   .count_slot = 0u,
+                                   .frame = float(frame),
+                                   .max_depth_diff = config.max_depth_diff_m,
+                                   .depth_diff_rel = config.depth_diff_rel,
+                                   .min_normal_cos = config.min_normal_cos,
+                                   .mode = 0u,
+                                   .index_scale = scale,
+                                   .sigma = config.sigma,
+                                   .coarsen_ratio = config.coarsen_ratio};
+  // Pass 1: each valid pixel's best compatible surfel in its window; the lowest pixel id claims it
+  // (the kernel's atomicMin).
+  std::vector<std::uint32_t> association(size.pixels(), kNone), claims(surfels.size(), kNone);
+  for (std::uint32_t y = 0; y < size.height; ++y)
+    for (std::uint32_t x = 0; x < size.width; ++x) {
+      const std::uint32_t i = y * size.width + x;
+      const shader::FusePixel f = shader::fuse_pixel(vertices[i], normals[i], p);
+      if (!f.valid) continue;
+      const shader::FuseWindow w = shader::fuse_window(glm::uvec2(x, y), p, int(config.search_margin));
+      std::uint32_t best = kNone;
+      float best_conf = -1.0f, best_d2 = 0.0f;
+      for (int iy = w.lo.y; iy < w.hi.y; ++iy)
+        for (int ix = w.lo.x; ix < w.hi.x; ++ix) {
+          const std::uint32_t id = index[std::size_t(iy) * std::size_t(w.width) + std::size_t(ix)];
+          if (id == kNone) continue;
+          const Surfel& s = surfels[id];
+          if (!shader::surfel_compatible(s, f.p, f.n, f.cam, f.max_diff, p.min_normal_cos)) continue;
+          const float d2 = shader::surfel_ray_distance2(s, f.p, f.cam);
+          if (shader::fuse_prefers(best != kNone, d2, s.pos_conf.w, best_d2, best_conf)) {
+            best = id;
+            best_conf = s.pos_conf.w;
+            best_d2 = d2;
+          }
+        }
+      association[i] = best;
+      if (best != kNone) claims[best] = std::min(claims[best], i);
+    }
+  // Pass 2: claim winners merge, pixels without a surfel make one.
+  FuseReference out;
+  out.surfels.assign(surfels.begin(), surfels.end());
+  for (std::uint32_t i = 0; i < size.pixels(); ++i) {
+    const shader::FusePixel f = shader::fuse_pixel(vertices[i], normals[i], p);
+    if (!f.valid) continue;
+    const float x = float(i % size.width), y = float(i / size.width);
+    const glm::vec3 rgb = shader::fuse_rgb(rgba[i]);
+    const float alpha = shader::surfel_alpha(x, y, float(size.width), float(size.height), p.sigma);
+    const float radius = shader::surfel_radius(vertices[i].z, k.x, normals[i].z);
+    const std::uint32_t best = association[i];
+    if (best == kNone) {
+      out.appended.push_back(shader::surfel_new(f.p, f.n, rgb, radius, alpha, p.frame));
+      out.appended_from.push_back(i);
+    } else if (claims[best] != i) {
+      ++out.lost_claim;
+    } else {
+      ++out.merged;
+      out.coarser += radius > p.coarsen_ratio * surfels[best].normal_radius.w;
+      out.surfels[best] = shader::surfel_merge(surfels[best], f.p, f.n, rgb, radius, alpha, p.frame, p.coarsen_ratio);
+    }
+  }
+  return out;
+}
+
+std::vector<std::uint32_t> surfel_cleanup_cpu(std::span<const Surfel> surfels, std::uint32_t frame,
+                                              const SurfelMapConfig& config) {
+  std::vector<std::uint32_t> kept;
+  for (std::uint32_t id = 0; id < surfels.size(); ++id)
+    if (shader::surfel_keep(surfels[id], float(frame), config.stable_conf, float(config.max_unseen))) kept.push_back(id);
+  return kept;
 }
 
 }  // namespace semap::slam

@@ -134,4 +134,27 @@ std::vector<std::uint32_t> surfel_splat_cpu(std::span<const Surfel> surfels, Ima
                                             const glm::mat4& world_to_camera, float min_conf, float max_footprint_px,
                                             float near_m, float far_m);
 
+// CPU reference of record_fuse for tests: the index map drawn by surfel_splat_cpu, then the
+// kernel's two passes with the same common/surfel_fuse.glsl steps. The map's surfels keep their
+// slots (merged in place); new surfels are listed in pixel order with their pixel, ignoring the
+// capacity, because the kernel's atomic append gives them slots in no defined order and, once the
+// map is full, refuses an undefined subset of them.
+struct FuseReference {
+  std::vector<Surfel> surfels;               // the input map after merging, slot for slot
+  std::vector<Surfel> appended;              // a new surfel for each valid pixel without a match
+  std::vector<std::uint32_t> appended_from;  // the pixel each appended surfel came from
+  std::size_t merged = 0;      // pixels that updated their surfel ...
+  std::size_t coarser = 0;     // ... of which only confidence and time (a coarser measurement)
+  std::size_t lost_claim = 0;  // pixels whose surfel went to a lower pixel id: they change nothing
+};
+FuseReference surfel_fuse_cpu(std::span<const Surfel> surfels, std::span<const glm::vec4> vertices,
+                              std::span<const glm::vec4> normals, std::span<const std::uint32_t> rgba,
+                              ImageSize size, glm::vec4 intrinsics, const glm::mat4& camera_to_world,
+                              std::uint32_t frame, const SurfelMapConfig& config);
+
+// CPU reference of record_cleanup for tests: the ids of the surfels that survive at `frame`, in
+// source order (the kernel compacts them into slots in no defined order).
+std::vector<std::uint32_t> surfel_cleanup_cpu(std::span<const Surfel> surfels, std::uint32_t frame,
+                                              const SurfelMapConfig& config);
+
 }  // namespace semap::slam

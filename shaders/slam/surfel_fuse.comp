@@ -1,13 +1,14 @@
 #version 450
 // Surfel fusion of one frame (DESIGN.md "Surfel fusion"), two passes over the frame's pixels.
 // Mode 0: search the pixel's index_scale² block of the index map (plus SEARCH_MARGIN) for the compatible surfel
-// nearest the ray (highest confidence on ties), record it and claim it (atomic min of
+// nearest the ray (highest confidence on ties; common/surfel_fuse.glsl), record it and claim it (atomic min of
 // the pixel id, so each surfel takes exactly one measurement per frame). Mode 1: the claim's
 // winner merges (common/surfel.glsl surfel_merge) and releases the claim; a pixel without a
 // surfel appends one through the atomic counter, refused and counted once the capacity is full.
 #include "common/filter.glsl"
 #include "common/slam_params.glsl"
 #include "common/surfel.glsl"
+#include "common/surfel_fuse.glsl"
 
 #define NONE 0xFFFFFFFFu
 #define REFUSED 2u
@@ -34,33 +35,21 @@ void main() {
   const uint i = xy.y * p.width + xy.x;
   const vec4 v = frame_vertices[i];
   const vec4 n = frame_normals[i];
-  const bool valid = v.w != 0.0f && n.w != 0.0f;
-  const vec3 pw = vec3(p.camera_to_world * vec4(v.xyz, 1.0f));
-  const vec3 nw = mat3(p.camera_to_world) * n.xyz;
-  const vec3 cam = p.camera_to_world[3].xyz;
+  const FusePixel f = fuse_pixel(v, n, p);
   if (p.mode == 0u) {
     uint best = NONE;
-    if (valid) {
-      const float max_diff = p.max_depth_diff + p.depth_diff_rel * v.z;
+    if (f.valid) {
       float best_conf = -1.0f;
       float best_d2 = 0.0f;
-      const int iw = int(p.width * p.index_scale), ih = int(p.height * p.index_scale);
-      const int x0 = max(int(xy.x * p.index_scale) - SEARCH_MARGIN, 0);
-      const int y0 = max(int(xy.y * p.index_scale) - SEARCH_MARGIN, 0);
-      const int x1 = min(int((xy.x + 1u) * p.index_scale) + SEARCH_MARGIN, iw);
-      const int y1 = min(int((xy.y + 1u) * p.index_scale) + SEARCH_MARGIN, ih);
-      for (int iy = y0; iy < y1; ++iy)
-        for (int ix = x0; ix < x1; ++ix) {
-          const uint id = index_in[uint(iy * iw + ix)];
+      const FuseWindow w = fuse_window(xy, p, SEARCH_MARGIN);
+      for (int iy = w.lo.y; iy < w.hi.y; ++iy)
+        for (int ix = w.lo.x; ix < w.hi.x; ++ix) {
+          const uint id = index_in[uint(iy * w.width + ix)];
           if (id == NONE) continue;
           const Surfel s = surfels[id];
-          if (!surfel_compatible(s, pw, nw, cam, max_diff, p.min_normal_cos)) continue;
-          const float d2 = surfel_ray_distance2(s, pw, cam);
-          // Nearest the viewing ray first, then the highest confidence: with the search margin
-          // a pixel also sees its neighbours' surfels, and preferring confidence there would
-          // hand a measurement to the neighbour nearer the image centre (larger α) instead of
-          // the surfel it lies on.
-          if (best == NONE || d2 < best_d2 || (d2 == best_d2 && s.pos_conf.w > best_conf)) {
+          if (!surfel_compatible(s, f.p, f.n, f.cam, f.max_diff, p.min_normal_cos)) continue;
+          const float d2 = surfel_ray_distance2(s, f.p, f.cam);
+          if (fuse_prefers(best != NONE, d2, s.pos_conf.w, best_d2, best_conf)) {
             best = id;
             best_conf = s.pos_conf.w;
             best_d2 = d2;
@@ -71,15 +60,14 @@ void main() {
     association[i] = best;
     return;
   }
-  if (!valid) return;
+  if (!f.valid) return;
   const uint best = association[i];
-  const uint rgba = frame_color[i];
-  const vec3 rgb = vec3(float(rgba & 0xFFu), float((rgba >> 8u) & 0xFFu), float((rgba >> 16u) & 0xFFu)) / 255.0f;
+  const vec3 rgb = fuse_rgb(frame_color[i]);
   const float alpha = surfel_alpha(float(xy.x), float(xy.y), float(p.width), float(p.height), p.sigma);
   const float radius = surfel_radius(v.z, p.intrinsics.x, n.z);
   if (best != NONE) {
     if (claims[best] != i) return;  // another pixel of this frame updates that surfel
-    surfels[best] = surfel_merge(surfels[best], pw, nw, rgb, radius, alpha, p.frame, p.coarsen_ratio);
+    surfels[best] = surfel_merge(surfels[best], f.p, f.n, rgb, radius, alpha, p.frame, p.coarsen_ratio);
     claims[best] = NONE;  // released for the next frame (losers compare with their own id, never NONE)
     return;
   }
@@ -89,5 +77,5 @@ void main() {
     atomicAdd(counters[REFUSED], 1u);
     return;
   }
-  surfels[slot] = surfel_new(pw, nw, rgb, radius, alpha, p.frame);
+  surfels[slot] = surfel_new(f.p, f.n, rgb, radius, alpha, p.frame);
 }
