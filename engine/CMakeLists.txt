@@ -39,8 +39,3 @@ add_library(semap INTERFACE)
 add_library(semap::semap ALIAS semap)
 get_property(semap_layers GLOBAL PROPERTY SEMAP_LAYERS)
 target_link_libraries(semap INTERFACE ${semap_layers})
-
-# The layering, shown: a slam source that includes a pipeline header must not compile. Built
-# only by the ctest entry layering_rejects_upward_include (which expects the build to fail).
-add_library(semap_layering_probe OBJECT EXCLUDE_FROM_ALL layering_probe.cpp)
-target_link_libraries(semap_layering_probe PRIVATE semap_slam)

@@ -30,8 +30,12 @@ foreach(stage gpu io slam segment cnn semantic pipeline export tools)
   endif()
 endforeach()
 
-# The layering of engine/ (see engine/CMakeLists.txt), shown: a slam-layer source that includes
-# a pipeline header must fail to compile for want of the header, not for any other reason.
+# The layering of engine/ (see engine/CMakeLists.txt), shown: a source with the slam layer's
+# include roots that includes a pipeline header must fail to compile for want of the header,
+# not for any other reason. (It lives here, not in engine/: a quoted include is looked up
+# beside the including file first, and engine/pipeline/ is beside engine/.)
+add_library(semap_layering_probe OBJECT EXCLUDE_FROM_ALL layering/slam_includes_pipeline.cpp)
+target_link_libraries(semap_layering_probe PRIVATE semap_slam)
 add_test(NAME layering_rejects_upward_include
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target semap_layering_probe)
 set_tests_properties(layering_rejects_upward_include PROPERTIES

@@ -4,6 +4,7 @@
 // same run. Each benchmark reports the GPU time of its stage (gpu_ms, timestamps) beside the
 // wall-clock time of submit + wait. Run:
 //   build/benchmarks/bench_semantic --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include "base/classes.hpp"
 #include "gpu/command_stream.hpp"
 #include "segment/components.hpp"
 #include "segment/geometric_edges.hpp"
@@ -35,7 +36,7 @@ using namespace semap;
 
 constexpr ImageSize kSize{320, 240};
 constexpr ImageSize kCells{40, 30};
-constexpr std::uint32_t kClasses = 14;
+constexpr std::uint32_t kClasses = class_count;
 const glm::vec4 kIntrinsics{262.5f, 262.5f, 159.5f, 119.5f};
 
 using bench::context;

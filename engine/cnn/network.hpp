@@ -17,7 +17,7 @@ struct NetworkOptions {
   bool reuse_memory = true;  // false: every tensor keeps its own bytes (tests read them all)
   bool timed_layers = false;  // a GPU timestamp stage per layer ("cnn/<layer name>")
   // Convolution register blocking; default: choose_blocking per layer and device.
-  std::optional<ConvBlocking> blocking;
+  std::optional<ConvBlocking> blocking{};
   // fp16 weights in every convolution that runs the uniform kernel with 8-channel blocks.
   bool half_weights = false;
 };

@@ -15,7 +15,7 @@ namespace semap::pipeline {
 class SemanticEvaluation {
 public:
   // every: evaluate frames whose index + 1 is a multiple of it (1: every labelled frame; 0: none).
-  explicit SemanticEvaluation(std::size_t every = 1, std::uint32_t classes = 14);
+  explicit SemanticEvaluation(std::size_t every = 1, std::uint32_t classes = class_count);
 
   // Call right after pipeline.process(frame) returned `report`. Returns whether the frame was evaluated.
   bool add(Pipeline& pipeline, const io::Frame& frame, const FrameReport& report);

@@ -42,16 +42,8 @@ void LabelWrite::record_histogram(gpu::CommandStream& s, const gpu::Buffer& surf
   holders.check_range(0, std::size_t{label_capacity} * 4, "segment/label_histogram output");
   s.fill(holders, 0, 0, std::size_t{label_capacity} * 4);
   if (surfel_count == 0) return;
-  const shader::LabelWriteParams p{.world_to_camera = glm::mat4(1.0f),
-                                   .intrinsics = glm::vec4(0.0f),
-                                   .width = 0u,
-                                   .height = 0u,
-                                   .surfel_count = surfel_count,
-                                   .max_confidence = 0u,
-                                   .label_capacity = label_capacity,
-                                   .depth_tol_abs = 0.0f,
-                                   .depth_tol_rel = 0.0f,
-                                   .pad0 = 0u};
+  const shader::LabelHistogramParams p{
+      .surfel_count = surfel_count, .label_capacity = label_capacity, .pad0 = 0u, .pad1 = 0u};
   s.dispatch(histogram_, {gpu::reads(surfels), gpu::reads_writes(holders)}, p, histogram_.groups_for(surfel_count));
 }
 

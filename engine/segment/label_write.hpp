@@ -30,7 +30,8 @@ public:
 private:
   std::uint32_t max_confidence_;
   slam::DepthTolerance visibility_;
-  gpu::TypedKernel<shader::LabelWriteParams> write_, histogram_;
+  gpu::TypedKernel<shader::LabelWriteParams> write_;
+  gpu::TypedKernel<shader::LabelHistogramParams> histogram_;
 };
 
 // CPU references (the same visibility rule).

@@ -10,5 +10,7 @@ namespace semap::shader {
 SEMAP_STD430_SIZE(semap::shader::BlockFusionParams, 32);
 SEMAP_STD430_SIZE(semap::shader::LabelUpdateParams, 16);
 SEMAP_STD430_SIZE(semap::shader::LabelRenderParams, 16);
+SEMAP_STD430_SIZE(semap::shader::SurfelCompactParams, 16);
+SEMAP_STD430_SIZE(semap::shader::SurfelClassMapParams, 16);
 SEMAP_STD430_SIZE(semap::shader::SurfelFusionParams, 128);
 SEMAP_STD430_OFFSET(semap::shader::SurfelFusionParams, width, 80);

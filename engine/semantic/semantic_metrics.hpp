@@ -4,6 +4,8 @@
 // accuracy (recall), class average, pixel average, mean IoU and coverage.
 #pragma once
 
+#include "base/classes.hpp"
+
 #include <cstdint>
 #include <span>
 #include <string>
@@ -24,7 +26,7 @@ struct SemanticSummary {
 
 class SemanticMetrics {
 public:
-  explicit SemanticMetrics(std::uint32_t classes = 14);
+  explicit SemanticMetrics(std::uint32_t classes = class_count);
 
   // Adds one frame: predicted and ground-truth class per pixel (same size; ids ≥ classes in the
   // ground truth are ignored like 0, in the prediction they count as "no prediction").

@@ -60,10 +60,7 @@ void SurfelFusion::record_compact(gpu::CommandStream& s, const gpu::Buffer& rema
   const int next = 1 - current_;
   if (remap_count > 0) {
     remap.check_range(0, std::size_t{remap_count} * 4, "semantic/surfel_compact remap");
-    const shader::LabelUpdateParams p{.label_count = remap_count,
-                                      .classes = classes_,
-                                      .pad0 = 0u,
-                                      .pad1 = 0u};
+    const shader::SurfelCompactParams p{.remap_count = remap_count, .classes = classes_, .pad0 = 0u, .pad1 = 0u};
     s.dispatch(compact_,
                {gpu::reads(remap), gpu::reads(probabilities_[current_]), gpu::reads(stamps_[current_]),
                 gpu::writes(probabilities_[next]), gpu::writes(stamps_[next])},
@@ -74,10 +71,10 @@ void SurfelFusion::record_compact(gpu::CommandStream& s, const gpu::Buffer& rema
 
 void SurfelFusion::record_class_map(gpu::CommandStream& s, const gpu::Buffer& index, const gpu::Buffer& surfels,
                                     gpu::Buffer& classes, gpu::Buffer& class_prob, ImageSize size) {
-  const shader::LabelRenderParams p{.width = size.width,
-                                    .height = size.height,
-                                    .classes = classes_,
-                                    .label_capacity = capacity_};
+  const shader::SurfelClassMapParams p{.width = size.width,
+                                       .height = size.height,
+                                       .classes = classes_,
+                                       .surfel_capacity = capacity_};
   s.dispatch(class_map_,
              {gpu::reads(index), gpu::reads(surfels), gpu::reads(probabilities()), gpu::reads(stamps()),
               gpu::writes(classes), gpu::writes(class_prob)},

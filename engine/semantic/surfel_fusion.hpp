@@ -43,8 +43,8 @@ private:
   std::uint32_t capacity_, classes_, cell_;
   slam::DepthTolerance visibility_;
   gpu::TypedKernel<shader::SurfelFusionParams> update_;
-  gpu::TypedKernel<shader::LabelUpdateParams> compact_;
-  gpu::TypedKernel<shader::LabelRenderParams> class_map_;
+  gpu::TypedKernel<shader::SurfelCompactParams> compact_;
+  gpu::TypedKernel<shader::SurfelClassMapParams> class_map_;
   gpu::TypedBuffer<float> probabilities_[2];
   gpu::TypedBuffer<std::uint32_t> stamps_[2];
   int current_ = 0;

@@ -26,6 +26,20 @@ struct LabelUpdateParams {  // semantic/label_update
   uint pad1;
 };
 
+struct SurfelCompactParams {  // semantic/surfel_compact
+  uint remap_count;  // entries of the map's remap (the surfels before its compaction)
+  uint classes;
+  uint pad0;
+  uint pad1;
+};
+
+struct SurfelClassMapParams {  // semantic/surfel_class_map
+  uint width;
+  uint height;
+  uint classes;
+  uint surfel_capacity;  // slots of the per-surfel probabilities
+};
+
 struct LabelRenderParams {  // semantic/label_map, semantic/class_map
   uint width;
   uint height;

@@ -33,7 +33,14 @@ struct ComponentParams {  // segment/components_*
   uint tile_height;
 };
 
-struct LabelWriteParams {  // segment/label_write, segment/label_histogram
+struct LabelHistogramParams {  // segment/label_histogram
+  uint surfel_count;
+  uint label_capacity;  // holders[] entries
+  uint pad0;
+  uint pad1;
+};
+
+struct LabelWriteParams {  // segment/label_write
   mat4 world_to_camera;
   vec4 intrinsics;        // of the index image and the frame label image (W × H)
   uint width;

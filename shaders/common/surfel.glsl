@@ -1,6 +1,6 @@
 // The surfel and its update rules (DESIGN.md "Surfel fusion"; Keller et al. 2013, §4), shared by
 // the fusion kernels and their CPU references. std430, four vec4-sized fields (64 bytes); the host
-// mirror and its layout checks are in engine/slam/surfel.hpp.
+// mirror and its layout checks are in engine/slam/slam_params.hpp.
 #ifndef SEMAP_COMMON_SURFEL_GLSL
 #define SEMAP_COMMON_SURFEL_GLSL
 #include "common/shared.glsl"

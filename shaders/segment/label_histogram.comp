@@ -8,7 +8,7 @@
 layout(local_size_x_id = 0) in;
 layout(std430, binding = 0) readonly buffer Surfels { Surfel surfels[]; };
 layout(std430, binding = 1) buffer Holders { uint holders[]; };
-layout(push_constant) uniform Push { LabelWriteParams p; };
+layout(push_constant) uniform Push { LabelHistogramParams p; };
 
 void main() {
   const uint s = gl_GlobalInvocationID.x;

@@ -11,7 +11,7 @@ layout(std430, binding = 2) readonly buffer SurfelProb { float surfel_prob[]; };
 layout(std430, binding = 3) readonly buffer Stamps { uint stamps[]; };
 layout(std430, binding = 4) writeonly buffer ClassOut { uint class_out[]; };
 layout(std430, binding = 5) writeonly buffer ProbOut { float prob_out[]; };
-layout(push_constant) uniform Push { LabelRenderParams p; };  // label_capacity: surfel capacity
+layout(push_constant) uniform Push { SurfelClassMapParams p; };
 
 void main() {
   const uvec2 xy = gl_GlobalInvocationID.xy;
@@ -20,7 +20,7 @@ void main() {
   const uint s = index_in[i];
   uint best = 0u;
   float best_p = 0.0f;
-  if (s < p.label_capacity && stamps[s] == surfels[s].label_created.y + 1u)
+  if (s < p.surfel_capacity && stamps[s] == surfels[s].label_created.y + 1u)
     for (uint c = 0u; c < p.classes; ++c) {
       const float q = surfel_prob[s * p.classes + c];
       if (q > best_p) {

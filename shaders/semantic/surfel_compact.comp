@@ -9,11 +9,11 @@ layout(std430, binding = 1) readonly buffer ProbIn { float prob_in[]; };
 layout(std430, binding = 2) readonly buffer StampIn { uint stamp_in[]; };
 layout(std430, binding = 3) writeonly buffer ProbOut { float prob_out[]; };
 layout(std430, binding = 4) writeonly buffer StampOut { uint stamp_out[]; };
-layout(push_constant) uniform Push { LabelUpdateParams p; };  // label_count: remapped ids
+layout(push_constant) uniform Push { SurfelCompactParams p; };
 
 void main() {
   const uint id = gl_GlobalInvocationID.x;
-  if (id >= p.label_count) return;
+  if (id >= p.remap_count) return;
   const uint to = remap[id];
   if (to == 0xFFFFFFFFu) return;
   for (uint c = 0u; c < p.classes; ++c) prob_out[to * p.classes + c] = prob_in[id * p.classes + c];

@@ -3,6 +3,7 @@
 // output), so the test checks segmentation, propagation, the map update and the fusion, not the
 // network: the map's class at the current pose must agree with the ground truth. The map is
 // fused at the ground-truth poses (tracking is tested on its own in tests/slam).
+#include "base/classes.hpp"
 #include "io/synth_source.hpp"
 #include "pipeline/semantic_stage.hpp"
 #include "semantic/semantic_metrics.hpp"
@@ -17,7 +18,7 @@ namespace {
 using test::GpuTest;
 
 constexpr ImageSize kSize{320, 240};
-constexpr std::uint32_t kClasses = 14;
+constexpr std::uint32_t kClasses = class_count;
 
 // S̃ and its argmax from ground-truth labels: 0.86 on each cell's majority class.
 struct OracleCnn {

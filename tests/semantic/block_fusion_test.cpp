@@ -1,3 +1,4 @@
+#include "base/classes.hpp"
 #include "semantic/block_fusion.hpp"
 #include "support/compare.hpp"
 #include "support/gpu_fixture.hpp"
@@ -12,7 +13,7 @@ namespace {
 using gpu::TypedBuffer;
 using test::GpuTest;
 
-constexpr std::uint32_t kClasses = 14;
+constexpr std::uint32_t kClasses = class_count;
 
 // A rendered label map: rectangles of labels (segments) over a φ background, some label ids
 // beyond the table capacity (which must be ignored, never written out of bounds).

@@ -1,3 +1,4 @@
+#include "base/classes.hpp"
 #include "semantic/semantic_render.hpp"
 #include "semantic/surfel_fusion.hpp"
 #include "support/compare.hpp"
@@ -18,7 +19,7 @@ namespace {
 using gpu::TypedBuffer;
 using test::GpuTest;
 
-constexpr std::uint32_t kClasses = 14;
+constexpr std::uint32_t kClasses = class_count;
 
 TEST_F(GpuTest, LabelAndClassMapsMatchReference) {
   const ImageSize size{104, 56};
@@ -120,7 +121,9 @@ TEST_F(GpuTest, PerSurfelBaselineMatchesReferenceAndSkipsHiddenSurfels) {
     const bool visible = std::find(index.begin(), index.end(), i) != index.end();
     if (!visible) ++hidden;
     EXPECT_EQ(stamps[i], visible ? 1u : 0u) << i;  // created at frame 0: stamp 1 once observed
-    if (visible) EXPECT_NEAR(z, 1.0f, 1e-4f) << i;
+    if (visible) {
+      EXPECT_NEAR(z, 1.0f, 1e-4f) << i;
+    }
   }
   EXPECT_GT(hidden, 10u);
   EXPECT_EQ(fusion.bytes_for(count), std::size_t{count} * kClasses * 4);

@@ -1,6 +1,7 @@
 // The per-surfel baseline's data follows the map's compaction: slam::SurfelMap's remap (written
 // by slam/surfel_cleanup) and semantic/surfel_compact together keep every kept surfel's
 // probabilities and stamp with it, and drop the removed ones.
+#include "base/classes.hpp"
 #include "semantic/surfel_fusion.hpp"
 #include "slam/surfel_map.hpp"
 #include "support/gpu_fixture.hpp"
@@ -13,7 +14,7 @@ namespace {
 using test::GpuTest;
 
 TEST_F(GpuTest, PerSurfelProbabilitiesFollowTheMapCompaction) {
-  constexpr std::uint32_t kClasses = 14, kCount = 777;
+  constexpr std::uint32_t kClasses = class_count, kCount = 777;
   slam::SurfelMapConfig config;
   config.capacity = 1000;
   config.stable_conf = 10.0f;
