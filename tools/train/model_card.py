@@ -48,7 +48,7 @@ def main(argv=None):
         if isinstance(v, (list, tuple)):
             return [f"{name} {x}" for x in v]
         return [f"{name} {v}"]
-    skip = ("resume", "stop_after", "log_every", "checkpoint_minutes")
+    skip = ("resume", "stop_after", "log_every", "checkpoint_minutes", "epochs_before_resume")
     train_cmd = ("/usr/bin/python3 tools/train/train.py " +
                  " ".join(x for k, v in targs.items() if k not in skip
                           and (v not in ("", None, 0, False, []) or k in ("seed",)) for x in flag(k, v)))

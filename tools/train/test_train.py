@@ -371,6 +371,14 @@ class Resume(unittest.TestCase):
             self.assertIn("resuming", log)
             self.assertIn("ETA", log)
             self.assertFalse(os.path.exists(os.path.join(d, "cut", "checkpoint.pt.tmp")))
+            # --epochs with --resume extends the schedule of a run.
+            with contextlib.redirect_stdout(io.StringIO()):
+                self.assertEqual(train.main(["--out", os.path.join(d, "cut"), "--resume", "--epochs", "3",
+                                             "--threads", "1"]), 0)
+            c = torch.load(os.path.join(d, "cut", "lowres_net.pt"))
+            self.assertEqual(c["step"], 9)
+            self.assertEqual(c["args"]["epochs"], 3)
+            self.assertEqual(c["args"]["epochs_before_resume"], [[6, 2.0]])
 
 
 if __name__ == "__main__":

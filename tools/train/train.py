@@ -57,7 +57,9 @@ def parse_args(argv):
     p.add_argument("--resume", action="store_true",
                    help="continue OUT/checkpoint.pt with its own arguments (others are ignored)")
     p.add_argument("--arch", default="small", choices=sorted(lowres_net.ARCHITECTURES))
-    p.add_argument("--epochs", type=float, default=10, help="may be fractional")
+    p.add_argument("--epochs", type=float, default=None,
+                   help="may be fractional (default 10); with --resume: extend (or shorten) the "
+                        "schedule of the run, the cosine decay recomputed for the new length")
     p.add_argument("--batch", type=int, default=8)
     p.add_argument("--crop", default="320,240",
                    help="training crop W,H in pixels (multiples of 16; 320,240 = whole frames)")
@@ -83,6 +85,8 @@ def parse_args(argv):
     a = p.parse_args(argv)
     if not a.resume and not a.data:
         p.error("--data is required (or --resume)")
+    if not a.resume and a.epochs is None:
+        a.epochs = 10.0
     return a
 
 
@@ -207,6 +211,10 @@ def main(argv=None):
             sys.exit(f"train: --resume: no {ck_path}")
         state = torch.load(ck_path, map_location="cpu")
         control = {k: getattr(args, k) for k in ("threads", "stop_after", "checkpoint_minutes", "log_every")}
+        if args.epochs is not None and args.epochs != state["args"]["epochs"]:
+            control["epochs"] = args.epochs
+            control["epochs_before_resume"] = state["args"].get("epochs_before_resume", []) + \
+                [[state["step"], state["args"]["epochs"]]]
         args = argparse.Namespace(**{**state["args"], **control, "resume": True})
     torch.set_num_threads(args.threads)
     torch.use_deterministic_algorithms(True)
@@ -221,6 +229,8 @@ def main(argv=None):
     log("command: /usr/bin/python3 tools/train/train.py " + " ".join(argv))
     if state:
         log(f"resuming {ck_path} at step {state['step']} (epoch {state['epoch']}) with its arguments")
+        if args.epochs != state["args"]["epochs"]:
+            log(f"schedule changed at step {state['step']}: --epochs {state['args']['epochs']} -> {args.epochs}")
     log(f"torch {torch.__version__}, threads {args.threads}")
     t0 = time.time()
     train = load_splits(args, "train", args.train_limit)
