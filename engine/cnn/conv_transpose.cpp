@@ -55,11 +55,7 @@ void ConvTranspose::record(gpu::CommandStream& s, TensorView in, TensorView out)
     return;
   }
   for (std::uint32_t b = 0; b < params_.oc_blocks; ++b) {
-    const shader::ConvBlockParams push{.conv = params_,
-                                       .block = b,
-                                       .pad0 = 0u,
-                                       .pad1 = 0u,
-                                       .pad2 = 0u};
+    const shader::ConvBlockParams push = block_params(params_, b);
     const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_, b * block_bytes_, block_bytes_), gpu::reads(bias_),
                                    out.write()};
     s.dispatch(kernel_, uses, &push, sizeof(push), {groups, 1, 1});

@@ -2,6 +2,7 @@
 // uploads, and the blocked weight layouts the convolution kernels read.
 #pragma once
 
+#include "cnn/cnn_params.hpp"
 #include "gpu/buffer.hpp"
 #include "gpu/command_stream.hpp"
 
@@ -43,5 +44,10 @@ std::vector<float> pack_uniform(const std::vector<float>& packed, std::size_t bl
 // Bytes from one block's weights to the next when a block of `vecs` vec4s is bound as a uniform
 // buffer at its own offset (the device's minimum uniform offset alignment, at least 16).
 std::size_t uniform_stride(const gpu::Context& ctx, std::uint32_t vecs);
+
+// The push constants of one output-channel block of the uniform-weight kernels.
+inline shader::ConvBlockParams block_params(const shader::ConvParams& conv, std::uint32_t block) {
+  return {.conv = conv, .block = block, .pad0 = 0u, .pad1 = 0u, .pad2 = 0u};
+}
 
 }  // namespace semap::cnn

@@ -16,6 +16,30 @@ namespace semap::slam {
 namespace {
 
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+// The index map's intrinsics: the frame's at `scale` times the resolution (pixel centres kept).
+glm::vec4 index_intrinsics(glm::vec4 k, std::uint32_t scale) {
+  return {k.x * scale, k.y * scale, (k.z + 0.5f) * scale - 0.5f, (k.w + 0.5f) * scale - 0.5f};
+}
+
+// slam/surfel_fuse's parameters, for the kernel (mode set per pass) and its CPU reference.
+shader::SurfelFuseParams fuse_params(const SurfelMapConfig& c, const glm::mat4& camera_to_world, glm::vec4 k,
+                                     ImageSize size, std::uint32_t count_slot, std::uint32_t frame) {
+  return {.camera_to_world = camera_to_world,
+          .intrinsics = k,
+          .width = size.width,
+          .height = size.height,
+          .capacity = c.capacity,
+          .count_slot = count_slot,
+          .frame = float(frame),
+          .max_depth_diff = c.max_depth_diff_m,
+          .depth_diff_rel = c.depth_diff_rel,
+          .min_normal_cos = c.min_normal_cos,
+          .mode = 0u,
+          .index_scale = c.index_scale,
+          .sigma = c.sigma,
+          .coarsen_ratio = c.coarsen_ratio};
+}
 constexpr std::uint32_t kRefused = 2, kRemoved = 3;
 
 }  // namespace
@@ -108,7 +132,7 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
   const std::uint32_t scale = config_.index_scale;
   const ImageSize index_size{frame_size_.width * scale, frame_size_.height * scale};
   const glm::vec4 k = intrinsics_;
-  const glm::vec4 index_k{k.x * scale, k.y * scale, (k.z + 0.5f) * scale - 0.5f, (k.w + 0.5f) * scale - 0.5f};
+  const glm::vec4 index_k = index_intrinsics(k, scale);
   shader::SurfelRenderParams rp{.world_to_camera = glm::inverse(camera_to_world),
                                 .intrinsics = index_k,
                                 .width = index_size.width,
@@ -132,20 +156,7 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
   s.dispatch(splat_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(index_depth_), gpu::reads_writes(index_map_)},
              rp, groups);
 
-  shader::SurfelFuseParams fp{.camera_to_world = camera_to_world,
-                              .intrinsics = k,
-                              .width = frame_size_.width,
-                              .height = frame_size_.height,
-                              .capacity = config_.capacity,
-                              .count_slot = current_,
-                              .frame = float(frame),
-                              .max_depth_diff = config_.max_depth_diff_m,
-                              .depth_diff_rel = config_.depth_diff_rel,
-                              .min_normal_cos = config_.min_normal_cos,
-                              .mode = 0u,
-                              .index_scale = scale,
-                              .sigma = config_.sigma,
-                              .coarsen_ratio = config_.coarsen_ratio};
+  shader::SurfelFuseParams fp = fuse_params(config_, camera_to_world, k, frame_size_, current_, frame);
   const auto fgroups = fuse_.groups_for(frame_size_.width, frame_size_.height);
   for (std::uint32_t mode = 0; mode < 2; ++mode) {
     fp.mode = mode;
@@ -287,23 +298,10 @@ FuseReference surfel_fuse_cpu(std::span<const Surfel> surfels, std::span<const g
     throw std::invalid_argument("slam::surfel_fuse_cpu: frame buffers do not match the frame size");
   // The index map as record_fuse draws it: every surfel, one index pixel each, at 4× resolution.
   const std::uint32_t scale = config.index_scale;
-  const glm::vec4 index_k{k.x * scale, k.y * scale, (k.z + 0.5f) * scale - 0.5f, (k.w + 0.5f) * scale - 0.5f};
+  const glm::vec4 index_k = index_intrinsics(k, scale);
   const auto index = surfel_splat_cpu(surfels, {size.width * scale, size.height * scale}, index_k,
                                       glm::inverse(camera_to_world), 0.0f, 0.0f, config.near_m, config.far_m);
-  const shader::SurfelFuseParams p{.camera_to_world = camera_to_world,
-                                   .intrinsics = k,
-                                   .width = size.width,
-                                   .height = size.height,
-                                   .capacity = config.capacity,
-                                   .count_slot = 0u,
-                                   .frame = float(frame),
-                                   .max_depth_diff = config.max_depth_diff_m,
-                                   .depth_diff_rel = config.depth_diff_rel,
-                                   .min_normal_cos = config.min_normal_cos,
-                                   .mode = 0u,
-                                   .index_scale = scale,
-                                   .sigma = config.sigma,
-                                   .coarsen_ratio = config.coarsen_ratio};
+  const shader::SurfelFuseParams p = fuse_params(config, camera_to_world, k, size, 0u, frame);
   // Pass 1: each valid pixel's best compatible surfel in its window; the lowest pixel id claims it
   // (the kernel's atomicMin).
   std::vector<std::uint32_t> association(size.pixels(), kNone), claims(surfels.size(), kNone);
