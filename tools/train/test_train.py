@@ -316,6 +316,8 @@ class Balancing(unittest.TestCase):
         self.assertEqual(list(hist), [0, 10, 20, 40, 0])
         w, _ = train.class_weights(blocks, clip=(0.6, 1.5), num_classes=5)
         np.testing.assert_allclose(w, [0, 1.5, 1.0, 0.6, 0])
+        w, _ = train.class_weights(blocks, clip=(0.1, 10), num_classes=5, power=0.5)
+        np.testing.assert_allclose(w, [0, 2 ** 0.5, 1.0, 0.5 ** 0.5, 0])
 
 
 class Augmentation(unittest.TestCase):

@@ -70,6 +70,9 @@ def parse_args(argv):
     p.add_argument("--balance", choices=("median", "none"), default="median",
                    help="class weights of the loss: median-frequency or none")
     p.add_argument("--weight-clip", default="0.2,5", help="LO,HI range of the class weights")
+    p.add_argument("--balance-power", type=float, default=1.0,
+                   help="weights (median(f) / f_c) ** P before clipping: 1 = median-frequency, "
+                        "0.5 = softer (less pull from frequent classes such as floor to rarer look-alikes)")
     p.add_argument("--jitter", type=float, default=1.0, help="strength of the photometric augmentation (0 = off)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--threads", type=int, default=2)
@@ -95,16 +98,17 @@ def pair(text, cast=float):
     return a, b
 
 
-def class_weights(blocks, clip=(0.2, 5.0), num_classes=dataset.NUM_CLASSES):
-    """Median-frequency balancing on training cells: w_c = median(f) / f_c for the classes
-    present (f_c = cells of class c / known cells), clipped; 0 for class 0 and absent classes."""
+def class_weights(blocks, clip=(0.2, 5.0), num_classes=dataset.NUM_CLASSES, power=1.0):
+    """Median-frequency balancing on training cells: w_c = (median(f) / f_c) ** power for the
+    classes present (f_c = cells of class c / known cells), clipped; 0 for class 0 and absent
+    classes. power 1 is plain median-frequency balancing."""
     hist = np.bincount(np.asarray(blocks).ravel(), minlength=num_classes).astype(np.float64)
     hist[0] = 0
     w = np.zeros(num_classes)
     present = hist > 0
     if present.any():
         f = hist / hist.sum()
-        w[present] = np.clip(np.median(f[present]) / f[present], clip[0], clip[1])
+        w[present] = np.clip((np.median(f[present]) / f[present]) ** power, clip[0], clip[1])
     return w, hist.astype(np.int64)
 
 
@@ -247,11 +251,11 @@ def main(argv=None):
         if overlap:
             sys.exit(f"train: rooms with seeds {sorted(overlap)[:10]} are in both train and val")
     clip = pair(args.weight_clip)
-    weights, hist = class_weights(train.blocks, clip)
+    weights, hist = class_weights(train.blocks, clip, power=getattr(args, "balance_power", 1.0))
     if args.balance == "none":
         weights = (hist > 0).astype(np.float64)
     log("training cell histogram: " + json.dumps({n: int(c) for n, c in zip(CLASS_NAMES, hist)}))
-    log(f"class weights ({args.balance}, clipped to {clip}): " +
+    log(f"class weights ({args.balance}, power {getattr(args, 'balance_power', 1.0)}, clipped to {clip}): " +
         json.dumps({n: round(float(w), 3) for n, w in zip(CLASS_NAMES, weights)}))
 
     seed = args.seed
