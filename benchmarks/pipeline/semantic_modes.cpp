@@ -97,7 +97,7 @@ void run_room(semantic::FusionMode mode, std::uint64_t seed, const Options& o, M
     const auto& sem = pipe.semantic();
     const std::uint32_t surfels = pipe.slam().map().counts().surfels;
     memory_csv << semantic::mode_name(mode) << "," << seed << "," << frame.index << "," << surfels << ","
-               << sem.counts().labels << "," << (mode == semantic::FusionMode::surfel ? 0 : sem.fusion().prob_bytes()) << ","
+               << sem.counts().labels << "," << sem.fusion().segment_prob_bytes() << ","
                << semantic::per_surfel_prob_bytes(surfels, sem.classes()) << "\n";
   };
   if (runner.run() != pipeline::StopReason::completed)

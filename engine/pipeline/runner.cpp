@@ -231,12 +231,9 @@ exporter::RunStats Runner::stats() const {
     const auto& sem = pipeline_->semantic();
     s.labels = sem.counts().labels;
     s.labels_refused = sem.counts().labels_refused;
-    // Segment-wise bytes where the mode keeps them; the per-surfel figure is what the baseline
-    // holds (surfel mode) or would hold for this map, the memory comparison of the paper.
-    const auto mode = sem.fusion().mode();
-    s.prob_bytes_segment = mode == semantic::FusionMode::segment || mode == semantic::FusionMode::geometric
-                               ? sem.fusion().prob_bytes()
-                               : 0;
+    // The per-surfel figure is what the baseline holds (surfel mode) or would hold for this map:
+    // the paper's memory comparison.
+    s.prob_bytes_segment = sem.fusion().segment_prob_bytes();
     s.prob_bytes_surfel = semantic::per_surfel_prob_bytes(s.surfels, sem.classes());
   }
   if (ground_truth_.size() >= 3 && trajectory_.size() >= 3) {

@@ -18,7 +18,6 @@ public:
   void record_label_map(gpu::CommandStream& s, slam::SurfelMap& map, const glm::mat4& world_to_camera) override;
   std::vector<std::uint32_t> read_label_map() override;
   SurfelSemantics surfel_semantics(slam::SurfelMap& map) override;
-  std::size_t prob_bytes() const override { return 0; }
 
 private:
   ImageSize size_, cells_;

@@ -89,8 +89,9 @@ public:
   // The live surfels with their labels and classes (downloads; the map must be idle).
   virtual SurfelSemantics surfel_semantics(slam::SurfelMap& map) = 0;
 
-  // Bytes held for class probabilities now.
-  virtual std::size_t prob_bytes() const = 0;
+  // Bytes of segment-wise class probabilities held now (labels × (P, Γ)); 0 in the modes that
+  // keep none. The per-surfel figure, held or not, is per_surfel_prob_bytes().
+  virtual std::size_t segment_prob_bytes() const { return 0; }
   const FusionCounts& counts() const { return counts_; }
 
 protected:

@@ -27,7 +27,6 @@ void PerSurfelFusion::follow_compaction(gpu::CommandStream& s, slam::SurfelMap& 
 
 void PerSurfelFusion::record(gpu::CommandStream& s, const FusionFrame& f) {
   follow_compaction(s, f.map);
-  surfels_ = f.map.counts().surfels;
   if (!f.fused) return;
   s.begin_stage("rendered label map");
   f.map.record_render(s, view_, f.world_to_camera, 0.0f, config_.render_footprint_px);

@@ -21,8 +21,6 @@ public:
   void record_label_map(gpu::CommandStream& s, slam::SurfelMap& map, const glm::mat4& world_to_camera) override;
   std::vector<std::uint32_t> read_label_map() override;
   SurfelSemantics surfel_semantics(slam::SurfelMap& map) override;
-  // What the baseline holds for the map's surfels now (as of the last frame).
-  std::size_t prob_bytes() const override { return per_surfel_prob_bytes(surfels_, fusion_.classes()); }
 
 private:
   void follow_compaction(gpu::CommandStream& s, slam::SurfelMap& map);
@@ -35,7 +33,6 @@ private:
   gpu::TypedBuffer<std::uint32_t> classes_;
   gpu::TypedBuffer<float> class_prob_;
   std::uint64_t compactions_seen_ = 0;
-  std::uint32_t surfels_ = 0;
 };
 
 }  // namespace semap::semantic

@@ -31,7 +31,7 @@ public:
   void record_label_map(gpu::CommandStream& s, slam::SurfelMap& map, const glm::mat4& world_to_camera) override;
   std::vector<std::uint32_t> read_label_map() override;
   SurfelSemantics surfel_semantics(slam::SurfelMap& map) override;
-  std::size_t prob_bytes() const override { return labels_.prob_bytes(); }
+  std::size_t segment_prob_bytes() const override { return labels_.prob_bytes(); }
 
   MapLabels& labels() { return labels_; }
 

@@ -101,7 +101,7 @@ Run run_mode(gpu::Context& ctx, semantic::FusionMode mode, std::size_t frames) {
   run.counts = mapping.counts();
   run.surfels = map.counts().surfels;
   run.labels = mapping.counts().labels;
-  run.segment_bytes = mapping.fusion().prob_bytes();
+  run.segment_bytes = mapping.fusion().segment_prob_bytes();
   run.surfel_bytes = semantic::per_surfel_prob_bytes(run.surfels, kClasses);
   return run;
 }
