@@ -3,6 +3,7 @@ semap_layer(export DEPENDS semantic SOURCES
   image.cpp
   output_file.cpp
   overview_pose.cpp
+  picture.cpp
   ply.cpp
   semantic_ply.cpp
   stats_json.cpp

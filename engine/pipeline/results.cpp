@@ -55,14 +55,22 @@ exporter::RunStats write_results(exporter::OutputFolder& folder, Runner& runner,
         written(dir / "map.ply");
       });
     }
-    if (options.views && !runner.poses().empty()) {
+    if (options.views && have_map && !runner.poses().empty()) {
+      const MapViewOptions readable{readable_scale(pipeline->size()), true};
       attempt("the views from the last pose", [&] {
-        for (const auto& f : write_map_views(folder, "", "final", *pipeline, runner.poses().back())) written(f);
+        for (const auto& f : write_map_views(folder, "", "final", *pipeline, map, runner.poses().back(), readable))
+          written(f);
       });
       attempt("the overview pictures", [&] {
         const auto pose = overview_pose(*pipeline, runner.poses(), map.surfels);
-        for (const auto& f : write_map_views(folder, "", "overview", *pipeline, pose)) written(f);
+        for (const auto& f : write_map_views(folder, "", "overview", *pipeline, map, pose, readable)) written(f);
       });
+      const ImageSize size = pipeline->size();
+      if (options.last_rgb.type() == CV_8UC3 && options.last_rgb.cols == int(size.width) &&
+          options.last_rgb.rows == int(size.height))
+        attempt("frame_final.png", [&] {
+          written(write_frame_labels(folder, "", "final", *pipeline, options.last_rgb, runner.poses().back()));
+        });
     }
   }
 

@@ -5,6 +5,8 @@
 //   trajectory.txt     the estimated camera poses, TUM format
 //   {semantic,segments,colour}_final.png     the map seen from the last pose
 //   {semantic,segments,colour}_overview.png  the map seen from export/overview_pose.hpp's pose
+//   (both at readable_scale: 960×720 for a 320×240 run; the semantic ones with a class legend)
+//   frame_final.png    the last frame, the network's labels and the map's (pipeline/map_views.hpp)
 //   stats.json         export/stats_json.hpp (written last, listing what was written)
 // Every file is written on its own and atomically (export/output_file.hpp): one that fails is
 // listed in stats.json's write_errors ("completed": false) and the others are still written;
@@ -15,6 +17,8 @@
 #include "export/output_file.hpp"
 #include "pipeline/runner.hpp"
 
+#include <opencv2/core.hpp>
+
 #include <filesystem>
 
 namespace semap::pipeline {
@@ -22,6 +26,7 @@ namespace semap::pipeline {
 struct ResultsOptions {
   bool maps = true;   // the PLY files
   bool views = true;  // the PNG pictures
+  cv::Mat last_rgb;   // the last frame's colour image (CV_8UC3 RGB), for frame_final.png; empty: none
 };
 
 // Returns the stats as written to stats.json (write_errors lists what failed; a failure to

@@ -142,9 +142,9 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
 }
 
 std::vector<std::uint8_t> DenseSlam::render_view(const Eigen::Isometry3d& camera_to_world, RenderTarget& target,
-                                                 float min_conf) {
+                                                 float min_conf, float max_footprint_px) {
   stream_.begin();
-  map_.record_render(stream_, target, glm::inverse(to_glm(camera_to_world)), min_conf, 3.0f);
+  map_.record_render(stream_, target, glm::inverse(to_glm(camera_to_world)), min_conf, max_footprint_px);
   stream_.submit();
   stream_.wait();
   const auto colors = target.colors.download();

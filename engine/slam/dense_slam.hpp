@@ -91,9 +91,11 @@ public:
   const SlamConfig& config() const { return config_; }
   gpu::Context& context() { return ctx_; }
 
-  // A picture of the map (stable surfels) from `camera_to_world`: RGB bytes, size of `target`.
+  // A picture of the map (surfels with confidence ≥ min_conf) from `camera_to_world`: RGB bytes,
+  // size of `target`, whose index map then holds each pixel's surfel. Discs are capped at
+  // max_footprint_px (scale it with a target larger than the camera's image).
   std::vector<std::uint8_t> render_view(const Eigen::Isometry3d& camera_to_world, RenderTarget& target,
-                                        float min_conf);
+                                        float min_conf, float max_footprint_px = 3.0f);
 
 private:
   // Submits the recording, waits, and keeps its stage times: the SLAM stages' only submission point.

@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <unistd.h>
 
@@ -100,7 +101,8 @@ TEST_F(CliRunTest, RunWritesEveryOutput) {
   for (const char* f : {"semantic_map.ply", "segment_map.ply", "map.ply", "trajectory.txt", "stats.json",
                         "semantic_final.png", "segments_final.png", "colour_final.png", "semantic_overview.png",
                         "segments_overview.png", "colour_overview.png", "views/semantic_000001.png",
-                        "views/segments_000003.png", "views/colour_000003.png"}) {
+                        "views/segments_000003.png", "views/colour_000003.png", "frame_final.png",
+                        "views/frame_000001.png"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
     if (fs::exists(out / f)) {
       EXPECT_GT(fs::file_size(out / f), 0u) << f;
@@ -108,6 +110,17 @@ TEST_F(CliRunTest, RunWritesEveryOutput) {
   }
   expect_labelled_ply(out / "semantic_map.ply", true);
   expect_labelled_ply(out / "segment_map.ply", false);
+  // The final and overview pictures at three times the camera's 320×240; the class ones with a
+  // legend under them; views/ at the camera's size.
+  for (const char* f : {"colour_overview.png", "segments_final.png"}) {
+    const cv::Mat picture = cv::imread((out / f).string());
+    EXPECT_EQ(picture.cols, 960) << f;
+    EXPECT_EQ(picture.rows, 720) << f;
+  }
+  const cv::Mat with_legend = cv::imread((out / "semantic_overview.png").string());
+  EXPECT_EQ(with_legend.cols, 960);
+  EXPECT_GT(with_legend.rows, 720);
+  EXPECT_EQ(cv::imread((out / "views/colour_000001.png").string()).cols, 320);
 
   // trajectory.txt: one TUM line per frame.
   std::ifstream trajectory(out / "trajectory.txt");

@@ -126,6 +126,7 @@ public:
       std::lock_guard lock(mutex_);
       try {
         report = runner_->feed(frame);
+        frame.rgb.copyTo(last_rgb_);  // for save()'s frame_final.png
       } catch (...) {
         skipped_ += 1;
         throw;
@@ -229,6 +230,7 @@ public:
       pipeline::ResultsOptions ro;
       ro.maps = maps;
       ro.views = views;
+      ro.last_rgb = last_rgb_;
       text = exporter::stats_json(pipeline::write_results(folder, *runner_, ro));
     }
     emit_warnings(warnings_);
@@ -291,6 +293,7 @@ private:
   std::size_t skipped_ = 0;
   std::vector<std::string> warnings_;
   mutable std::mutex mutex_;
+  cv::Mat last_rgb_;  // the last frame fed
 };
 
 }  // namespace

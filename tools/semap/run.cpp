@@ -22,7 +22,8 @@ constexpr const char* kUsage =
     "[SEQUENCE | --openni [URI|FILE.oni]] [--out DIR] [--mode M] [--frames N] [--start K] [--save-every K]\n"
     "       [--frame-log FILE] [--config FILE] [options]\n"
     "Writes into DIR: semantic_map.ply, segment_map.ply, map.ply, trajectory.txt (TUM), stats.json and\n"
-    "{semantic,segments,colour}_{final,overview}.png (views/ for --save-every). Options may also come\n"
+    "{semantic,segments,colour}_{final,overview}.png (960x720 for a 320x240 run), frame_final.png (the last\n"
+    "frame, the network's labels, the map's; views/ for --save-every). Options may also come\n"
     "from --config FILE (JSON or key = value lines; keys are the option names; the command line wins).\n"
     "Unreadable frames are skipped with a warning; Ctrl-C stops after the current frame, writes the\n"
     "results and exits with status 130. Exit status: 0 done, 1 error (results written when the run had\n"
@@ -55,21 +56,24 @@ int run(std::span<const std::string> argv) {
 
   cli::SessionHooks hooks;
   std::vector<std::string> view_errors;  // views/ pictures that could not be written
+  cv::Mat last_rgb;                      // the last frame's colour, for frame_final.png
   std::optional<pipeline::FrameLog> frame_log;
   if (frame_log_file) frame_log.emplace(*frame_log_file);
   std::unique_ptr<exporter::OutputFolder> folder;
   hooks.before = [&](pipeline::Runner& runner, cli::ProgressLine& progress) {
     folder = cli::start_results(dir, runner, progress);
     const bool views = save_every > 0 && !no_views;
-    if (!views && !frame_log) return;
+    if (no_views && !frame_log) return;
     runner.on_frame = [&, views, count = std::size_t{0}](pipeline::Pipeline& p, const io::Frame& frame,
                                                          const pipeline::FrameReport& report) mutable {
       if (frame_log) frame_log->add(p, report, runner.context().allocated_bytes());
+      if (!no_views) frame.rgb.copyTo(last_rgb);  // for frame_final.png
       if (!views || ++count % std::size_t(save_every) != 0) return;
       char name[32];
       std::snprintf(name, sizeof name, "%06zu", frame.index);
       try {
-        pipeline::write_map_views(*folder, "views", name, p, report.pose);
+        pipeline::write_map_views(*folder, "views", name, p, p.surfel_semantics(), report.pose);
+        pipeline::write_frame_labels(*folder, "views", name, p, frame.rgb, report.pose);
       } catch (const exporter::WriteError& e) {
         runner.warn(e.what());
         view_errors.push_back(e.what());
@@ -79,6 +83,7 @@ int run(std::span<const std::string> argv) {
   hooks.after = [&](pipeline::Runner& runner, cli::ProgressLine& progress) {
     pipeline::ResultsOptions ro;
     ro.views = !no_views;
+    ro.last_rgb = last_rgb;
     auto stats = pipeline::write_results(*folder, runner, ro);
     stats.write_errors.insert(stats.write_errors.begin(), view_errors.begin(), view_errors.end());
     progress.note(std::to_string(stats.frames) + " frames (" + stats.stop_reason + "), " +
