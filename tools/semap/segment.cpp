@@ -67,13 +67,16 @@ std::string summary_line(const char* what, const semantic::SemanticSummary& s) {
 }
 
 int segment(std::span<const std::string> argv) {
-  cli::Args args("segment", "SEQUENCE --out DIR [--model FILE.onnx] [--start N] [--max-frames N] [--device NAME]",
-                 argv);
+  cli::Args args("segment",
+                 "SEQUENCE --out DIR [--model FILE.onnx] [--start N] [--max-frames N] [--every K] [--device NAME]", argv);
   const std::string out_dir = args.text("out", "", "folder for the class maps (created)");
   const std::string model_path =
       args.text("model", "", "ONNX model (default: the shipped engine/cnn/models/lowres_net.onnx built into semap)");
   const long start = args.integer("start", 0, "skip this many frames", 0, 1L << 40);
   const long max_frames = args.integer("max-frames", 0, "stop after this many frames (0: all)", 0, 1L << 40);
+  const long every = args.integer(
+      "every", 1, "run the network on every K-th frame only (frames K, 2K, ...: the evaluation protocol's, K = 10)", 1,
+      1L << 30);
   const std::string device = args.text("device", "", "Vulkan device by index or name substring");
   const bool cells = args.flag("cells", "also write the 40x30 class maps (one pixel per network cell)");
   const bool check = args.flag("check", "on the first frame, compare every layer with the CPU reference and stop");
@@ -124,6 +127,7 @@ int segment(std::span<const std::string> argv) {
     if (frame->rgb.cols != int(in.w) || frame->rgb.rows != int(in.h) || frame->rgb.type() != CV_8UC3)
       throw std::runtime_error("segment: frame " + frame->name + " is not " + std::to_string(in.w) + "x" +
                                std::to_string(in.h) + " RGB");
+    if ((frame->index + 1) % std::size_t(every) != 0) continue;
     const cv::Mat rgb = frame->rgb.isContinuous() ? frame->rgb : frame->rgb.clone();
     if (check_model) {
       cnn::Network debug(ctx, *check_model, {.reuse_memory = false});
