@@ -152,6 +152,18 @@ void dump_view(const std::filesystem::path& dir, const std::string& name, const 
     cv::imwrite((dir / (std::string("truth_") + stem + ".png")).string(), frame.labels);
 }
 
+// The map's segment label per pixel as a 16-bit PNG (labels < 65535; 65535 where none), for the
+// segmentation's share of the errors (tools/plots/label_oracle.py).
+void dump_labels(const std::filesystem::path& dir, const std::string& name, const io::Frame& frame,
+                 const std::vector<std::uint32_t>& labels) {
+  const int w = frame.labels.cols, h = frame.labels.rows;
+  cv::Mat out(h, w, CV_16UC1);
+  for (int i = 0; i < w * h; ++i) out.ptr<std::uint16_t>()[i] = std::uint16_t(std::min<std::uint32_t>(labels[std::size_t(i)], 65535u));
+  char stem[64];
+  std::snprintf(stem, sizeof stem, "%06zu", frame.index);
+  cv::imwrite((dir / (name + "_labels_" + stem + ".png")).string(), out);
+}
+
 // Runs every pass of one room; returns its record (confusion matrices per mode, timings).
 Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
   Json room{{"seed", seed},
@@ -193,7 +205,10 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
                                 pipe.slam().map(), w2c, report.fused);
         }
         if (!surfel_eval.wants(frame)) return;
-        if (o.dump) dump_view(dump_dir, semantic::mode_name(pass.primary), frame, pipe.frame_view(report.pose));
+        if (o.dump) {
+          dump_view(dump_dir, semantic::mode_name(pass.primary), frame, pipe.frame_view(report.pose));
+          if (pipe.semantic().fusion().needs_segments()) dump_labels(dump_dir, semantic::mode_name(pass.primary), frame, pipe.label_map(report.pose));
+        }
         if (surfel_stage) {
           const auto view = surfel_stage->frame_view(pipe.slam().map(), w2c);
           surfel_eval.add(view, frame);

@@ -69,7 +69,8 @@ std::vector<std::filesystem::path> write_map_views(exporter::OutputFolder& folde
   return files;
 }
 
-exporter::RgbImage frame_labels_picture(Pipeline& pipeline, const cv::Mat& rgb, const Eigen::Isometry3d& pose) {
+exporter::RgbImage frame_labels_picture(Pipeline& pipeline, const cv::Mat& rgb, const Eigen::Isometry3d& pose,
+                                        bool legend) {
   const ImageSize size = pipeline.size();
   if (rgb.type() != CV_8UC3 || rgb.cols != int(size.width) || rgb.rows != int(size.height))
     throw std::invalid_argument("frame labels picture: the colour image is not " + std::to_string(size.width) + "x" +
@@ -85,14 +86,15 @@ exporter::RgbImage frame_labels_picture(Pipeline& pipeline, const cv::Mat& rgb, 
       {"input", exporter::enlarged(image(size, {input.datastart, input.dataend}), 2)},
       {"network (Low-Res Net)", exporter::enlarged(image(size, exporter::colourise_classes(pipeline.semantic().network_classes())), 2)},
       {"map (dimmed: network, no surface)", exporter::enlarged(image(size, std::move(map_rgb)), 2)}};
-  return exporter::with_class_legend(exporter::side_by_side(panels));
+  exporter::RgbImage picture = exporter::side_by_side(panels);
+  return legend ? exporter::with_class_legend(picture) : picture;
 }
 
 std::filesystem::path write_frame_labels(exporter::OutputFolder& folder, const std::string& subfolder,
                                          const std::string& name, Pipeline& pipeline, const cv::Mat& rgb,
-                                         const Eigen::Isometry3d& pose) {
+                                         const Eigen::Isometry3d& pose, bool legend) {
   const auto file = in_subfolder(folder, subfolder, "frame_" + name + ".png");
-  exporter::write_rgb_png(file, frame_labels_picture(pipeline, rgb, pose));
+  exporter::write_rgb_png(file, frame_labels_picture(pipeline, rgb, pose, legend));
   return file;
 }
 

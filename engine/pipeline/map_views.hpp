@@ -49,11 +49,13 @@ std::vector<std::filesystem::path> write_map_views(exporter::OutputFolder& folde
 // The frame just processed (rgb: its colour image, CV_8UC3 RGB at the pipeline's size; pose: its
 // pose) as three panels enlarged ×2: the input, the network's classes, and the map's view of the
 // frame (semantic/class_view.hpp), where pixels the network filled for lack of a surface are
-// dimmed; a class legend under them.
-exporter::RgbImage frame_labels_picture(Pipeline& pipeline, const cv::Mat& rgb, const Eigen::Isometry3d& pose);
+// dimmed; with a class legend under them when `legend` (the frame pictures of views/ have none,
+// so that a sheet of them can be stacked: tools/plots/frame_sheet.py takes frame_final.png's).
+exporter::RgbImage frame_labels_picture(Pipeline& pipeline, const cv::Mat& rgb, const Eigen::Isometry3d& pose,
+                                        bool legend = true);
 std::filesystem::path write_frame_labels(exporter::OutputFolder& folder, const std::string& subfolder,
                                          const std::string& name, Pipeline& pipeline, const cv::Mat& rgb,
-                                         const Eigen::Isometry3d& pose);
+                                         const Eigen::Isometry3d& pose, bool legend = true);
 
 // The overview camera for these camera poses and surfels, with the pipeline's intrinsics and far plane.
 Eigen::Isometry3d overview_pose(const Pipeline& pipeline, std::span<const Eigen::Isometry3d> poses,

@@ -73,7 +73,7 @@ int run(std::span<const std::string> argv) {
       std::snprintf(name, sizeof name, "%06zu", frame.index);
       try {
         pipeline::write_map_views(*folder, "views", name, p, p.surfel_semantics(), report.pose);
-        pipeline::write_frame_labels(*folder, "views", name, p, frame.rgb, report.pose);
+        pipeline::write_frame_labels(*folder, "views", name, p, frame.rgb, report.pose, false);
       } catch (const exporter::WriteError& e) {
         runner.warn(e.what());
         view_errors.push_back(e.what());
