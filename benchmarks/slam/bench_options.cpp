@@ -1,6 +1,7 @@
 #include "bench_options.hpp"
 
 #include "options/args.hpp"
+#include "options/run_options.hpp"
 
 #include <limits>
 
@@ -34,6 +35,7 @@ SequenceOptions read_sequence_options(cli::Args& args) {
   // ground-truth poses alone cannot fuse away.
   o.focal_scale = args.real("focal-scale", o.focal_scale, "multiply a TUM-layout sequence's focal lengths", 0.01, 100.0);
   o.depth_scale = args.real("depth-scale", o.depth_scale, "multiply a TUM-layout sequence's depths", 0.01, 100.0);
+  o.depth_registered = cli::read_depth_registered(args);
   return o;
 }
 

@@ -38,6 +38,7 @@ public:
     so.prefetch = false;
     so.labels = false;
     so.intrinsics_preset = options.intrinsics_preset;
+    so.depth_registered = options.depth_registered;
     if (options.colour_time) so.pose_time = io::SourceOptions::PoseTime::colour;
     so.on_warning = [](const std::string& m) { std::cerr << "bench_slam: " << m << "\n"; };
     io::TumFolderContents folder = io::read_tum_folder(dir, so);
@@ -58,7 +59,8 @@ public:
     count_ = folder.records.size() - start_;
     if (max_frames) count_ = std::min(count_, max_frames);
     source_ = std::make_unique<io::FileListSource>(std::move(folder.records), folder.camera, io::DepthEncoding::scaled,
-                                                   scale, so, folder.description);
+                                                   scale, so, folder.description, folder.depth_registered);
+    depth_registered = source_->depth_registered();
     const io::Intrinsics& k = source_->intrinsics();
     intrinsics = glm::vec4(k.fx, k.fy, k.cx, k.cy);
   }
@@ -75,8 +77,10 @@ private:
 
 class SyntheticHandheld final : public Sequence {
 public:
-  SyntheticHandheld(std::size_t frames, std::uint32_t seed, bool noise) : frames_(frames), seed_(seed), noise_(noise) {
+  SyntheticHandheld(std::size_t frames, std::uint32_t seed, bool noise, std::optional<bool> registered)
+      : frames_(frames), seed_(seed), noise_(noise) {
     name = "synthetic-handheld";
+    depth_registered = registered.value_or(true);  // one camera renders both
     intrinsics = glm::vec4(262.5f, 262.5f, 159.5f, 119.5f);
   }
   std::size_t size() const override { return frames_; }
@@ -122,6 +126,7 @@ class SynthRoom final : public Sequence {
 public:
   SynthRoom(std::size_t frames, std::uint64_t seed) : source_(options(frames, seed)) {
     name = "synth-room-" + std::to_string(seed);
+    depth_registered = source_.depth_registered();
     const auto& k = source_.intrinsics();
     intrinsics = glm::vec4(k.fx, k.fy, k.cx, k.cy);
     frames_ = frames;
@@ -156,7 +161,7 @@ std::unique_ptr<Sequence> open_tum_layout(const std::filesystem::path& dir, std:
 }
 
 std::unique_ptr<Sequence> synthetic_handheld(std::size_t frames, const SequenceOptions& options, std::uint32_t seed) {
-  return std::make_unique<SyntheticHandheld>(frames, seed, options.noise);
+  return std::make_unique<SyntheticHandheld>(frames, seed, options.noise, options.depth_registered);
 }
 
 }  // namespace semap::bench

@@ -36,6 +36,7 @@ struct SequenceOptions {
   double focal_scale = 1.0;  // TUM layout: multiplies the focal lengths
   double depth_scale = 1.0;  // TUM layout: multiplies the depths
   bool noise = true;         // synthetic handheld: the depth noise and dropouts below
+  std::optional<bool> depth_registered;  // overrides what a sequence says (Sequence::depth_registered)
 };
 
 class Sequence {
@@ -46,6 +47,7 @@ public:
   ImageSize image_size{320, 240};
   glm::vec4 intrinsics{};
   std::string name;
+  bool depth_registered = true;  // io::FrameSource::depth_registered (7-Scenes: no)
 };
 
 // TUM layout at `dir`, resampled to 320×240 (depth as engine/io halves it, colour area), first `max_frames`.

@@ -105,7 +105,8 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
     if (o.open3d != Open3dMode::off) open3d = run_open3d(state, seq);
 #endif
     if (o.open3d == Open3dMode::only) continue;
-    const slam::SlamConfig config = o.slam;
+    slam::SlamConfig config = o.slam;
+    config.depth_registered = seq.depth_registered;
     const auto first = seq.frame(0);
     slam::DenseSlam slam(context(), seq.image_size, seq.intrinsics, config,
                          first.gt.value_or(Eigen::Isometry3d::Identity()));
@@ -174,6 +175,8 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
     fig["rpe_rot_deg"] = e.rpe_rot_deg;
     fig["tracking_failures"] = slam.failures();
     fig["tracking_recoveries"] = slam.recoveries();
+    fig["depth_registered"] = seq.depth_registered ? 1.0 : 0.0;
+    fig["rgb_weight"] = slam.config().tracker.rgb_weight;
     fig["ate_max_m"] = e.ate_max_m;
     fig["rpe_trans_max_m"] = e.rpe_trans_max_m;
     fig["rpe_rot_max_deg"] = e.rpe_rot_max_deg;

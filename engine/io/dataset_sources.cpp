@@ -69,7 +69,8 @@ std::unique_ptr<FrameSource> open_nyu_dump(const fs::path& dir, const SourceOpti
                        colour[i].first, colour[i].second, depth[j].second, {}, {}});
   if (records.empty()) throw IoError(dir.string() + ": no colour and depth frames close enough in time");
   return std::make_unique<FileListSource>(std::move(records), preset_or(options, "nyu"), DepthEncoding::nyu_disparity,
-                                          1.0, options, "NYU raw dump " + dir.string());
+                                          1.0, options, "NYU raw dump " + dir.string(),
+                                          /*depth_registered=*/false);  // the Kinect's raw depth camera
 }
 
 std::unique_ptr<FrameSource> open_sun_frame(const fs::path& dir, const SourceOptions& options) {
@@ -93,7 +94,7 @@ std::unique_ptr<FrameSource> open_sun_frame(const fs::path& dir, const SourceOpt
       options.depth_encoding == DepthEncoding::automatic ? DepthEncoding::sun_rotated : options.depth_encoding;
   return std::make_unique<FileListSource>(std::move(records), k, enc,
                                           options.depth_scale > 0 ? options.depth_scale : 1000.0, options,
-                                          "SUN RGB-D frame " + dir.string());
+                                          "SUN RGB-D frame " + dir.string(), /*depth_registered=*/true);
 }
 
 std::unique_ptr<FrameSource> open_single_frame(const fs::path& colour, const SourceOptions& options) {
@@ -120,7 +121,9 @@ std::unique_ptr<FrameSource> open_single_frame(const fs::path& colour, const Sou
   std::vector<FrameRecord> records{{0.0, 0.0, colour, *depth, {}, {}}};
   return std::make_unique<FileListSource>(std::move(records), k, enc,
                                           options.depth_scale > 0 ? options.depth_scale : 5000.0, options,
-                                          "frame " + colour.string());
+                                          "frame " + colour.string(),
+                                          // NYU's raw disparity is the depth camera's own view
+                                          /*depth_registered=*/enc != DepthEncoding::nyu_disparity);
 }
 
 }  // namespace semap::io

@@ -5,9 +5,11 @@
 namespace semap::io {
 
 FileListSource::FileListSource(std::vector<FrameRecord> records, Intrinsics native, DepthEncoding encoding,
-                               double depth_scale, SourceOptions options, std::string description)
+                               double depth_scale, SourceOptions options, std::string description,
+                               bool depth_registered)
     : records_(std::move(records)), native_(native), encoding_(encoding), depth_scale_(depth_scale),
-      options_(std::move(options)), description_(std::move(description)) {
+      options_(std::move(options)), description_(std::move(description)),
+      depth_registered_(options_.depth_registered.value_or(depth_registered)) {
   factor_ = resample_factor(native_.width, native_.height, options_.width, options_.height, description_);
   intrinsics_ = scale_intrinsics(native_, factor_);
   next_ = std::min(options_.start, records_.size());

@@ -17,8 +17,9 @@ struct FrameRecord {
 class FileListSource : public FrameSource {
 public:
   // `native`: intrinsics of the files (their full size). `depth_scale` applies to scaled depth.
+  // `depth_registered`: what the format says (SourceOptions::depth_registered overrides it).
   FileListSource(std::vector<FrameRecord> records, Intrinsics native, DepthEncoding encoding, double depth_scale,
-                 SourceOptions options, std::string description);
+                 SourceOptions options, std::string description, bool depth_registered);
 
   std::optional<Frame> next() override;
   // Random access to record `index` (0 = the first record, before `start`), as next() reads it.
@@ -27,6 +28,7 @@ public:
   const Intrinsics& intrinsics() const override { return intrinsics_; }
   std::optional<std::size_t> size() const override { return end_ - next_; }
   std::string description() const override { return description_; }
+  bool depth_registered() const override { return depth_registered_; }
 
 private:
   std::vector<FrameRecord> records_;
@@ -35,6 +37,7 @@ private:
   double depth_scale_;
   SourceOptions options_;
   std::string description_;
+  bool depth_registered_;
   int factor_ = 1;
   std::size_t next_ = 0, end_ = 0;
 };

@@ -54,7 +54,7 @@ std::string read_text_file(const std::filesystem::path& file, std::size_t max_by
 }
 
 CameraFile parse_camera_file(std::string_view text, const std::string& file) {
-  CameraFile cam{{0, 0, 0, 0, 0, 0}, std::nullopt};
+  CameraFile cam{{0, 0, 0, 0, 0, 0}, std::nullopt, std::nullopt};
   std::map<std::string, std::pair<double, int>> values;  // key -> (value, line)
   int line_no = 0;
   std::size_t at = 0;
@@ -99,6 +99,13 @@ CameraFile parse_camera_file(std::string_view text, const std::string& file) {
   k.cx = float(get("cx", -k.width, 2.0 * k.width));
   k.cy = float(get("cy", -k.height, 2.0 * k.height));
   if (values.count("depth_scale")) cam.depth_scale = get("depth_scale", kMinDepthScale, kMaxDepthScale);
+  if (values.count("depth_registered")) {
+    const auto& [v, line] = values.at("depth_registered");
+    if (v != 0.0 && v != 1.0)
+      throw IoError(where(file, line) + ": depth_registered = " + number_text(v) +
+                    " must be 1 (depth registered to colour) or 0 (not registered)");
+    cam.depth_registered = v == 1.0;
+  }
   return cam;
 }
 

@@ -47,6 +47,11 @@ public:
   virtual const Intrinsics& intrinsics() const = 0;
   virtual std::optional<std::size_t> size() const = 0;  // frames left, when known
   virtual std::string description() const = 0;
+  // Whether the depth image is registered to the colour image (pixel (u, v) of both sees the same
+  // point): TUM, ICL-NUIM and the synthetic rooms yes, 7-Scenes and raw Kinect dumps no, an
+  // OpenNI device when its depth-to-colour registration is on. Tracking uses the colour only where
+  // it is (slam::SlamConfig::depth_registered); SourceOptions::depth_registered overrides it.
+  virtual bool depth_registered() const = 0;
 };
 
 // Input that cannot be read: the message names the file and, where there is one, the frame.
@@ -75,6 +80,9 @@ struct SourceOptions {
   // (the tracker estimates where the depth camera was) or the colour's.
   enum class PoseTime { depth, colour } pose_time = PoseTime::depth;
   double max_pose_gap = 0.1;   // s: no ground-truth pose further than this from a recorded one
+  // Overrides what the source reports about its depth's registration to colour (FrameSource::
+  // depth_registered): for a folder whose camera.txt and name do not say, or a device that lies.
+  std::optional<bool> depth_registered;
   bool labels = true;          // read labels/ when present
   bool prefetch = true;        // file sources read the next frame in the background (same frames)
   // Non-fatal problems (all-zero depth, reordered timestamps, frames without a pose). Default:
@@ -92,10 +100,12 @@ std::unique_ptr<FrameSource> open_source(const std::filesystem::path& path, cons
 Intrinsics intrinsics_preset(const std::string& name);
 std::vector<std::string> intrinsics_preset_names();
 
-// camera.txt: lines "key value" (width, height, fx, fy, cx, cy, depth_scale); '#' comments.
+// camera.txt: lines "key value" (width, height, fx, fy, cx, cy, depth_scale, depth_registered);
+// '#' comments. depth_registered is 1 (depth registered to colour) or 0 (not).
 struct CameraFile {
   Intrinsics intrinsics;
   std::optional<double> depth_scale;
+  std::optional<bool> depth_registered;
 };
 // Every value is range-checked (the message names the file, line and range): width and height
 // whole numbers in [1, 16384], fx and fy in [kMinFocal, kMaxFocal] pixels, cx in [-width, 2 width],

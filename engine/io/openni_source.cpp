@@ -84,6 +84,7 @@ public:
     return left;
   }
   std::string description() const override { return description_; }
+  bool depth_registered() const override { return options_.depth_registered.value_or(registered_); }
 
 private:
   void open() {
@@ -108,6 +109,8 @@ private:
       }
       device_.setDepthColorSyncEnabled(true);
     } else if (auto* playback = device_.getPlaybackControl()) {
+      // A recording keeps the registration mode it was made with.
+      registered_ = device_.getImageRegistrationMode() == openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR;
       // Played at the recorded rate. Frame-by-frame mode (speed -1) was tried: waiting on the
       // streams never returned and reading them in a fixed order blocked (libopenni2 2.2.0.33,
       // recordings of the Dummy device). Playback is untested: see openni_source.hpp.

@@ -28,7 +28,7 @@ void WarningRelay::deliver() {
 
 PrefetchingSource::PrefetchingSource(std::unique_ptr<FrameSource> inner, std::shared_ptr<WarningRelay> relay)
     : inner_(std::move(inner)), relay_(std::move(relay)), intrinsics_(inner_->intrinsics()),
-      description_(inner_->description()), total_(inner_->size()) {
+      description_(inner_->description()), depth_registered_(inner_->depth_registered()), total_(inner_->size()) {
   relay_->defer();
   start();
 }

@@ -33,6 +33,7 @@ public:
   const Intrinsics& intrinsics() const override { return intrinsics_; }
   std::optional<std::size_t> size() const override;
   std::string description() const override { return description_; }
+  bool depth_registered() const override { return depth_registered_; }
 
 private:
   void start();
@@ -40,6 +41,7 @@ private:
   std::shared_ptr<WarningRelay> relay_;
   Intrinsics intrinsics_;
   std::string description_;
+  bool depth_registered_;
   std::optional<std::size_t> total_;
   std::size_t delivered_ = 0;
   std::future<std::optional<Frame>> ahead_;

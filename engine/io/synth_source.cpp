@@ -106,7 +106,8 @@ void make_dirs(const fs::path& dir) {
 
 SyntheticSource::SyntheticSource(SynthOptions synth, const SourceOptions& options)
     : synth_(std::move(synth)), room_(synth::generate_room(synth_.seed, synth_.room)),
-      trajectory_(room_, synth_.seed, synth_.motion), intrinsics_(synth_intrinsics(synth_.width, synth_.height)) {
+      trajectory_(room_, synth_.seed, synth_.motion), intrinsics_(synth_intrinsics(synth_.width, synth_.height)),
+      depth_registered_(options.depth_registered.value_or(true)) {
   const std::size_t total = options.max_frames > 0 ? options.start + options.max_frames : synth_.frames;
   next_ = std::min(options.start, total);
   end_ = total;

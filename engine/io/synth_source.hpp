@@ -36,6 +36,8 @@ public:
   const Intrinsics& intrinsics() const override { return intrinsics_; }
   std::optional<std::size_t> size() const override { return end_ - next_; }
   std::string description() const override;
+  // Rendered from one camera: colour and depth share every pixel (unless the options say otherwise).
+  bool depth_registered() const override { return depth_registered_; }
 
   const synth::Room& room() const { return room_; }
   Eigen::Isometry3d pose_at(std::size_t frame) const;
@@ -48,6 +50,7 @@ private:
   synth::Room room_;
   synth::Trajectory trajectory_;
   Intrinsics intrinsics_;
+  bool depth_registered_;
   std::size_t next_ = 0, end_ = 0;
   std::future<Frame> ahead_;  // frame next_, being rendered while the caller works on the last one
 };

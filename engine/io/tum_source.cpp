@@ -193,25 +193,38 @@ namespace {
 struct Camera {
   Intrinsics k;
   double depth_scale;
+  bool depth_registered;
 };
+
+// The folder's own name (not its parents'), lower case.
+std::string folder_name(const fs::path& dir) {
+  fs::path own = fs::absolute(dir).lexically_normal();
+  if (own.filename().empty()) own = own.parent_path();  // "dir/" names dir
+  std::string name = own.filename().string();
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return name;
+}
 
 Camera folder_camera(const fs::path& dir, const SourceOptions& options) {
   std::optional<double> file_scale;
+  std::optional<bool> file_registered;
   Intrinsics k{};
+  const std::string name = folder_name(dir);
   if (!options.intrinsics_preset.empty()) {
     k = intrinsics_preset(options.intrinsics_preset);
-    if (fs::exists(dir / "camera.txt")) file_scale = read_camera_file(dir / "camera.txt").depth_scale;
+    if (fs::exists(dir / "camera.txt")) {
+      const CameraFile cam = read_camera_file(dir / "camera.txt");
+      file_scale = cam.depth_scale;
+      file_registered = cam.depth_registered;
+    }
   } else if (fs::exists(dir / "camera.txt")) {
     const CameraFile cam = read_camera_file(dir / "camera.txt");
     k = cam.intrinsics;
     file_scale = cam.depth_scale;
+    file_registered = cam.depth_registered;
   } else {
     // TUM sequence names carry the camera ("rgbd_dataset_freiburg2_desk"); ICL-NUIM's do not, but
     // their folders are conventionally named after the dataset.
-    fs::path own = fs::absolute(dir).lexically_normal();
-    if (own.filename().empty()) own = own.parent_path();  // "dir/" names dir
-    std::string name = own.filename().string();  // the sequence's own name, not its parents'
-    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     std::string preset = "kinect";
     if (name.find("freiburg1") != std::string::npos || name.find("fr1") != std::string::npos) preset = "freiburg1";
     else if (name.find("freiburg2") != std::string::npos || name.find("fr2") != std::string::npos) preset = "freiburg2";
@@ -222,7 +235,13 @@ Camera folder_camera(const fs::path& dir, const SourceOptions& options) {
     k = intrinsics_preset(preset);
   }
   const double scale = options.depth_scale > 0 ? options.depth_scale : file_scale.value_or(5000.0);
-  return {k, scale};
+  // Registration: camera.txt's depth_registered, else the dataset the folder is named after. TUM
+  // and ICL-NUIM ship depth registered to colour; 7-Scenes ships the Kinect's raw depth, which is
+  // not (its cameras are a few centimetres apart), in folders named after it.
+  const bool seven_scenes = name.find("7scenes") != std::string::npos || name.find("7-scenes") != std::string::npos ||
+                            name.find("7_scenes") != std::string::npos;
+  const bool registered = options.depth_registered.value_or(file_registered.value_or(!seven_scenes));
+  return {k, scale, registered};
 }
 
 }  // namespace
@@ -270,22 +289,24 @@ TumFolderContents read_tum_folder(const fs::path& dir, const SourceOptions& opti
                       std::to_string(records.size()) + " frames have no ground-truth pose near their time");
   const std::string description = "TUM folder " + dir.string() + " (" + std::to_string(records.size()) + " frames" +
                                   (trajectory.empty() ? "" : ", ground truth") + (labels ? ", labels" : "") + ")";
-  return {std::move(records), cam.k, cam.depth_scale, description};
+  return {std::move(records), cam.k, cam.depth_scale, description, cam.depth_registered};
 }
 
 std::unique_ptr<FrameSource> open_tum_folder(const fs::path& dir, const SourceOptions& options) {
   TumFolderContents folder = read_tum_folder(dir, options);
   return std::make_unique<FileListSource>(std::move(folder.records), folder.camera, DepthEncoding::scaled,
-                                          folder.depth_scale, options, folder.description);
+                                          folder.depth_scale, options, folder.description, folder.depth_registered);
 }
 
 std::unique_ptr<FrameSource> open_image_pair_folder(const fs::path& dir, const SourceOptions& options) {
   Intrinsics k = intrinsics_preset(options.intrinsics_preset.empty() ? "kinect" : options.intrinsics_preset);
   double scale = options.depth_scale > 0 ? options.depth_scale : 5000.0;
+  bool registered = true;  // TUM's depth is registered to its colour
   if (fs::exists(dir / "camera.txt")) {
     const CameraFile cam = read_camera_file(dir / "camera.txt");
     if (options.intrinsics_preset.empty()) k = cam.intrinsics;
     if (options.depth_scale <= 0 && cam.depth_scale) scale = *cam.depth_scale;
+    registered = cam.depth_registered.value_or(registered);
   }
   std::vector<FrameRecord> records;
   int n = 0;
@@ -308,7 +329,7 @@ std::unique_ptr<FrameSource> open_image_pair_folder(const fs::path& dir, const S
     records.push_back(std::move(r));
   }
   return std::make_unique<FileListSource>(std::move(records), k, DepthEncoding::scaled, scale, options,
-                                          "image pair " + dir.string());
+                                          "image pair " + dir.string(), registered);
 }
 
 }  // namespace semap::io

@@ -52,6 +52,9 @@ struct TumFolderContents {
   Intrinsics camera;
   double depth_scale = 5000.0;
   std::string description;
+  // camera.txt's depth_registered, else by the folder's name (7-Scenes: no; TUM, ICL-NUIM: yes),
+  // unless SourceOptions::depth_registered says.
+  bool depth_registered = true;
 };
 TumFolderContents read_tum_folder(const std::filesystem::path& dir, const SourceOptions& options);
 std::unique_ptr<FrameSource> open_tum_folder(const std::filesystem::path& dir, const SourceOptions& options);

@@ -1,8 +1,9 @@
 #include "slam/dense_slam.hpp"
 
+#include <algorithm>
 #include <stdexcept>
-#include <vector>
 #include <string>
+#include <vector>
 
 namespace semap::slam {
 namespace {
@@ -26,13 +27,18 @@ TrackerConfig recovery_tracker() {
   return c;
 }
 
+SlamConfig effective_config(SlamConfig config) {
+  if (!config.depth_registered) config.tracker.rgb_weight = config.recovery.rgb_weight = 0.0f;
+  return config;
+}
+
 DenseSlam::DenseSlam(gpu::Context& ctx, ImageSize size, glm::vec4 intrinsics, SlamConfig config,
                      const Eigen::Isometry3d& initial_pose)
     : ctx_(ctx),
-      config_(config),
+      config_(effective_config(config)),
       preprocess_(ctx, size, intrinsics, config.preprocess),
-      tracker_(ctx, config.tracker),
-      recovery_tracker_(ctx, config.recovery),
+      tracker_(ctx, config_.tracker),
+      recovery_tracker_(ctx, config_.recovery),
       map_(ctx, size, intrinsics, config.map),
       model_(ctx, size, intrinsics),
       stream_(ctx),

@@ -28,6 +28,12 @@ struct SlamConfig {
   PreprocessConfig preprocess{};
   TrackerConfig tracker{};
   SurfelMapConfig map{};
+  // Whether the input's depth is registered to its colour (io::FrameSource::depth_registered).
+  // The photometric term (TrackerConfig::rgb_weight, also the recovery tracker's) compares the
+  // colour at a depth pixel with the model's: only meaningful where the two images share pixels.
+  // With raw depth (7-Scenes: the colour camera a few centimetres away) tracking is geometry-only;
+  // with the term on there, 7scenes-a went from 4.95 to 5.97 cm ATE (benchmarks/RESULTS.md).
+  bool depth_registered = true;
   bool constant_velocity = true;
   // With frame timestamps, the constant-velocity guess is the last motion scaled to this frame's
   // interval (TUM's frames are 32–40 ms apart, with drops); without, the last motion as it was.
@@ -57,6 +63,10 @@ struct SlamConfig {
   std::uint32_t bootstrap_frames = 3;
   std::size_t warmup_frames = 5;     // left out of the stage medians
 };
+
+// The configuration as the loop uses it: without the photometric term when the depth is not
+// registered to the colour (SlamConfig::depth_registered).
+SlamConfig effective_config(SlamConfig config);
 
 struct FrameResult {
   std::uint32_t frame = 0;

@@ -230,6 +230,38 @@ TEST_F(TumFolder, CameraFromTheSequenceName) {
   EXPECT_FALSE(warned("no camera.txt")) << "both names say which camera";
 }
 
+// Whether depth is registered to colour (FrameSource::depth_registered, which decides whether
+// tracking uses the colour): camera.txt's depth_registered, else the dataset the folder is named
+// after (7-Scenes ships raw depth), else registered as TUM and ICL-NUIM are; SourceOptions
+// overrides all of it, also through the prefetching wrapper.
+TEST_F(TumFolder, DepthRegistrationFromCameraFileNameAndOverride) {
+  make_folder(dir() / "rgbd_dataset_freiburg1_rpy", 1);
+  make_folder(dir() / "7scenes-chess", 1);
+  make_folder(dir() / "own", 1);
+  const std::string camera = "width 640\nheight 480\nfx 500\nfy 500\ncx 320\ncy 240\n";
+  write_text(dir() / "own" / "camera.txt", camera + "depth_registered 0\n");
+  for (const bool prefetch : {false, true}) {
+    SourceOptions o = options();
+    o.prefetch = prefetch;
+    EXPECT_TRUE(open_source(dir() / "rgbd_dataset_freiburg1_rpy", o)->depth_registered());
+    EXPECT_FALSE(open_source(dir() / "7scenes-chess", o)->depth_registered());
+    EXPECT_FALSE(open_source(dir() / "own", o)->depth_registered());
+    EXPECT_FALSE(read_tum_folder(dir() / "own", o).depth_registered);
+    o.depth_registered = true;
+    EXPECT_TRUE(open_source(dir() / "7scenes-chess", o)->depth_registered());
+    EXPECT_TRUE(open_source(dir() / "own", o)->depth_registered());
+    o.depth_registered = false;
+    EXPECT_FALSE(open_source(dir() / "rgbd_dataset_freiburg1_rpy", o)->depth_registered());
+  }
+  // The camera file's key beats the name; anything but 0 or 1 is refused with the file and line.
+  write_text(dir() / "7scenes-chess" / "camera.txt", camera + "depth_registered 1\n");
+  EXPECT_TRUE(open_source(dir() / "7scenes-chess", options())->depth_registered());
+  write_text(dir() / "own" / "camera.txt", camera + "depth_registered 2\n");
+  expect_io_error([&] { open_source(dir() / "own", options()); }, {"camera.txt:7", "depth_registered = 2"});
+  // The synthetic rooms render colour and depth from one camera.
+  EXPECT_TRUE(open_source("synth:3", options())->depth_registered());
+}
+
 TEST_F(TumFolder, MissingAndUnreadableFiles) {
   make_folder(dir());
   expect_io_error([&] { open_source(dir() / "nope", options()); }, {"nope", "no such"});
@@ -343,6 +375,7 @@ TEST(RealData, SevenScenesFolder) {
   EXPECT_FLOAT_EQ(src->intrinsics().fx, 292.5f);   // 585 / 2 from camera.txt
   EXPECT_FLOAT_EQ(src->intrinsics().cx, 159.75f);  // (320 + 0.5) / 2 - 0.5
   EXPECT_EQ(src->size(), std::optional<std::size_t>(40));
+  EXPECT_FALSE(src->depth_registered()) << "7-Scenes' depth is the raw Kinect depth camera's";
   auto f = src->next();
   ASSERT_TRUE(f);
   EXPECT_EQ(f->rgb.size(), cv::Size(320, 240));

@@ -40,6 +40,7 @@ public:
   const io::Intrinsics& intrinsics() const override { return inner_.intrinsics(); }
   std::optional<std::size_t> size() const override { return inner_.size(); }
   std::string description() const override { return "faulty " + inner_.description(); }
+  bool depth_registered() const override { return inner_.depth_registered(); }
 
 private:
   static io::SynthOptions options(std::size_t frames) {

@@ -248,6 +248,34 @@ TEST_F(GpuTest, ChainedEightDegreeRotationsAreTrackedFrameByFrame) {
   EXPECT_EQ(slam.failures(), 0u);
 }
 
+// The colour joins tracking only where the depth is registered to it (SlamConfig::
+// depth_registered, from io::FrameSource): an unregistered source tracks exactly as the
+// geometry-only tracker does, whatever the photometric weight says, and the registered one not.
+TEST_F(GpuTest, UnregisteredDepthTracksOnGeometryAlone) {
+  const ImageSize size{160, 120};
+  const glm::vec4 k{131.25f, 131.25f, 79.5f, 59.5f};
+  const Eigen::Isometry3d a = test::synthetic_pose(0.1, -0.1, 0.2, 5, -3);
+  const Eigen::Isometry3d b = a * test::synthetic_pose(0.02, -0.01, 0.015, 3, -2);
+  const auto fa = test::render_synthetic(size.width, size.height, k, a);
+  const auto fb = test::render_synthetic(size.width, size.height, k, b);
+  const auto track = [&](bool registered, float rgb_weight) {
+    SlamConfig config;
+    config.depth_registered = registered;
+    config.tracker.rgb_weight = rgb_weight;
+    DenseSlam slam(ctx(), size, k, config, a);
+    EXPECT_EQ(slam.config().tracker.rgb_weight, registered ? rgb_weight : 0.0f);
+    EXPECT_EQ(slam.config().recovery.rgb_weight, registered ? SlamConfig{}.recovery.rgb_weight : 0.0f);
+    slam.process(fa.depth, fa.rgba);
+    const auto r = slam.process(fb.depth, fb.rgba);
+    EXPECT_TRUE(r.tracked) << r.tracking.failure;
+    return r.pose;
+  };
+  const Eigen::Isometry3d geometry = track(true, 0.0f), unregistered = track(false, 0.2f), registered = track(true, 0.2f);
+  EXPECT_TRUE(unregistered.isApprox(geometry, 1e-12));
+  EXPECT_FALSE(registered.isApprox(geometry, 1e-9)) << "the photometric term changes nothing here: no test";
+  EXPECT_LT((b.inverse() * unregistered).translation().norm(), 2e-3);
+}
+
 // A frame whose first attempt fails is tried again (SlamConfig::recover) and, recovered, counted
 // as such rather than as a failure. The first attempt is made to fail by giving it no iterations
 // (no associations: "too few inliers"); the recovery tracker has its own.

@@ -12,9 +12,20 @@ constexpr long kMany = std::numeric_limits<int>::max();
 
 bool is_synth(const std::string& s) { return s == "synth" || s.rfind("synth:", 0) == 0; }
 
+std::optional<bool> read_depth_registered(Args& args) {
+  const std::string v = args.text("depth-registered", "auto",
+                                  "whether the input's depth is registered to its colour (yes: colour joins "
+                                  "tracking, no: geometry only; auto: as the input says)");
+  if (v == "auto") return std::nullopt;
+  if (v == "yes") return true;
+  if (v == "no") return false;
+  throw UsageError(args.command() + ": " + args.where("depth-registered") + ": expected auto, yes or no, got '" + v + "'");
+}
+
 std::unique_ptr<io::FrameSource> open_input(const SessionOptions& o, io::SourceOptions so) {
   so.start = std::size_t(o.start);
   so.max_frames = std::size_t(o.frames);
+  if (o.depth_registered) so.depth_registered = o.depth_registered;
   if (o.openni) {
     const std::string& v = *o.openni;
     const bool file = std::filesystem::path(v).extension() == ".oni";
@@ -84,6 +95,7 @@ SessionOptions read_session_options(Args& args, const SessionDefaults& defaults)
   o.start = args.integer("start", 0, "skip the first K frames of the input", 0, kMany);
   o.seed = args.integer("seed", kDefaultSeed, "room of the default input and of 'synth'", 0, kMany);
   o.device = args.text("device", "", "Vulkan device by index or name substring (else SEMAP_DEVICE, else the best)");
+  o.depth_registered = read_depth_registered(args);
   o.runner = read_runner_options(args, defaults);
   o.progress_every = std::size_t(args.integer("progress-every", long(defaults.progress_every),
                                               "progress line every N frames when stderr is not a terminal (0: none)", 0, kMany));

@@ -30,6 +30,9 @@ struct SessionOptions {
   std::optional<std::string> openni;    // "" first device, a URI or an .oni file
   long frames = 0, start = 0, seed = kDefaultSeed;
   std::string device;
+  // --depth-registered yes|no: overrides what the input says about its depth's registration to
+  // colour (io::SourceOptions::depth_registered); auto (none): the input's own.
+  std::optional<bool> depth_registered;
   bool validation = false, quiet = false;
   std::size_t progress_every = 10;
   pipeline::RunnerConfig runner;
@@ -53,6 +56,8 @@ void read_input(Args& args, SessionOptions& options);
 void check_runner_options(const std::string& command, const pipeline::RunnerConfig& runner);
 void check_session_options(const std::string& command, const SessionOptions& options);
 
+// --depth-registered auto|yes|no: nullopt for auto (the input's own), else the override.
+std::optional<bool> read_depth_registered(Args& args);
 // Whether `sequence` names a synthetic room: "synth" or "synth:SEED".
 bool is_synth(const std::string& sequence);
 // The input the options name: --openni, SEQUENCE ("synth" takes --seed; a synthetic room has

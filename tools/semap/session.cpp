@@ -67,7 +67,8 @@ int run_session(const std::string& command, const SessionOptions& o, const Sessi
   };
   gpu::Context ctx(cc);
   progress.note(source->description() + " on " + ctx.info().name + ", mode " +
-                semantic::mode_name(o.runner.pipeline.semantic.fusion.mode));
+                semantic::mode_name(o.runner.pipeline.semantic.fusion.mode) +
+                (source->depth_registered() ? "" : "; depth not registered to colour: tracking on geometry alone"));
 
   pipeline::Runner runner(ctx, *source, o.runner);
   runner.on_warning = [&](const std::string& m) { progress.warn(m); };
