@@ -27,7 +27,10 @@ struct TrackerConfig {
   std::array<int, 3> rotation_iterations{0, 0, 0};
   float max_dist_m = 0.1f;                  // association distance at the finest level (doubled per coarser level)
   float min_normal_cos = 0.8f;              // association: normals within ~37°
-  float huber_m = 0.02f;                    // Huber threshold of point-to-plane residuals
+  // Huber threshold of point-to-plane residuals. 1 cm rather than 2: on 80 frames of TUM fr1/rpy
+  // 2.71 against 3.38 cm ATE, the synthetic handheld sequence 0.17 against 0.19 cm, 7scenes-a
+  // 0.56 against 0.59 cm (benchmarks/RESULTS.md, issue 14).
+  float huber_m = 0.01f;
   // λ of the photometric term relative to ICP (0: geometry only). On TUM fr1/rpy (80 frames) 0, 0.05
   // and 0.2 gave 9.6, 5.0 and 3.4 cm ATE: the intensity term resolves the rotation/translation
   // ambiguity that point-to-plane ICP leaves under fast rotation (benchmarks/RESULTS.md).
