@@ -47,7 +47,11 @@ struct TrackerConfig {
   double max_condition = 1e8;               // of the ICP system (eigenvalue ratio)
   float max_translation_m = 0.2f;           // jump from the initial guess
   float max_rotation_deg = 20.0f;
-  double convergence = 1e-6;                // stop a level when |ξ| falls below this
+  // A level stops when the Gauss-Newton step |ξ| (metres and radians: 0.1 mm, 0.006°) falls
+  // below this. 1e-4 rather than 1e-6 (which few frames reached): 10–14 iterations per frame
+  // instead of 17–19 on 80 frames of the three benchmark sequences, their ATE within ±0.12 cm
+  // (benchmarks/RESULTS.md, issue 14).
+  double convergence = 1e-4;
 };
 
 struct TrackResult {

@@ -143,6 +143,9 @@ TEST_F(GpuTest, EachPyramidLevelAloneKeepsAFrameOnItself) {
       tc.iterations = {0, 0, 0};
       tc.iterations[level] = 10;
       tc.rgb_weight = rgb_weight;
+      // To the level's own minimum: the default test stops a level once a step is under 0.1 mm,
+      // which at level 2 alone leaves 0.51 mm here (the finer levels take it on in the schedule).
+      tc.convergence = 1e-6;
       const auto r = track_once(ctx(), size, k, f, f, {}, tc, pose, pose);
       const Eigen::Isometry3d err = pose.inverse() * r.pose;
       EXPECT_LT(err.translation().norm(), 0.5e-3) << "level " << level << ", rgb weight " << rgb_weight;
