@@ -4,6 +4,10 @@ results folder: the chosen views/frame_*.png stacked, each under a line naming i
 class legend of frame_final.png under them (the views' frame pictures carry none).
 
   /usr/bin/python3 tools/plots/frame_sheet.py RESULTS --out SHEET.png [--frames 4] [--title TEXT] [--scale 0.5]
+      [--no-input]
+
+--no-input leaves out the input panel (the first third of each frame picture): for sheets of data
+that may not be copied, such as the real sequences of ../shared/data.
 
 --frames N picks N pictures spread evenly over views/ (first and last included).
 """
@@ -16,6 +20,27 @@ import cv2
 import numpy as np
 
 
+CLASSES = ["bed", "books", "ceiling", "chair", "floor", "furniture", "objects", "painting", "sofa", "table", "tv", "wall",
+           "window"]
+COLOURS = [(17, 128, 128), (247, 53, 58), (101, 27, 201), (52, 62, 246), (230, 230, 237), (252, 71, 38),
+           (252, 32, 128), (51, 54, 148), (221, 180, 143), (65, 248, 68), (254, 213, 48), (150, 150, 150),
+           (45, 255, 254)]  # RGB, DESIGN.md's palette (engine/base/classes.hpp)
+
+
+def draw_legend(width):
+    """The class legend for a sheet narrower than the frame pictures' own."""
+    entry, row = 200, 40
+    per_row = max(1, (width - 10) // entry)
+    rows = (len(CLASSES) + per_row - 1) // per_row
+    band = np.full((rows * row + 10, width, 3), 255, np.uint8)
+    for i, (name, rgb) in enumerate(zip(CLASSES, COLOURS)):
+        x, y = 10 + (i % per_row) * entry, 10 + (i // per_row) * row
+        cv2.rectangle(band, (x, y), (x + 24, y + 24), rgb[::-1], cv2.FILLED)
+        cv2.rectangle(band, (x, y), (x + 24, y + 24), (0, 0, 0), 1)
+        cv2.putText(band, name, (x + 34, y + 21), cv2.FONT_HERSHEY_SIMPLEX, 0.8, (0, 0, 0), 1, cv2.LINE_AA)
+    return band
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results")
@@ -23,6 +48,7 @@ def main():
     ap.add_argument("--frames", type=int, default=4)
     ap.add_argument("--title", default="")
     ap.add_argument("--scale", type=float, default=0.5, help="the sheet's size against the frame pictures")
+    ap.add_argument("--no-input", action="store_true", help="leave out the input panel")
     args = ap.parse_args()
 
     views = sorted(glob.glob(os.path.join(args.results, "views", "frame_*.png")))
@@ -37,6 +63,10 @@ def main():
     if final_img.shape[1] != w or final_img.shape[0] <= h:
         sys.exit(f"frame_sheet: {final} is not a frame picture with a legend under it ({w} wide, over {h} tall)")
     legend = final_img[h:]
+    if args.no_input:
+        images = [img[:, w // 3:] for img in images]
+        w -= w // 3
+        legend = draw_legend(w)
     rows = []
     if args.title:
         bar = np.full((44, w, 3), 255, np.uint8)
