@@ -73,6 +73,10 @@ void Context::create_device() {
     f12.pNext = &atomic_float;
   }
   auto features = vk_struct<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f11);
+  if (info_.int64_atomics) {  // slam/surfel_splat64
+    features.features.shaderInt64 = VK_TRUE;
+    f12.shaderBufferInt64Atomics = VK_TRUE;
+  }
 
   auto info = vk_struct<VkDeviceCreateInfo>(VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &features);
   info.queueCreateInfoCount = static_cast<std::uint32_t>(queue_infos.size());

@@ -119,6 +119,7 @@ std::vector<DeviceInfo> enumerate_devices(VkInstance instance) {
     d.push_descriptors = contains(exts, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
     d.float_atomic_add = has_atomic_float && atomic_float.shaderBufferFloat32AtomicAdd;
     d.float16 = f12.shaderFloat16 && f11.storageBuffer16BitAccess;
+    d.int64_atomics = features.features.shaderInt64 && f12.shaderBufferInt64Atomics;
 
     VkPhysicalDeviceMemoryProperties mem;
     vkGetPhysicalDeviceMemoryProperties(pd, &mem);

@@ -32,6 +32,7 @@ struct DeviceInfo {
   bool push_descriptors = false;
   bool float_atomic_add = false;  // VK_EXT_shader_atomic_float, buffer float32 add
   bool float16 = false;           // shaderFloat16 + 16-bit storage buffers
+  bool int64_atomics = false;     // shaderInt64 + 64-bit buffer atomics (Vulkan 1.2 shaderBufferInt64Atomics)
   bool subgroup_arithmetic = false;
 };
 

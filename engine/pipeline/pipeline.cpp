@@ -14,6 +14,19 @@ std::size_t choose_cnn_queue(const gpu::Context& ctx, bool separate) {
   return separate && ctx.queues().size() > 1 ? 1 : 0;
 }
 
+// SLAM draws the label view the segment-wise fusion renders (every confidence, its discs) in the
+// pass that draws its model maps at the same pose (slam::SlamConfig::label_view_footprint_px).
+slam::SlamConfig with_label_view(slam::SlamConfig slam, const PipelineConfig& config) {
+  const SemanticConfig& semantic = config.semantic;
+  const auto mode = semantic.fusion.mode;
+  if (config.share_label_view && slam.label_view_footprint_px < 0.0f &&
+      (mode == semantic::FusionMode::segment || mode == semantic::FusionMode::geometric)) {
+    slam.label_view_footprint_px = semantic.fusion.render_footprint_px;
+    slam.label_view_min_conf = 0.0f;
+  }
+  return slam;
+}
+
 // The semantic stages' medians leave out the same warm-up frames as SLAM's and the CNN's.
 SemanticConfig with_warmup(SemanticConfig semantic, const slam::SlamConfig& slam) {
   semantic.warmup_frames = slam.warmup_frames;
@@ -26,7 +39,7 @@ Pipeline::Pipeline(gpu::Context& ctx, const io::Intrinsics& k, PipelineConfig co
                    const Eigen::Isometry3d& initial_pose)
     : size_{static_cast<std::uint32_t>(k.width), static_cast<std::uint32_t>(k.height)},
       intrinsics_(as_vec4(k)),
-      slam_(ctx, size_, intrinsics_, config.slam, initial_pose),
+      slam_(ctx, size_, intrinsics_, with_label_view(config.slam, config), initial_pose),
       network_(ctx, cnn::load_model(config.model)),
       semantic_(ctx, size_, intrinsics_, network_.model().output_shape().c, config.slam.map.capacity,
                 with_warmup(config.semantic, config.slam)),
@@ -70,7 +83,8 @@ FrameReport Pipeline::process(const io::Frame& frame, const std::optional<Eigen:
   const auto result = slam_.process(depth_m, rgba, known_pose, frame.timestamp);
 
   semantic_.process(slam_.preprocess().level(0), network_.output(), network_.labels(), slam_.map(),
-                    glm::inverse(slam::to_glm(result.pose)), result.fused, cnn_done);
+                    glm::inverse(slam::to_glm(result.pose)), result.fused, cnn_done,
+                    result.fused ? slam_.label_view() : nullptr);
   cnn_stream_.wait();  // long done by now (the semantic stage waited for it): its timings
   cnn_stats_.add_frame(cnn_stream_.timings());
 

@@ -31,6 +31,10 @@ struct PipelineConfig {
   SemanticConfig semantic{};
   std::filesystem::path model;  // .onnx; empty: the shipped (embedded) model
   bool separate_queues = true;  // CNN on a second queue when the device has one
+  // SLAM draws the segment-wise fusion's label view with its model maps, in one pass over the
+  // surfels, and the fusion reads it (slam::SlamConfig::label_view_footprint_px); false: the
+  // fusion draws the map itself (the same label maps, one more pass; for comparison).
+  bool share_label_view = true;
 };
 
 // A frame Pipeline::process refused before recording anything for it (wrong size or pixel

@@ -39,7 +39,7 @@ void SemanticStage::submit_and_wait() {
 
 void SemanticStage::process(const slam::FrameLevel& frame, cnn::TensorView prob, const gpu::Buffer& cnn_classes,
                             slam::SurfelMap& map, const glm::mat4& world_to_camera, bool fused,
-                            std::optional<gpu::TimelinePoint> cnn_done) {
+                            std::optional<gpu::TimelinePoint> cnn_done, const slam::RenderedView* view) {
   if (frame.size != size_) throw std::invalid_argument("semantic stage: frame size differs from its own");
   const std::size_t prob_bytes = prob_.raw().bytes();
   if (prob.bytes < prob_bytes || cnn_classes.bytes() < cells_.pixels() * 4)
@@ -51,7 +51,8 @@ void SemanticStage::process(const slam::FrameLevel& frame, cnn::TensorView prob,
                                 .segmenter = segmenter_ ? &*segmenter_ : nullptr,
                                 .map = map,
                                 .world_to_camera = world_to_camera,
-                                .fused = fused};
+                                .fused = fused,
+                                .view = view};
   stream_.begin();
   stream_.copy(*prob.buffer, prob_, prob_bytes, prob.offset, 0);
   stream_.copy(cnn_classes, cnn_classes_, cells_.pixels() * 4);

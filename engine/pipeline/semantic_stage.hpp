@@ -36,10 +36,11 @@ public:
   // Frame t: `frame` is SLAM's level 0 of this frame, `prob` the CNN's S̃ (N × cells floats) and
   // `cnn_classes` its argmax per cell; `fused` whether SLAM fused the frame at world_to_camera.
   // cnn_done: where the CNN's output is ready when it was submitted but not waited for; the
-  // frame's first submission waits for it on the device.
+  // frame's first submission waits for it on the device. view: SLAM's label view of this frame
+  // (slam::DenseSlam::label_view), used where it is the rendering the fusion needs.
   void process(const slam::FrameLevel& frame, cnn::TensorView prob, const gpu::Buffer& cnn_classes,
                slam::SurfelMap& map, const glm::mat4& world_to_camera, bool fused,
-               std::optional<gpu::TimelinePoint> cnn_done = std::nullopt);
+               std::optional<gpu::TimelinePoint> cnn_done = std::nullopt, const slam::RenderedView* view = nullptr);
 
   // The class per pixel (0 = unknown) seen from world_to_camera — of the map, or in frame mode
   // of the last CNN output; for evaluation right after process() and for pictures.

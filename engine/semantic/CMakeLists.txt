@@ -4,6 +4,7 @@ semap_layer(semantic DEPENDS segment SOURCES
   fusion.cpp
   frame_only_fusion.cpp
   map_labels.cpp
+  map_view.cpp
   per_surfel_fusion.cpp
   segment_wise_fusion.cpp
   semantic_metrics.cpp

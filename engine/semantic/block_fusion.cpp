@@ -46,6 +46,14 @@ void BlockFusion::record(gpu::CommandStream& s, const gpu::Buffer& label_map, co
                                      .label_capacity = t.capacity(),
                                      .pad0 = 0u,
                                      .pad1 = 0u};
+  // Per cell: its cell² labels and N probabilities; about two labels per cell add N + 1
+  // accumulators each (atomic read-modify-write). The label tables are bound at capacity, so
+  // their declared ranges say nothing of what a frame touches.
+  const double n = t.classes(), cell_count = double(cells.pixels());
+  s.annotate({.read_bytes = cell_count * (double(cell_) * cell_ * 4 + n * 4 + 2 * (n + 1) * 4),
+              .written_bytes = cell_count * 2 * (n + 1) * 4,
+              .flops = cell_count * (double(cell_) * cell_ + 2 * 3 * n),
+              .flops_known = true});
   s.dispatch(block_, {gpu::reads(label_map), gpu::reads(prob), gpu::reads_writes(t.weighted_sum()), gpu::reads_writes(t.gamma_sum())},
              bp, block_.groups_for(static_cast<std::uint32_t>(cells.pixels())));
   if (label_count == 0) return;
@@ -53,6 +61,11 @@ void BlockFusion::record(gpu::CommandStream& s, const gpu::Buffer& label_map, co
                                      .classes = t.classes(),
                                      .pad0 = 0u,
                                      .pad1 = 0u};
+  // Per label in use: its accumulators and (P, Γ) read, (P, Γ) written and the accumulators cleared.
+  s.annotate({.read_bytes = double(label_count) * (2 * n + 2) * 4,
+              .written_bytes = double(label_count) * (2 * n + 2) * 4,
+              .flops = double(label_count) * 6 * n,
+              .flops_known = true});
   s.dispatch(update_, {gpu::reads_writes(t.weighted_sum()), gpu::reads_writes(t.gamma_sum()),
                        gpu::reads_writes(t.probabilities()), gpu::reads_writes(t.confidence())},
              up, update_.groups_for(label_count));

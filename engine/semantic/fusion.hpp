@@ -60,6 +60,9 @@ struct FusionFrame {
   slam::SurfelMap& map;
   glm::mat4 world_to_camera{1.0f};
   bool fused = false;                            // SLAM fused the frame (a failed frame changes no label)
+  // A rendering of the map that SLAM drew at world_to_camera after fusing the frame (its label
+  // view), used instead of drawing the map again where it is the one a mode needs (MapView).
+  const slam::RenderedView* view = nullptr;
 };
 
 // The map's live surfels with what the fusion knows of each, for the labelled PLYs.

@@ -17,7 +17,7 @@ SegmentWiseFusion::SegmentWiseFusion(gpu::Context& ctx, ImageSize size, glm::vec
       block_fusion_(ctx, config.cell),
       render_(ctx),
       labels_(ctx, config.label_capacity, classes),
-      view_(ctx, size, intrinsics),
+      view_(ctx, size, intrinsics, config.render_footprint_px),
       rendered_(ctx, size.pixels(), "rendered labels", gpu::MemoryUse::readback),
       frame_labels_(ctx, size.pixels(), "frame labels"),
       holders_(ctx, config.label_capacity, "label holders", gpu::MemoryUse::readback),
@@ -27,9 +27,10 @@ SegmentWiseFusion::SegmentWiseFusion(gpu::Context& ctx, ImageSize size, glm::vec
     throw std::invalid_argument(std::string("segment-wise fusion cannot run mode ") + mode_name(config.mode));
 }
 
-void SegmentWiseFusion::record_render(gpu::CommandStream& s, slam::SurfelMap& map, const glm::mat4& world_to_camera) {
-  map.record_render(s, view_, world_to_camera, 0.0f, config_.render_footprint_px);
-  render_.record_label_map(s, view_.index, map.surfels(), labels_.resolve(), rendered_, size_, labels_.capacity());
+void SegmentWiseFusion::record_render(gpu::CommandStream& s, slam::SurfelMap& map, const glm::mat4& world_to_camera,
+                                      const slam::RenderedView* offered) {
+  drawn_ = &view_.record(s, map, world_to_camera, offered);
+  render_.record_label_map(s, drawn_->index, map.surfels(), labels_.resolve(), rendered_, size_, labels_.capacity());
 }
 
 void SegmentWiseFusion::record(gpu::CommandStream& s, const FusionFrame& f) {
@@ -38,7 +39,7 @@ void SegmentWiseFusion::record(gpu::CommandStream& s, const FusionFrame& f) {
   if (!f.fused) return;
   // The map's labels at T_t, for propagation.
   s.begin_stage("rendered label map");
-  record_render(s, f.map, f.world_to_camera);
+  record_render(s, f.map, f.world_to_camera, f.view);
   s.end_stage();
 }
 
@@ -75,11 +76,11 @@ bool SegmentWiseFusion::host_step(const FusionFrame& f, std::vector<gpu::StageTi
 void SegmentWiseFusion::record_second(gpu::CommandStream& s, const FusionFrame& f) {
   // Surfels take their segment's label; L after the update; probability fusion (eqs. 5–8).
   s.begin_stage("map update");
-  label_write_.record_write(s, f.map.surfels(), f.map.counts().surfels, view_.depth, frame_labels_, f.world_to_camera,
+  label_write_.record_write(s, f.map.surfels(), f.map.counts().surfels, drawn_->depth, frame_labels_, f.world_to_camera,
                             intrinsics_, size_, labels_.capacity());
   s.end_stage();
   s.begin_stage("rendered label map");
-  render_.record_label_map(s, view_.index, f.map.surfels(), labels_.resolve(), rendered_, size_, labels_.capacity());
+  render_.record_label_map(s, drawn_->index, f.map.surfels(), labels_.resolve(), rendered_, size_, labels_.capacity());
   s.end_stage();
   s.begin_stage("probability fusion");
   block_fusion_.record(s, rendered_, f.prob, labels_.probabilities(), size_, labels_.table().high_water());

@@ -9,6 +9,7 @@
 #include "semantic/block_fusion.hpp"
 #include "semantic/fusion.hpp"
 #include "semantic/map_labels.hpp"
+#include "semantic/map_view.hpp"
 #include "semantic/semantic_render.hpp"
 
 namespace semap::semantic {
@@ -34,9 +35,12 @@ public:
   std::size_t segment_prob_bytes() const override { return labels_.prob_bytes(); }
 
   MapLabels& labels() { return labels_; }
+  const MapView& view() const { return view_; }
 
 private:
-  void record_render(gpu::CommandStream& s, slam::SurfelMap& map, const glm::mat4& world_to_camera);
+  // The view at world_to_camera (SLAM's when `offered` is it) and L from it.
+  void record_render(gpu::CommandStream& s, slam::SurfelMap& map, const glm::mat4& world_to_camera,
+                     const slam::RenderedView* offered = nullptr);
 
   FusionConfig config_;
   ImageSize size_;
@@ -45,7 +49,8 @@ private:
   BlockFusion block_fusion_;
   SemanticRender render_;
   MapLabels labels_;
-  slam::RenderTarget view_;  // the map at a pose, every confidence
+  MapView view_;                              // the map at a pose, every confidence
+  const slam::RenderTarget* drawn_ = nullptr;  // the target holding the last view recorded
   gpu::TypedBuffer<std::uint32_t> rendered_, frame_labels_, holders_, classes_;
   gpu::TypedBuffer<float> class_prob_;
   std::uint32_t frame_ = 0;

@@ -20,6 +20,10 @@ void SemanticRender::record_label_map(gpu::CommandStream& s, const gpu::Buffer& 
                                     .height = size.height,
                                     .classes = 0u,
                                     .label_capacity = label_capacity};
+  // Per pixel: its surfel id, that surfel's label word and the label's resolve entry; L written.
+  // (The surfels and the resolve table are bound whole: their ranges are not what a frame reads.)
+  const double px = double(size.pixels());
+  s.annotate({.read_bytes = px * 12, .written_bytes = px * 4, .flops = 0, .flops_known = true});
   s.dispatch(label_map_, {gpu::reads(index), gpu::reads(surfels), gpu::reads(resolve), gpu::writes(label_map)}, p,
              label_map_.groups_for(size.width, size.height));
 }
@@ -33,6 +37,9 @@ void SemanticRender::record_class_map(gpu::CommandStream& s, const gpu::Buffer& 
                                     .height = size.height,
                                     .classes = t.classes(),
                                     .label_capacity = t.capacity()};
+  // Per pixel: its label, that label's Γ and N probabilities; class and probability written.
+  const double px = double(size.pixels()), n = t.classes();
+  s.annotate({.read_bytes = px * (8 + 4 * n), .written_bytes = px * 8, .flops = px * n, .flops_known = true});
   s.dispatch(class_map_,
              {gpu::reads(label_map), gpu::reads(t.probabilities()), gpu::reads(t.confidence()), gpu::writes(classes),
               gpu::writes(class_prob)},

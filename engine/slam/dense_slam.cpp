@@ -44,6 +44,7 @@ DenseSlam::DenseSlam(gpu::Context& ctx, ImageSize size, glm::vec4 intrinsics, Sl
     throw std::invalid_argument("slam: the map's render range [" + std::to_string(config.map.near_m) + ", " +
                                 std::to_string(config.map.far_m) + "] m must contain the valid depth range [" +
                                 std::to_string(range.min_m) + ", " + std::to_string(range.max_m) + "] m");
+  if (config.label_view_footprint_px >= 0.0f) label_target_.emplace(ctx, size, intrinsics);
 }
 
 void DenseSlam::submit_and_collect() {
@@ -123,8 +124,12 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
     stream_.end_stage();
     stream_.begin_stage("rendering");
     const float min_conf = frame_ < config_.bootstrap_frames ? 0.0f : config_.track_min_conf;
-    map_.record_render(stream_, model_, glm::inverse(c2w), min_conf, config_.render_footprint_px,
-                       config_.model_blend_rel);
+    const SecondView label{.target = label_target_ ? &*label_target_ : nullptr,
+                           .min_conf = config_.label_view_min_conf,
+                           .max_footprint_px = config_.label_view_footprint_px};
+    const auto rendered = map_.record_render(stream_, model_, glm::inverse(c2w), min_conf, config_.render_footprint_px,
+                                             config_.model_blend_rel, label_target_ ? &label : nullptr);
+    if (label_target_) label_view_ = rendered.second;
     stream_.end_stage();
   }
   // Also when the frame failed: the preprocessing must run when no iteration took it along.

@@ -55,6 +55,13 @@ struct SlamConfig {
   // rendering towards the camera; the first bootstrap_frames draw every surfel.
   float track_min_conf = 1.5f;
   std::uint32_t bootstrap_frames = 3;
+  // A label view drawn with the model maps, in the same pass over the surfels (SurfelMap::
+  // SecondView): every surfel of confidence >= label_view_min_conf as a disc capped at this many
+  // pixels, at the model maps' pose; negative: none. The pipeline sets it to the semantic stage's
+  // rendering (semantic::FusionConfig::render_footprint_px), which then reads it instead of
+  // drawing the map a second time at the same pose.
+  float label_view_footprint_px = -1.0f;
+  float label_view_min_conf = 0.0f;
   std::size_t warmup_frames = 5;     // left out of the stage medians
 };
 
@@ -87,6 +94,9 @@ public:
   const gpu::StageStatistics& stage_statistics() const { return stats_; }
   SurfelMap& map() { return map_; }
   const RenderTarget& model() const { return model_; }  // rendered at the last fused pose
+  // The label view (SlamConfig::label_view_footprint_px) as last rendered, with the model maps;
+  // null when it is off or nothing was rendered yet.
+  const RenderedView* label_view() const { return label_view_ ? &*label_view_ : nullptr; }
   const Preprocess& preprocess() const { return preprocess_; }  // the last frame's maps (level 0: full size)
   const SlamConfig& config() const { return config_; }
   gpu::Context& context() { return ctx_; }
@@ -110,6 +120,8 @@ private:
   Tracker recovery_tracker_;
   SurfelMap map_;
   RenderTarget model_;
+  std::optional<RenderTarget> label_target_;
+  std::optional<RenderedView> label_view_;
   gpu::CommandStream stream_;
   gpu::StageStatistics stats_;
   std::vector<gpu::StageTime> frame_times_;

@@ -22,6 +22,13 @@ glm::vec4 index_intrinsics(glm::vec4 k, std::uint32_t scale) {
   return {k.x * scale, k.y * scale, (k.z + 0.5f) * scale - 0.5f, (k.w + 0.5f) * scale - 0.5f};
 }
 
+bool one_pass(const gpu::Context& ctx, const SurfelMapConfig& c) { return c.int64_atomics && ctx.info().int64_atomics; }
+
+// Words of an index map at `scale` × the frame, in whole uvec4s (slam/surfel_fuse reads uvec4s).
+std::size_t index_words(ImageSize frame, std::uint32_t scale) {
+  return (std::size_t{frame.pixels()} * scale * scale + 3) / 4 * 4;
+}
+
 // slam/surfel_fuse's parameters, for the kernel (mode set per pass) and its CPU reference.
 shader::SurfelFuseParams fuse_params(const SurfelMapConfig& c, const glm::mat4& camera_to_world, glm::vec4 k,
                                      ImageSize size, std::uint32_t count_slot, std::uint32_t frame) {
@@ -54,7 +61,8 @@ RenderTarget::RenderTarget(gpu::Context& ctx, ImageSize s, glm::vec4 k)
       colors(ctx, s.pixels(), "render colours", gpu::MemoryUse::readback),
       intensity(ctx, s.pixels(), "render intensity"),
       gradient(ctx, s.pixels(), "render gradient"),
-      blend(ctx, s.pixels() * shader::blend_stride, "render blend shares") {}
+      blend(ctx, s.pixels() * shader::blend_stride, "render blend shares"),
+      packed(ctx, s.pixels(), "render packed depth and index") {}
 
 SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsics, SurfelMapConfig config)
     : ctx_(ctx),
@@ -75,7 +83,13 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
       remap_(ctx, std::max(1u, config.capacity), "surfel remap"),
       association_(ctx, frame_size.pixels(), "surfel association"),
       index_depth_(ctx, frame_size.pixels() * config.index_scale * config.index_scale, "index map depth"),
-      index_map_(ctx, frame_size.pixels() * config.index_scale * config.index_scale, "index map") {
+      index_map_(ctx, index_words(frame_size, config.index_scale), "index map") {
+  if (one_pass(ctx, config)) {
+    splat64_.emplace(ctx, kernels::slam_surfel_splat64, gpu::linear_workgroup(ctx));
+    resolve_packed_.emplace(ctx, kernels::slam_surfel_resolve_packed, gpu::image_workgroup(ctx));
+    // Per surfel: the surfel and one packed word per covered pixel (a lower bound for discs).
+    splat64_->set_cost({.read_bytes = sizeof(Surfel) + 8.0, .written_bytes = 8, .flops = 40, .flops_known = true});
+  }
   if (std::size_t{config.capacity} * sizeof(Surfel) > ctx.limits().maxStorageBufferRange)
     throw std::invalid_argument("slam::SurfelMap: capacity exceeds the device's storage buffer range");
   if (config.index_scale == 0) throw std::invalid_argument("slam::SurfelMap: index scale 0");
@@ -90,11 +104,31 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
   claims_.raw().fill_bytes(0xFF);  // every claim released; winners release theirs after merging
 }
 
-void SurfelMap::record_render(gpu::CommandStream& s, RenderTarget& t, const glm::mat4& world_to_camera,
-                              float min_conf, float max_footprint_px, float blend_rel) {
+void SurfelMap::record_splat_two_pass(gpu::CommandStream& s, gpu::Buffer& depth, gpu::Buffer& index,
+                                      shader::SurfelRenderParams p, std::array<std::uint32_t, 3> groups) {
+  s.fill(depth, kNone);
+  s.fill(index, kNone);
+  for (const std::uint32_t mode : {0u, 1u}) {
+    p.mode = mode;
+    s.dispatch(splat_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(depth), gpu::reads_writes(index)}, p,
+               groups);
+  }
+}
+
+SurfelMap::Rendered SurfelMap::record_render(gpu::CommandStream& s, RenderTarget& t, const glm::mat4& world_to_camera,
+                                             float min_conf, float max_footprint_px, float blend_rel,
+                                             const SecondView* second) {
   if (!(blend_rel >= 0.0f && blend_rel <= 0.1f))
     throw std::invalid_argument("slam::SurfelMap::record_render: blend window " + std::to_string(blend_rel) +
                                 " outside [0, 0.1] (a fraction of the depth)");
+  if (second) {
+    if (!second->target || second->target == &t || second->target->size != t.size ||
+        second->target->intrinsics != t.intrinsics)
+      throw std::invalid_argument("slam::SurfelMap::record_render: the second target must be another of the same size and intrinsics");
+    if (!(second->max_footprint_px >= 0.0f))
+      throw std::invalid_argument("slam::SurfelMap::record_render: second footprint " +
+                                  std::to_string(second->max_footprint_px) + " is negative");
+  }
   shader::SurfelRenderParams p{.world_to_camera = world_to_camera,
                                .intrinsics = t.intrinsics,
                                .width = t.size.width,
@@ -107,31 +141,69 @@ void SurfelMap::record_render(gpu::CommandStream& s, RenderTarget& t, const glm:
                                .mode = 0u,
                                .max_footprint = max_footprint_px,
                                .blend_rel = blend_rel,
-                               .pad1 = 0u,
-                               .pad2 = 0u};
-  s.fill(t.depth, kNone);
-  s.fill(t.index, kNone);
-  if (blend_rel > 0.0f) s.fill(t.blend, 0u);
+                               .second_min_conf = 0.0f,
+                               .second_footprint = -1.0f};
   const auto groups = splat_.groups_for(std::max(1u, upper_bound_));
-  s.dispatch(splat_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(t.depth), gpu::reads_writes(t.index)},
-             p, groups);
-  p.mode = 1u;
-  s.dispatch(splat_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(t.depth), gpu::reads_writes(t.index)},
-             p, groups);
-  if (blend_rel > 0.0f)
-    s.dispatch(blend_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads(t.depth), gpu::reads_writes(t.blend)}, p,
-               groups);
-  // Per pixel: index and depth words, the drawn surfel, four output maps.
   const double px = double(t.size.pixels());
-  s.annotate({.read_bytes = px * (8 + sizeof(Surfel) + (blend_rel > 0.0f ? 4 * shader::blend_stride : 0)),
-              .written_bytes = px * (16 + 16 + 16 + 4),
-              .flops = px * 30,
-              .flops_known = true});
-  s.dispatch(resolve_,
-             {gpu::reads(current()), gpu::reads(t.index), gpu::writes(t.vertices), gpu::writes(t.normals),
-              gpu::writes(t.colors), gpu::writes(t.intensity), gpu::reads(t.depth), gpu::reads(t.blend)},
-             p, resolve_.groups_for(t.size.width, t.size.height));
+  // Blended maps need the closest depth before the blend pass: the two-pass splat gives it.
+  if (splat64_ && blend_rel == 0.0f) {
+    s.fill(t.packed, kNone);
+    if (second) {
+      s.fill(second->target->packed, kNone);
+      p.second_min_conf = second->min_conf;
+      p.second_footprint = second->max_footprint_px;
+    }
+    gpu::Buffer& b = second ? second->target->packed.raw() : t.packed.raw();
+    s.dispatch(*splat64_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(t.packed), gpu::reads_writes(b)}, p,
+               groups);
+    // Per pixel: the packed word, the drawn surfel; four model maps, index and depth.
+    s.annotate({.read_bytes = px * (8 + sizeof(Surfel)), .written_bytes = px * (16 + 16 + 16 + 4 + 8), .flops = px * 30,
+                .flops_known = true});
+    s.dispatch(*resolve_packed_,
+               {gpu::reads(current()), gpu::reads(t.packed), gpu::writes(t.vertices), gpu::writes(t.normals),
+                gpu::writes(t.colors), gpu::writes(t.intensity), gpu::writes(t.index), gpu::writes(t.depth)},
+               p, resolve_packed_->groups_for(t.size.width, t.size.height));
+    if (second) {
+      RenderTarget& u = *second->target;
+      p.mode = 1u;  // index and depth only
+      s.annotate({.read_bytes = px * 8, .written_bytes = px * 8, .flops = 0, .flops_known = true});
+      s.dispatch(*resolve_packed_,
+                 {gpu::reads(current()), gpu::reads(u.packed), gpu::writes(u.vertices), gpu::writes(u.normals),
+                  gpu::writes(u.colors), gpu::writes(u.intensity), gpu::writes(u.index), gpu::writes(u.depth)},
+                 p, resolve_packed_->groups_for(u.size.width, u.size.height));
+    }
+  } else {
+    record_splat_two_pass(s, t.depth, t.index, p, groups);
+    if (blend_rel > 0.0f) {
+      s.fill(t.blend, 0u);
+      s.dispatch(blend_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads(t.depth), gpu::reads_writes(t.blend)}, p,
+                 groups);
+    }
+    // Per pixel: index and depth words, the drawn surfel, four output maps.
+    s.annotate({.read_bytes = px * (8 + sizeof(Surfel) + (blend_rel > 0.0f ? 4 * shader::blend_stride : 0)),
+                .written_bytes = px * (16 + 16 + 16 + 4),
+                .flops = px * 30,
+                .flops_known = true});
+    s.dispatch(resolve_,
+               {gpu::reads(current()), gpu::reads(t.index), gpu::writes(t.vertices), gpu::writes(t.normals),
+                gpu::writes(t.colors), gpu::writes(t.intensity), gpu::reads(t.depth), gpu::reads(t.blend)},
+               p, resolve_.groups_for(t.size.width, t.size.height));
+    if (second) {
+      shader::SurfelRenderParams q = p;
+      q.min_conf = second->min_conf;
+      q.max_footprint = second->max_footprint_px;
+      q.blend_rel = 0.0f;
+      record_splat_two_pass(s, second->target->depth, second->target->index, q, groups);
+    }
+  }
   gradient_.record(s, t.intensity, t.gradient, t.size);
+  Rendered out;
+  out.target = {.target = &t, .world_to_camera = world_to_camera, .min_conf = min_conf,
+                .max_footprint_px = max_footprint_px, .map_version = version_};
+  if (second)
+    out.second = {.target = second->target, .world_to_camera = world_to_camera, .min_conf = second->min_conf,
+                  .max_footprint_px = second->max_footprint_px, .map_version = version_};
+  return out;
 }
 
 void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, const gpu::Buffer& normals,
@@ -157,16 +229,11 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
                                 .mode = 0u,
                                 .max_footprint = 0.0f,
                                 .blend_rel = 0.0f,
-                                .pad1 = 0u,
-                                .pad2 = 0u};
-  s.fill(index_depth_, kNone);
-  s.fill(index_map_, kNone);
-  const auto groups = splat_.groups_for(std::max(1u, upper_bound_));
-  s.dispatch(splat_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(index_depth_), gpu::reads_writes(index_map_)},
-             rp, groups);
-  rp.mode = 1u;
-  s.dispatch(splat_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(index_depth_), gpu::reads_writes(index_map_)},
-             rp, groups);
+                                .second_min_conf = 0.0f,
+                                .second_footprint = -1.0f};
+  // Two passes also where the one-pass splat exists: slam/surfel_fuse reads 4 ids per load from
+  // the ids, 2 from the packed words, and measured faster so in all (surfel_fuse.comp).
+  record_splat_two_pass(s, index_depth_, index_map_, rp, splat_.groups_for(std::max(1u, upper_bound_)));
 
   shader::SurfelFuseParams fp = fuse_params(config_, camera_to_world, k, frame_size_, current_, frame);
   const auto fgroups = fuse_.groups_for(frame_size_.width, frame_size_.height);
@@ -189,6 +256,7 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
                fp, fgroups);
   }
   upper_bound_ = static_cast<std::uint32_t>(std::min<std::size_t>(config_.capacity, upper_bound_ + pixels));
+  ++version_;
 }
 
 void SurfelMap::record_cleanup(gpu::CommandStream& s, std::uint32_t frame) {
@@ -209,6 +277,7 @@ void SurfelMap::record_cleanup(gpu::CommandStream& s, std::uint32_t frame) {
   current_ = dst;
   remap_count_ = std::min(dispatched, config_.capacity);
   ++compactions_;
+  ++version_;
 }
 
 SurfelCounts SurfelMap::sync() {
@@ -233,6 +302,7 @@ void SurfelMap::upload(std::span<const Surfel> surfels) {
   c[current_] = static_cast<std::uint32_t>(surfels.size());
   counters_.upload(c);
   counts_.surfels = upper_bound_ = static_cast<std::uint32_t>(surfels.size());
+  ++version_;
 }
 
 namespace {
@@ -254,8 +324,8 @@ void for_each_splat(const Surfel& s, ImageSize size, glm::vec4 k, const glm::mat
                                      .mode = 0u,
                                      .max_footprint = max_footprint,
                                      .blend_rel = 0.0f,
-                                     .pad1 = 0u,
-                                     .pad2 = 0u};
+                                     .second_min_conf = 0.0f,
+                                     .second_footprint = -1.0f};
   const shader::SplatFootprint f = shader::splat_footprint(s, p);
   if (!f.drawn) return;
   for (int dy = -f.reach; dy <= f.reach; ++dy)

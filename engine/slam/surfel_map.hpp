@@ -2,7 +2,9 @@
 // arrays with device-side counters, fusion of a preprocessed frame through a 4× index map,
 // removal of stale unstable surfels by compaction, and rendering at any pose into model maps
 // (vertex, normal, colour, intensity and its gradient) for tracking and pictures. Kernels:
-// slam/surfel_splat, slam/surfel_resolve, slam/surfel_fuse, slam/surfel_cleanup.
+// slam/surfel_splat (or slam/surfel_splat64: one pass, where the device has 64-bit buffer
+// atomics), slam/surfel_resolve (slam/surfel_resolve_packed after slam/surfel_splat64),
+// slam/surfel_fuse, slam/surfel_cleanup.
 #pragma once
 
 #include "gpu/buffer.hpp"
@@ -12,7 +14,9 @@
 #include "slam/slam_params.hpp"
 
 #include <cmath>
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -38,6 +42,10 @@ struct SurfelMapConfig {
   // purpose: a surfel fused at 8 m from one pose is further from the next, and must still render.
   float near_m = 0.1f;
   float far_m = 10.0f;
+  // Render in one pass with 64-bit atomics (slam/surfel_splat64) where the device has them;
+  // false: the two-pass slam/surfel_splat (the same pictures; tests run both). The fusion's
+  // index map always takes the two passes (see record_fuse).
+  bool int64_atomics = true;
 };
 
 // Model maps rendered from the map at one pose (all in that camera's frame).
@@ -53,6 +61,27 @@ struct RenderTarget {
   gpu::TypedBuffer<float> intensity;      // -1 empty
   gpu::TypedBuffer<glm::vec4> gradient;   // (I, dI/dx, dI/dy, valid)
   gpu::TypedBuffer<std::int32_t> blend;   // summed blend shares, 5 per pixel (common/surfel_blend.glsl)
+  gpu::TypedBuffer<std::uint64_t> packed; // slam/surfel_splat64's (depth bits << 32 | id) per pixel
+};
+
+// A second rendering recorded in the same pass over the surfels as record_render's target (same
+// size, intrinsics and pose), of the surfels with confidence >= min_conf as discs capped at
+// max_footprint_px (0: one pixel each). Only its depth and index are written.
+struct SecondView {
+  RenderTarget* target = nullptr;
+  float min_conf = 0.0f;
+  float max_footprint_px = 0.0f;
+};
+
+// What a target holds after a rendering, for a stage that may reuse it instead of drawing the map
+// again: the depth and index of the surfels with confidence >= min_conf at world_to_camera, discs
+// capped at max_footprint_px, of the map as it was at SurfelMap::version() == map_version.
+struct RenderedView {
+  const RenderTarget* target = nullptr;
+  glm::mat4 world_to_camera{1.0f};
+  float min_conf = 0.0f;
+  float max_footprint_px = 0.0f;
+  std::uint64_t map_version = 0;
 };
 
 struct SurfelCounts {
@@ -74,8 +103,19 @@ public:
   // Renders surfels with confidence ≥ min_conf at world_to_camera into the target. blend_rel > 0
   // (at most 0.1): vertices and normals blended over the surfels within blend_rel · depth behind
   // each pixel's closest one (common/surfel_blend.glsl), for tracking; 0: the closest surfel's.
-  void record_render(gpu::CommandStream& s, RenderTarget& target, const glm::mat4& world_to_camera,
-                     float min_conf = 0.0f, float max_footprint_px = 2.0f, float blend_rel = 0.0f);
+  // `second`: another target drawn in the same pass (its depth and index only). Returns what the
+  // target (and second->target) will hold once the stream ran.
+  struct Rendered {
+    RenderedView target, second;
+  };
+  Rendered record_render(gpu::CommandStream& s, RenderTarget& target, const glm::mat4& world_to_camera,
+                         float min_conf = 0.0f, float max_footprint_px = 2.0f, float blend_rel = 0.0f,
+                         const SecondView* second = nullptr);
+  // Counts the changes of the surfels' geometry and confidence (fusions, cleanups, uploads): a
+  // rendering recorded at one version still shows the map while the version is the same.
+  std::uint64_t version() const { return version_; }
+  // Whether renderings splat in one pass (slam/surfel_splat64).
+  bool one_pass_splat() const { return splat64_.has_value(); }
 
   // After the stream that recorded the last fusion has been waited for: reads the counters.
   SurfelCounts sync();
@@ -96,6 +136,9 @@ public:
 
 private:
   gpu::TypedBuffer<Surfel>& current() { return surfels_[current_]; }
+  // The two passes of slam/surfel_splat into depth and index (filled here).
+  void record_splat_two_pass(gpu::CommandStream& s, gpu::Buffer& depth, gpu::Buffer& index,
+                             shader::SurfelRenderParams p, std::array<std::uint32_t, 3> groups);
 
   gpu::Context& ctx_;
   SurfelMapConfig config_;
@@ -104,6 +147,7 @@ private:
   gpu::TypedKernel<shader::SurfelRenderParams> splat_;
   gpu::TypedKernel<shader::SurfelRenderParams> blend_;
   gpu::TypedKernel<shader::SurfelRenderParams> resolve_;
+  std::optional<gpu::TypedKernel<shader::SurfelRenderParams>> splat64_, resolve_packed_;  // with int64 atomics
   gpu::TypedKernel<shader::SurfelFuseParams> fuse_;
   gpu::TypedKernel<shader::SurfelCleanupParams> cleanup_;
   IntensityGradient gradient_;
@@ -116,7 +160,8 @@ private:
   std::uint64_t compactions_ = 0;
   gpu::TypedBuffer<std::uint32_t> association_;
   gpu::TypedBuffer<std::uint32_t> index_depth_;
-  gpu::TypedBuffer<std::uint32_t> index_map_;
+  gpu::TypedBuffer<std::uint32_t> index_map_;  // padded to whole uvec4s
+  std::uint64_t version_ = 0;
   std::uint32_t upper_bound_ = 0;  // host bound on the live count while recorded work is pending
   SurfelCounts counts_;
 };

@@ -51,11 +51,11 @@ struct SurfelRenderParams {  // slam/surfel_splat, slam/surfel_resolve
   float min_conf;    // surfels below this confidence are not drawn
   float near_m;
   float far_m;
-  uint mode;         // splat: 0 depth pass, 1 index pass; resolve: unused
+  uint mode;         // splat: 0 depth pass, 1 index pass; resolve_packed: 1 index and depth only
   float max_footprint;  // splat: largest disc radius in pixels (0: one pixel)
   float blend_rel;      // > 0: blended vertices and normals, window blend_rel · depth (common/surfel_blend.glsl)
-  uint pad1;
-  uint pad2;
+  float second_min_conf;   // splat64: the second target's confidence threshold ...
+  float second_footprint;  // ... and disc cap (0: one pixel); < 0: no second target
 };
 
 struct SurfelFuseParams {  // slam/surfel_fuse

@@ -12,9 +12,20 @@ struct SplatFootprint {
   vec3 nc;       // camera-space normal
   ivec2 centre;  // pixel of the centre
   float r_px;    // disc radius in pixels, capped
-  int reach;     // pixels to look at on each side of the centre
+  int reach;     // pixels to look at on each side of the centre (disc_reach)
   bool drawn;    // false below min_conf, outside [near_m, far_m] or seen from behind
 };
+
+// The largest k with k² ≤ r² + 0.25: splat_covers takes no pixel further than that from the
+// centre in x or y, so the loops over a footprint stop there (ceil(r) visited a 5×5 square to
+// cover the 9 pixels of a 1.5-pixel disc).
+SEMAP_FN int disc_reach(float r_px) {
+  const float limit = r_px * r_px + 0.25f;
+  int k = int(sqrt(limit));
+  if (float((k + 1) * (k + 1)) <= limit) k = k + 1;
+  if (k > 0 && float(k * k) > limit) k = k - 1;
+  return k;
+}
 
 SEMAP_FN SplatFootprint splat_footprint(Surfel s, SurfelRenderParams p) {
   SplatFootprint f;
@@ -29,7 +40,7 @@ SEMAP_FN SplatFootprint splat_footprint(Surfel s, SurfelRenderParams p) {
     const vec2 uv = project(p.intrinsics, f.pc);
     f.centre = ivec2(floor(uv + 0.5f));
     f.r_px = min(p.max_footprint, s.normal_radius.w * p.intrinsics.x / f.pc.z);
-    f.reach = p.max_footprint > 0.0f ? int(ceil(f.r_px)) : 0;
+    f.reach = p.max_footprint > 0.0f ? disc_reach(f.r_px) : 0;
   }
   return f;
 }

@@ -3,6 +3,7 @@
 #include "cnn/embedded_model.hpp"
 #include "io/synth_source.hpp"
 #include "pipeline/pipeline.hpp"
+#include "semantic/segment_wise_fusion.hpp"
 #include "semantic/semantic_metrics.hpp"
 #include "support/gpu_fixture.hpp"
 
@@ -55,6 +56,74 @@ TEST_F(GpuTest, EveryStageRunsOnEveryFrame) {
     EXPECT_NE(std::string(e.what()).find("tiny.png"), std::string::npos);
   }
   EXPECT_EQ(pipeline.slam().map().counts().surfels, surfels);
+}
+
+// SLAM's label view (drawn with the model maps in one pass) serves the segment-wise fusion: the
+// run gives the same poses, surfels, label maps and class maps as a run whose fusion draws the
+// map itself, and it used the offered view on every frame (and for label_map / class_map at the
+// frame's pose). The two runs can differ only where the device's threads hand out surfel slots
+// in another order (appends and compaction are atomic): a tie of equal depths then goes to
+// another surfel. That is rare, so nearly every pixel must agree.
+TEST_F(GpuTest, SharedLabelViewGivesTheSameMapsAsDrawingItAgain) {
+  if (cnn::embedded_model_bytes().empty()) GTEST_SKIP() << "built without engine/cnn/models/lowres_net.onnx";
+  io::SynthOptions so;
+  so.seed = 13;
+  so.frames = 4;
+  struct Result {
+    std::vector<Eigen::Isometry3d> poses;
+    std::vector<std::vector<std::uint32_t>> labels;
+    std::vector<std::vector<std::uint8_t>> classes;
+    std::uint32_t surfels = 0, map_labels = 0;
+    std::uint64_t offered = 0, drawn = 0;
+  };
+  auto run = [&](bool share) {
+    io::SyntheticSource source(so);
+    PipelineConfig config;
+    config.slam.map.capacity = 300000;
+    config.semantic.fusion.label_capacity = 2048;
+    config.share_label_view = share;
+    Pipeline pipeline(ctx(), source.intrinsics(), config, source.pose_at(0));
+    EXPECT_EQ(pipeline.slam().config().label_view_footprint_px >= 0.0f, share);
+    Result r;
+    while (auto frame = source.next()) {
+      const auto report = pipeline.process(*frame);
+      r.poses.push_back(report.pose);
+      r.labels.push_back(pipeline.label_map(report.pose));
+      r.classes.push_back(pipeline.class_map(report.pose));
+    }
+    r.surfels = pipeline.slam().map().counts().surfels;
+    r.map_labels = pipeline.semantic().counts().labels;
+    const auto& fusion = dynamic_cast<const semantic::SegmentWiseFusion&>(pipeline.semantic().fusion());
+    r.offered = fusion.view().offered_used();
+    r.drawn = fusion.view().drawn();
+    return r;
+  };
+  const Result shared = run(true), own = run(false);
+  ASSERT_EQ(shared.poses.size(), so.frames);
+  ASSERT_EQ(own.poses.size(), so.frames);
+  std::size_t pixels = 0, labels_differ = 0, classes_differ = 0;
+  for (std::size_t t = 0; t < so.frames; ++t) {
+    SCOPED_TRACE("frame " + std::to_string(t));
+    EXPECT_LT((shared.poses[t].matrix() - own.poses[t].matrix()).norm(), 1e-6) << "poses differ";
+    ASSERT_EQ(shared.labels[t].size(), own.labels[t].size());
+    for (std::size_t i = 0; i < shared.labels[t].size(); ++i) {
+      labels_differ += shared.labels[t][i] != own.labels[t][i];
+      classes_differ += shared.classes[t][i] != own.classes[t][i];
+    }
+    pixels += shared.labels[t].size();
+  }
+  std::cerr << "[shared label view] " << labels_differ << " labels and " << classes_differ << " classes differ of "
+            << pixels << " pixels; surfels " << shared.surfels << " / " << own.surfels << "\n";
+  EXPECT_LE(labels_differ, pixels / 1000);
+  EXPECT_LE(classes_differ, pixels / 1000);
+  EXPECT_NEAR(double(shared.surfels), double(own.surfels), 0.001 * own.surfels);
+  EXPECT_EQ(shared.map_labels, own.map_labels);
+  // Every frame was fused; with the view shared, label_map() and class_map() at the frame's pose
+  // read it too, and without, they read the fusion's own drawing of that frame.
+  EXPECT_EQ(shared.offered, 3 * so.frames);
+  EXPECT_EQ(shared.drawn, 0u);
+  EXPECT_EQ(own.offered, 0u);
+  EXPECT_EQ(own.drawn, so.frames);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "synthetic_scene.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <random>
 
 namespace semap::shader {
@@ -62,30 +63,71 @@ PreprocessConfig exact() {
   return c;
 }
 
-TEST_F(GpuTest, SurfelRenderMatchesReference) {
-  std::mt19937 rng(21);
+// Random surfels in front of the camera (some back-facing), confidence 0..10.
+std::vector<Surfel> random_surfels(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  std::vector<Surfel> surfels(3001);
+  std::vector<Surfel> surfels(n);
   for (auto& s : surfels) {
     const glm::vec3 p(1.5f * u(rng), 1.0f * u(rng), 2.5f + 1.5f * u(rng));
     const glm::vec3 n = glm::normalize(glm::vec3(0.3f * u(rng), 0.3f * u(rng), -1.0f));
     s = shader::surfel_new(p, u(rng) > 0.9f ? -n : n, glm::vec3(0.5f), 0.004f + 0.01f * (u(rng) + 1.0f), 5.0f + 5.0f * u(rng), 0.0f);
   }
+  return surfels;
+}
+
+// The depth of the winning surfel of each pixel (float bits, all ones where empty), from an
+// index image and the surfels' camera-space depth as the splat computes it.
+std::vector<std::uint32_t> depth_of(const std::vector<std::uint32_t>& index, std::span<const Surfel> surfels,
+                                    const glm::mat4& w2c) {
+  std::vector<std::uint32_t> out(index.size(), 0xFFFFFFFFu);
+  for (std::size_t i = 0; i < index.size(); ++i)
+    if (index[i] != 0xFFFFFFFFu) {
+      const float z = glm::vec3(w2c * glm::vec4(glm::vec3(surfels[index[i]].pos_conf), 1.0f)).z;
+      out[i] = std::bit_cast<std::uint32_t>(z);
+    }
+  return out;
+}
+
+// Depth words equal to the expected ones up to a few ulps (the device may fuse the transform's
+// multiply-adds); all ones must match exactly.
+std::size_t depth_mismatches(const std::vector<std::uint32_t>& got, const std::vector<std::uint32_t>& want) {
+  std::size_t bad = 0;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    if (got[i] == 0xFFFFFFFFu || want[i] == 0xFFFFFFFFu) {
+      bad += got[i] != want[i];
+      continue;
+    }
+    bad += std::abs(std::bit_cast<float>(got[i]) - std::bit_cast<float>(want[i])) > 1e-5f;
+  }
+  return bad;
+}
+
+// Both splats (one pass with 64-bit atomics where the device has them, two passes) against the
+// CPU reference: index exactly, depth of the winner, model vertices of the winner.
+class SurfelRenderTest : public GpuTest, public ::testing::WithParamInterface<bool> {};
+
+TEST_P(SurfelRenderTest, MatchesReference) {
+  const std::vector<Surfel> surfels = random_surfels(3001, 21);
   const ImageSize size{127, 61};
   const glm::vec4 k{90.0f, 90.0f, 63.0f, 30.0f};
   SurfelMapConfig config;
   config.capacity = 4000;
+  config.int64_atomics = GetParam();
   SurfelMap map(ctx(), size, k, config);
   map.upload(surfels);
+  EXPECT_EQ(map.one_pass_splat(), GetParam() && ctx().info().int64_atomics);
   const glm::mat4 w2c = to_glm(test::synthetic_pose(0.05, -0.02, 0.1, 3, 2).inverse());
-  for (const float footprint : {0.0f, 2.0f}) {
+  for (const float footprint : {0.0f, 1.5f, 2.0f}) {
     RenderTarget target(ctx(), size, k);
     target.index.poison();
+    target.depth.poison();
     target.vertices.poison();
     render(ctx(), map, target, w2c, 3.0f, footprint);
     const auto expected = surfel_splat_cpu(surfels, size, k, w2c, 3.0f, footprint, config.near_m, config.far_m);
     const auto got = target.index.download();
     EXPECT_TRUE(test::all_equal<std::uint32_t>(got, expected)) << "footprint " << footprint;
+    EXPECT_EQ(depth_mismatches(target.depth.download(), depth_of(expected, surfels, w2c)), 0u) << "footprint " << footprint;
     const auto v = target.vertices.download();
     std::size_t drawn = 0;
     for (std::size_t i = 0; i < got.size(); ++i) {
@@ -100,6 +142,51 @@ TEST_F(GpuTest, SurfelRenderMatchesReference) {
     EXPECT_GT(drawn, 500u);
   }
 }
+
+// A second target drawn in the same pass (other confidence threshold and disc cap) holds what a
+// rendering of its own gives, and the first target is unchanged by it; also after a blended
+// first target (which takes the two-pass splat).
+TEST_P(SurfelRenderTest, SecondTargetMatchesItsOwnRendering) {
+  const std::vector<Surfel> surfels = random_surfels(4001, 27);
+  const ImageSize size{127, 61};
+  const glm::vec4 k{90.0f, 90.0f, 63.0f, 30.0f};
+  SurfelMapConfig config;
+  config.capacity = 5000;
+  config.int64_atomics = GetParam();
+  SurfelMap map(ctx(), size, k, config);
+  map.upload(surfels);
+  const glm::mat4 w2c = to_glm(test::synthetic_pose(-0.04, 0.03, 0.05, -2, 3).inverse());
+  for (const float blend : {0.0f, 0.01f}) {
+    RenderTarget first(ctx(), size, k), second(ctx(), size, k);
+    for (auto* t : {&first, &second}) {
+      t->index.poison();
+      t->depth.poison();
+    }
+    const SecondView view{.target = &second, .min_conf = 0.0f, .max_footprint_px = 1.5f};
+    SurfelMap::Rendered r;
+    test::run_once(ctx(), [&](gpu::CommandStream& s) { r = map.record_render(s, first, w2c, 6.0f, 0.0f, blend, &view); });
+    const auto want_first = surfel_splat_cpu(surfels, size, k, w2c, 6.0f, 0.0f, config.near_m, config.far_m);
+    const auto want_second = surfel_splat_cpu(surfels, size, k, w2c, 0.0f, 1.5f, config.near_m, config.far_m);
+    EXPECT_TRUE(test::all_equal<std::uint32_t>(first.index.download(), want_first)) << "blend " << blend;
+    EXPECT_TRUE(test::all_equal<std::uint32_t>(second.index.download(), want_second)) << "blend " << blend;
+    EXPECT_EQ(depth_mismatches(second.depth.download(), depth_of(want_second, surfels, w2c)), 0u) << "blend " << blend;
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < want_first.size(); ++i) differ += want_first[i] != want_second[i];
+    EXPECT_GT(differ, 1000u) << "the two settings must draw different images for the test to mean anything";
+    EXPECT_EQ(r.second.target, &second);
+    EXPECT_EQ(r.second.map_version, map.version());
+    EXPECT_EQ(r.second.max_footprint_px, 1.5f);
+  }
+  RenderTarget other(ctx(), {64, 32}, k);
+  const SecondView bad{.target = &other, .min_conf = 0.0f, .max_footprint_px = 1.5f};
+  RenderTarget first(ctx(), size, k);
+  gpu::CommandStream s(ctx());
+  s.begin();
+  EXPECT_THROW(map.record_render(s, first, w2c, 0.0f, 0.0f, 0.0f, &bad), std::invalid_argument);
+}
+
+INSTANTIATE_TEST_SUITE_P(Splat, SurfelRenderTest, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "OnePassWhereInt64Atomics" : "TwoPass"; });
 
 // Blended model maps: random surfels (several per pixel, on tilted planes, some back-facing or
 // outside the window) against the CPU reference: vertices within 0.05 mm, normals within 1e-4

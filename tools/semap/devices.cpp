@@ -51,6 +51,7 @@ int devices(std::span<const std::string> argv) {
             << "  device-local memory   " << std::fixed << std::setprecision(1) << d.device_local_bytes / double(1 << 30) << " GiB\n"
             << "  float atomics         " << yes(d.float_atomic_add) << "\n"
             << "  float16 storage       " << yes(d.float16) << "\n"
+            << "  64-bit atomics        " << yes(d.int64_atomics) << " (one-pass surfel splat)\n"
             << "  timestamps            " << yes(d.timestamps) << " (period " << std::setprecision(2) << d.timestamp_period_ns << " ns)\n"
             << "  timeline semaphores   " << yes(d.timeline_semaphores) << "\n"
             << "  push descriptors      " << yes(d.push_descriptors) << "\n";
