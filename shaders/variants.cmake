@@ -2,3 +2,4 @@
 
 # slam/surfel_resolve reading slam/surfel_splat64's packed (depth, id) words.
 semap_add_kernel(NAME slam/surfel_resolve_packed SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_resolve.comp DEFINES PACKED=1)
+

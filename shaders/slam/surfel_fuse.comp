@@ -7,10 +7,11 @@
 // surfel appends one through the atomic counter, refused and counted once the capacity is full.
 //
 // The search reads the index map as uvec4s: a storage-buffer load is a loop over the SIMD
-// lanes on lavapipe, so 4 ids per load instead of one (a window row of 10 ids takes 3 loads,
-// not 10). The window is still visited in scan order, so a pixel picks the same surfel as
-// before. (The packed words of slam/surfel_splat64 would halve the ids per load: the fusion's
-// search measured 25 % slower with them than with the two-pass splat's ids.)
+// lanes on lavapipe, so 4 ids per load instead of one (a window row of 10 ids in 3 loads, not
+// 10). The window is still visited in scan order, so a pixel picks the same surfel as before.
+// (Measured on lavapipe and not kept: the packed words of slam/surfel_splat64, 2 ids per load,
+// were slower than the two-pass splat's ids in all; queueing the candidates so that all lanes
+// test together, instead of all lanes whenever one meets a surfel, gained nothing.)
 #include "common/filter.glsl"
 #include "common/slam_params.glsl"
 #include "common/surfel.glsl"
@@ -36,13 +37,24 @@ layout(std430, binding = 6) buffer Claims { uint claims[]; };
 layout(std430, binding = 7) buffer Association { uint association[]; };
 layout(push_constant) uniform Push { SurfelFuseParams p; };
 
+struct FuseBest {
+  uint id;
+  float conf;
+  float d2;
+};
+
+void fuse_test(inout FuseBest best, uint id, FusePixel f) {
+  const Surfel s = surfels[id];
+  if (!surfel_compatible(s, f.p, f.n, f.cam, f.max_diff, p.min_normal_cos)) return;
+  const float d2 = surfel_ray_distance2(s, f.p, f.cam);
+  if (fuse_prefers(best.id != NONE, d2, s.pos_conf.w, best.d2, best.conf)) best = FuseBest(id, s.pos_conf.w, d2);
+}
+
 void associate(uvec2 xy) {
   const uint i = xy.y * p.width + xy.x;
   const FusePixel f = fuse_pixel(frame_vertices[i], frame_normals[i], p);
-  uint best = NONE;
+  FuseBest best = FuseBest(NONE, -1.0f, 0.0f);
   if (f.valid) {
-    float best_conf = -1.0f;
-    float best_d2 = 0.0f;
     const FuseWindow w = fuse_window(xy, p, SEARCH_MARGIN);
     for (int iy = w.lo.y; iy < w.hi.y; ++iy) {
       const uint row = uint(iy * w.width);
@@ -52,22 +64,13 @@ void associate(uvec2 xy) {
         const uvec4 q = index4[v];
         for (uint c = 0u; c < 4u; ++c) {
           const uint word = v * 4u + c;
-          const uint id = q[c];
-          if (id == NONE || word < first || word >= end) continue;
-          const Surfel s = surfels[id];
-          if (!surfel_compatible(s, f.p, f.n, f.cam, f.max_diff, p.min_normal_cos)) continue;
-          const float d2 = surfel_ray_distance2(s, f.p, f.cam);
-          if (fuse_prefers(best != NONE, d2, s.pos_conf.w, best_d2, best_conf)) {
-            best = id;
-            best_conf = s.pos_conf.w;
-            best_d2 = d2;
-          }
+          if (q[c] != NONE && word >= first && word < end) fuse_test(best, q[c], f);
         }
       }
     }
-    if (best != NONE) atomicMin(claims[best], i);
+    if (best.id != NONE) atomicMin(claims[best.id], i);
   }
-  association[i] = best;
+  association[i] = best.id;
 }
 
 void merge_or_append(uvec2 xy) {
