@@ -24,10 +24,6 @@ glm::vec4 index_intrinsics(glm::vec4 k, std::uint32_t scale) {
 
 bool one_pass(const gpu::Context& ctx, const SurfelMapConfig& c) { return c.int64_atomics && ctx.info().int64_atomics; }
 
-// Words of an index map at `scale` × the frame, in whole uvec4s (slam/surfel_fuse reads uvec4s).
-std::size_t index_words(ImageSize frame, std::uint32_t scale) {
-  return (std::size_t{frame.pixels()} * scale * scale + 3) / 4 * 4;
-}
 
 // slam/surfel_fuse's parameters, for the kernel (mode set per pass) and its CPU reference.
 shader::SurfelFuseParams fuse_params(const SurfelMapConfig& c, const glm::mat4& camera_to_world, glm::vec4 k,
@@ -73,7 +69,9 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
       blend_(ctx, kernels::slam_surfel_blend, gpu::linear_workgroup(ctx)),
       resolve_(ctx, kernels::slam_surfel_resolve, gpu::image_workgroup(ctx)),
       fuse_(ctx, kernels::slam_surfel_fuse, gpu::image_workgroup(ctx),
-            gpu::SpecConstants().set(kernels::slam_surfel_fuse.SEARCH_MARGIN, static_cast<int>(config.search_margin))),
+            gpu::SpecConstants()
+                .set(kernels::slam_surfel_fuse.SEARCH_MARGIN, static_cast<int>(config.search_margin))
+                .set(kernels::slam_surfel_fuse.INDEX_STRIDE, one_pass(ctx, config) ? 2u : 1u)),
       cleanup_(ctx, kernels::slam_surfel_cleanup, gpu::linear_workgroup(ctx)),
       gradient_(ctx),
       surfels_{gpu::TypedBuffer<Surfel>(ctx, std::max(1u, config.capacity), "surfels A"),
@@ -82,8 +80,10 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
       claims_(ctx, std::max(1u, config.capacity), "surfel claims"),
       remap_(ctx, std::max(1u, config.capacity), "surfel remap"),
       association_(ctx, frame_size.pixels(), "surfel association"),
-      index_depth_(ctx, frame_size.pixels() * config.index_scale * config.index_scale, "index map depth"),
-      index_map_(ctx, index_words(frame_size, config.index_scale), "index map") {
+      index_depth_(ctx, one_pass(ctx, config) ? 1 : frame_size.pixels() * config.index_scale * config.index_scale,
+                   "index map depth"),
+      index_map_(ctx, frame_size.pixels() * config.index_scale * config.index_scale * (one_pass(ctx, config) ? 2 : 1),
+                 "index map") {
   if (one_pass(ctx, config)) {
     splat64_.emplace(ctx, kernels::slam_surfel_splat64, gpu::linear_workgroup(ctx));
     resolve_packed_.emplace(ctx, kernels::slam_surfel_resolve_packed, gpu::image_workgroup(ctx));
@@ -231,9 +231,15 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
                                 .blend_rel = 0.0f,
                                 .second_min_conf = 0.0f,
                                 .second_footprint = -1.0f};
-  // Two passes also where the one-pass splat exists: slam/surfel_fuse reads 4 ids per load from
-  // the ids, 2 from the packed words, and measured faster so in all (surfel_fuse.comp).
-  record_splat_two_pass(s, index_depth_, index_map_, rp, splat_.groups_for(std::max(1u, upper_bound_)));
+  const auto groups = splat_.groups_for(std::max(1u, upper_bound_));
+  if (splat64_) {  // slam/surfel_fuse reads the ids of the packed words (INDEX_STRIDE 2)
+    s.fill(index_map_, kNone);
+    s.dispatch(*splat64_,
+               {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(index_map_), gpu::reads_writes(index_map_)},
+               rp, groups);
+  } else {
+    record_splat_two_pass(s, index_depth_, index_map_, rp, groups);
+  }
 
   shader::SurfelFuseParams fp = fuse_params(config_, camera_to_world, k, frame_size_, current_, frame);
   const auto fgroups = fuse_.groups_for(frame_size_.width, frame_size_.height);
@@ -242,7 +248,7 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
     // Per pixel, each byte once: mode 0 reads the vertex, normal, its share of the index map
     // (index_scale² words) and about one candidate surfel, ~200 flops for the pixel and ~4
     // candidates' tests; mode 1 reads colour, association and claim and rewrites the surfel.
-    const double px = double(pixels), index_words = double(scale) * scale;
+    const double px = double(pixels), index_words = double(scale) * scale * (splat64_ ? 2 : 1);
     if (mode == 0)
       s.annotate({.read_bytes = px * (32 + 4 * index_words + sizeof(Surfel)), .written_bytes = px * 8,
                   .flops = px * 200, .flops_known = true});

@@ -42,9 +42,9 @@ struct SurfelMapConfig {
   // purpose: a surfel fused at 8 m from one pose is further from the next, and must still render.
   float near_m = 0.1f;
   float far_m = 10.0f;
-  // Render in one pass with 64-bit atomics (slam/surfel_splat64) where the device has them;
-  // false: the two-pass slam/surfel_splat (the same pictures; tests run both). The fusion's
-  // index map always takes the two passes (see record_fuse).
+  // Splat in one pass with 64-bit atomics (slam/surfel_splat64) where the device has them, for
+  // renderings and the fusion's index map; false: the two-pass slam/surfel_splat (the same
+  // pictures and fusion; tests run both).
   bool int64_atomics = true;
 };
 
@@ -114,7 +114,7 @@ public:
   // Counts the changes of the surfels' geometry and confidence (fusions, cleanups, uploads): a
   // rendering recorded at one version still shows the map while the version is the same.
   std::uint64_t version() const { return version_; }
-  // Whether renderings splat in one pass (slam/surfel_splat64).
+  // Whether renderings and the fusion's index map splat in one pass (slam/surfel_splat64).
   bool one_pass_splat() const { return splat64_.has_value(); }
 
   // After the stream that recorded the last fusion has been waited for: reads the counters.
@@ -160,7 +160,7 @@ private:
   std::uint64_t compactions_ = 0;
   gpu::TypedBuffer<std::uint32_t> association_;
   gpu::TypedBuffer<std::uint32_t> index_depth_;
-  gpu::TypedBuffer<std::uint32_t> index_map_;  // padded to whole uvec4s
+  gpu::TypedBuffer<std::uint32_t> index_map_;
   std::uint64_t version_ = 0;
   std::uint32_t upper_bound_ = 0;  // host bound on the live count while recorded work is pending
   SurfelCounts counts_;

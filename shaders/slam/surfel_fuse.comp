@@ -5,13 +5,6 @@
 // the pixel id, so each surfel takes exactly one measurement per frame). Mode 1: the claim's
 // winner merges (common/surfel.glsl surfel_merge) and releases the claim; a pixel without a
 // surfel appends one through the atomic counter, refused and counted once the capacity is full.
-//
-// The search reads the index map as uvec4s: a storage-buffer load is a loop over the SIMD
-// lanes on lavapipe, so 4 ids per load instead of one (a window row of 10 ids in 3 loads, not
-// 10). The window is still visited in scan order, so a pixel picks the same surfel as before.
-// (Measured on lavapipe and not kept: the packed words of slam/surfel_splat64, 2 ids per load,
-// were slower than the two-pass splat's ids in all; queueing the candidates so that all lanes
-// test together, instead of all lanes whenever one meets a surfel, gained nothing.)
 #include "common/filter.glsl"
 #include "common/slam_params.glsl"
 #include "common/surfel.glsl"
@@ -26,58 +19,50 @@ layout(local_size_x_id = 0, local_size_y_id = 1) in;
 // while its surfel sits just across the border: without a margin ~40% of every frame's pixels
 // appended duplicates instead of merging (measured on a synthetic room at ground-truth poses).
 layout(constant_id = 3) const int SEARCH_MARGIN = 2;
+// Words per index-map pixel: 1 (the two-pass splat's ids) or 2 (slam/surfel_splat64's packed
+// words: the id, then the depth bits, as a little-endian 64-bit word).
+layout(constant_id = 4) const uint INDEX_STRIDE = 1;
 layout(std430, binding = 0) readonly buffer FrameVertices { vec4 frame_vertices[]; };
 layout(std430, binding = 1) readonly buffer FrameNormals { vec4 frame_normals[]; };
 layout(std430, binding = 2) readonly buffer FrameColor { uint frame_color[]; };
-// The index map as uvec4s; the host pads it to whole uvec4s.
-layout(std430, binding = 3) readonly buffer Index { uvec4 index4[]; };
+layout(std430, binding = 3) readonly buffer Index { uint index_in[]; };
 layout(std430, binding = 4) buffer Surfels { Surfel surfels[]; };
 layout(std430, binding = 5) buffer Counters { uint counters[]; };
 layout(std430, binding = 6) buffer Claims { uint claims[]; };
 layout(std430, binding = 7) buffer Association { uint association[]; };
 layout(push_constant) uniform Push { SurfelFuseParams p; };
 
-struct FuseBest {
-  uint id;
-  float conf;
-  float d2;
-};
-
-void fuse_test(inout FuseBest best, uint id, FusePixel f) {
-  const Surfel s = surfels[id];
-  if (!surfel_compatible(s, f.p, f.n, f.cam, f.max_diff, p.min_normal_cos)) return;
-  const float d2 = surfel_ray_distance2(s, f.p, f.cam);
-  if (fuse_prefers(best.id != NONE, d2, s.pos_conf.w, best.d2, best.conf)) best = FuseBest(id, s.pos_conf.w, d2);
-}
-
-void associate(uvec2 xy) {
-  const uint i = xy.y * p.width + xy.x;
-  const FusePixel f = fuse_pixel(frame_vertices[i], frame_normals[i], p);
-  FuseBest best = FuseBest(NONE, -1.0f, 0.0f);
-  if (f.valid) {
-    const FuseWindow w = fuse_window(xy, p, SEARCH_MARGIN);
-    for (int iy = w.lo.y; iy < w.hi.y; ++iy) {
-      const uint row = uint(iy * w.width);
-      const uint first = row + uint(w.lo.x);  // the window's ids of this row
-      const uint end = row + uint(w.hi.x);
-      for (uint v = first / 4u; v * 4u < end; ++v) {
-        const uvec4 q = index4[v];
-        for (uint c = 0u; c < 4u; ++c) {
-          const uint word = v * 4u + c;
-          if (q[c] != NONE && word >= first && word < end) fuse_test(best, q[c], f);
-        }
-      }
-    }
-    if (best.id != NONE) atomicMin(claims[best.id], i);
-  }
-  association[i] = best.id;
-}
-
-void merge_or_append(uvec2 xy) {
+void main() {
+  const uvec2 xy = gl_GlobalInvocationID.xy;
+  if (xy.x >= p.width || xy.y >= p.height) return;
   const uint i = xy.y * p.width + xy.x;
   const vec4 v = frame_vertices[i];
   const vec4 n = frame_normals[i];
   const FusePixel f = fuse_pixel(v, n, p);
+  if (p.mode == 0u) {
+    uint best = NONE;
+    if (f.valid) {
+      float best_conf = -1.0f;
+      float best_d2 = 0.0f;
+      const FuseWindow w = fuse_window(xy, p, SEARCH_MARGIN);
+      for (int iy = w.lo.y; iy < w.hi.y; ++iy)
+        for (int ix = w.lo.x; ix < w.hi.x; ++ix) {
+          const uint id = index_in[uint(iy * w.width + ix) * INDEX_STRIDE];
+          if (id == NONE) continue;
+          const Surfel s = surfels[id];
+          if (!surfel_compatible(s, f.p, f.n, f.cam, f.max_diff, p.min_normal_cos)) continue;
+          const float d2 = surfel_ray_distance2(s, f.p, f.cam);
+          if (fuse_prefers(best != NONE, d2, s.pos_conf.w, best_d2, best_conf)) {
+            best = id;
+            best_conf = s.pos_conf.w;
+            best_d2 = d2;
+          }
+        }
+      if (best != NONE) atomicMin(claims[best], i);
+    }
+    association[i] = best;
+    return;
+  }
   if (!f.valid) return;
   const uint best = association[i];
   const vec3 rgb = fuse_rgb(frame_color[i]);
@@ -96,13 +81,4 @@ void merge_or_append(uvec2 xy) {
     return;
   }
   surfels[slot] = surfel_new(f.p, f.n, rgb, radius, alpha, p.frame);
-}
-
-void main() {
-  const uvec2 xy = gl_GlobalInvocationID.xy;
-  if (xy.x >= p.width || xy.y >= p.height) return;
-  if (p.mode == 0u)
-    associate(xy);
-  else
-    merge_or_append(xy);
 }

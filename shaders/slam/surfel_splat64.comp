@@ -5,7 +5,8 @@
 // covers takes the atomic minimum of (depth bits << 32 | surfel id), so the closest surfel wins
 // and the lowest id among equal depths, the same winner as the two passes of slam/surfel_splat
 // (positive floats order as their bit patterns). Empty pixels keep all ones. The packed words
-// are split into a target's depth and index by slam/surfel_resolve_packed.
+// are split into a target's depth and index by slam/surfel_resolve_packed; slam/surfel_fuse
+// reads the ids in place (INDEX_STRIDE 2).
 //
 // A second target of the same size at the same pose (p.second_footprint >= 0) takes the surfels
 // of confidence >= p.second_min_conf as discs capped at p.second_footprint pixels, in the same

@@ -10,6 +10,7 @@
 #include "synthetic_scene.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -169,14 +170,19 @@ void expect_fused_like_reference(const std::vector<Surfel>& got, const FuseRefer
   }
 }
 
+// Every fusion test runs on the index maps of both splats: the packed words of the one-pass
+// splat (64-bit atomics, where the device has them) and the ids of the two-pass one.
+class SurfelFuseTest : public GpuTest, public ::testing::WithParamInterface<bool> {};
+
 const ImageSize kSize{127, 61};
 const glm::vec4 kK{90.0f, 90.0f, 63.0f, 30.0f};
 
-TEST_F(GpuTest, SurfelFuseMatchesReferenceOnRandomMapAndFrame) {
+TEST_P(SurfelFuseTest, MatchesReferenceOnRandomMapAndFrame) {
   const Frame f = random_frame(kSize, kK, 31);
   const glm::mat4 c2w = to_glm(test::synthetic_pose(0.05, -0.02, 0.1, 3, 2));
   const std::vector<Surfel> initial = random_map(f, c2w, 32);
   SurfelMapConfig config;
+  config.int64_atomics = GetParam();
   config.capacity = std::uint32_t(initial.size() + kSize.pixels());
   const FuseReference want = surfel_fuse_cpu(initial, f.vertices, f.normals, f.rgba, kSize, kK, c2w, 12, config);
   // The input reaches every branch of the kernel, so a wrong branch cannot hide.
@@ -193,11 +199,12 @@ TEST_F(GpuTest, SurfelFuseMatchesReferenceOnRandomMapAndFrame) {
   expect_fused_like_reference(got, want, initial.size(), c2w, kK, kSize, true);
 }
 
-TEST_F(GpuTest, SurfelFuseRefusesAppendsPastCapacityLikeReference) {
+TEST_P(SurfelFuseTest, RefusesAppendsPastCapacityLikeReference) {
   const Frame f = random_frame(kSize, kK, 41);
   const glm::mat4 c2w = to_glm(test::synthetic_pose(-0.03, 0.01, 0.0, -2, 1));
   const std::vector<Surfel> initial = random_map(f, c2w, 42);
   SurfelMapConfig config;
+  config.int64_atomics = GetParam();
   config.capacity = std::uint32_t(initial.size() + kSize.pixels());
   const FuseReference want = surfel_fuse_cpu(initial, f.vertices, f.normals, f.rgba, kSize, kK, c2w, 5, config);
   const std::size_t room = want.appended.size() / 2 + 1;  // odd on purpose, not a workgroup multiple
@@ -213,13 +220,14 @@ TEST_F(GpuTest, SurfelFuseRefusesAppendsPastCapacityLikeReference) {
 // Three frames of the synthetic room: the first makes the map (appends only), the others, from a
 // moving camera, merge into it and append where they see new surfaces. The third also needs the
 // claims the second released.
-TEST_F(GpuTest, SurfelFuseMatchesReferenceOnSyntheticFrames) {
+TEST_P(SurfelFuseTest, MatchesReferenceOnSyntheticFrames) {
   PreprocessConfig exact;
   exact.bilateral = false;
   const ImageSize size{161, 121};
   const glm::vec4 k{140.0f, 140.0f, 80.0f, 60.0f};
   Preprocess pre(ctx(), size, k, exact);
   SurfelMapConfig config;
+  config.int64_atomics = GetParam();
   config.capacity = 80'000;
   SurfelMap map(ctx(), size, k, config);
   std::vector<Surfel> surfels;
@@ -249,6 +257,9 @@ TEST_F(GpuTest, SurfelFuseMatchesReferenceOnSyntheticFrames) {
     ++t;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(IndexMap, SurfelFuseTest, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "PackedWhereInt64Atomics" : "Ids"; });
 
 // Cleanup recorded after a fusion in the same submission, as DenseSlam does: the host then knows
 // only an upper bound of the count, and the remap entries past the live count must say "removed".
@@ -313,6 +324,53 @@ TEST_F(GpuTest, SurfelCleanupMatchesReference) {
   }
   EXPECT_EQ(bad, 0u);
   EXPECT_EQ(std::count(slot_taken.begin(), slot_taken.end(), true), std::ptrdiff_t(got.size()));
+}
+
+}  // namespace
+}  // namespace semap::slam
+
+namespace semap::slam {
+namespace {
+
+// Not a check: the fusion's time on the packed index map (one-pass splat) and on the ids
+// (two-pass splat), on the same frames, interleaved in one process so that the machine's load
+// hits both alike (wall clock of each submission). Run with --gtest_also_run_disabled_tests
+// --gtest_filter='*FusionTiming*'.
+TEST_F(GpuTest, DISABLED_FusionTiming) {
+  PreprocessConfig exact;
+  exact.bilateral = false;
+  const ImageSize size{320, 240};
+  const glm::vec4 k{280.0f, 280.0f, 160.0f, 120.0f};
+  Preprocess pre(ctx(), size, k, exact);
+  std::vector<SurfelMap> maps;
+  for (const bool packed : {true, false}) {
+    SurfelMapConfig config;
+    config.capacity = 600'000;
+    config.int64_atomics = packed;
+    config.cleanup_interval = 0;
+    maps.emplace_back(ctx(), size, k, config);
+  }
+  std::vector<std::vector<double>> ms(2);
+  for (int t = 0; t < 20; ++t) {
+    const auto pose = test::synthetic_pose(0.1 + 0.003 * t, 0.0, 0.3, -4 + 0.2 * t, 2);
+    const auto rendered = test::render_synthetic(size.width, size.height, k, pose);
+    pre.upload(rendered.depth, rendered.rgba);
+    test::run_once(ctx(), [&](gpu::CommandStream& s) { pre.record(s); });
+    for (int m = 0; m < 2; ++m) {
+      const int which = (t % 2) ? 1 - m : m;
+      const auto t0 = std::chrono::steady_clock::now();
+      test::run_once(ctx(), [&](gpu::CommandStream& s) {
+        maps[which].record_fuse(s, pre.level(0).vertices, pre.level(0).normals, pre.color(), to_glm(pose), t);
+      });
+      if (t >= 4) ms[which].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      maps[which].sync();
+    }
+  }
+  for (int m = 0; m < 2; ++m) {
+    std::sort(ms[m].begin(), ms[m].end());
+    std::cerr << "[fusion timing] " << (m == 0 ? "packed (one-pass splat)" : "ids (two-pass splat)") << ": median "
+              << ms[m][ms[m].size() / 2] << " ms, " << maps[m].counts().surfels << " surfels\n";
+  }
 }
 
 }  // namespace
