@@ -16,6 +16,9 @@ namespace semap::slam {
 namespace {
 
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+// slam/surfel_resolve_packed and slam/surfel_fuse read slam/surfel_splat64's 64-bit words as
+// (id, depth bits) pairs of 32-bit words: the device stores them as the host does, little-endian.
+static_assert(std::endian::native == std::endian::little, "the packed splat words assume little-endian memory");
 
 // The index map's intrinsics: the frame's at `scale` times the resolution (pixel centres kept).
 glm::vec4 index_intrinsics(glm::vec4 k, std::uint32_t scale) {
