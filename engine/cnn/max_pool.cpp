@@ -1,18 +1,40 @@
 #include "cnn/max_pool.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 #include <limits>
 
 namespace semap::cnn {
+namespace {
+constexpr std::uint32_t kPixels = 4;  // outputs per invocation (PX in cnn/max_pool.comp)
+}
 
 MaxPool::MaxPool(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out)
     : params_{in.c, in.h, in.w, layer.pad, out.h, out.w, layer.kernel, layer.stride},
-      kernel_(ctx, kernels::cnn_max_pool, gpu::image_workgroup(ctx)) {}
+      kernel_(ctx, kernels::cnn_max_pool, gpu::image_workgroup(ctx),
+              gpu::SpecConstants()
+                  .set(kernels::cnn_max_pool.K, layer.kernel)
+                  .set(kernels::cnn_max_pool.STRIDE, layer.stride)
+                  .set(kernels::cnn_max_pool.PAD, layer.pad)
+                  .set(kernels::cnn_max_pool.VEC4_ROWS,
+                       in.w % 4 == 0 && (kPixels * layer.stride) % 4 == 0 && layer.pad <= 4 ? 1u : 0u)) {
+  if (layer.kernel == 0 || layer.stride == 0 || layer.kernel > 8 || layer.stride > 8)
+    throw std::invalid_argument("cnn/max_pool: layer '" + layer.name + "' has kernel " + std::to_string(layer.kernel) +
+                                " and stride " + std::to_string(layer.stride) + " (1..8 each supported)");
+}
 
 void MaxPool::record(gpu::CommandStream& s, TensorView in, TensorView out) const {
   check_view(in, std::size_t{params_.c} * params_.in_h * params_.in_w, "max_pool input");
   check_view(out, std::size_t{params_.c} * params_.out_h * params_.out_w, "max_pool output");
-  s.dispatch(kernel_, {in.read(), out.write()}, params_, kernel_.groups_for(params_.out_w, params_.out_h, params_.c));
+  // Per output: its K×K window once (windows of neighbours overlap; the kernel loads rows once).
+  const double outputs = double(params_.c) * params_.out_h * params_.out_w;
+  s.annotate({.read_bytes = double(params_.c) * params_.in_h * params_.in_w * 4,
+              .written_bytes = outputs * 4,
+              .flops = outputs * params_.kernel * params_.kernel,
+              .flops_known = true});
+  s.dispatch(kernel_, {in.read(), out.write()}, params_,
+             kernel_.groups_for((params_.out_w + kPixels - 1) / kPixels, params_.out_h, params_.c));
 }
 
 std::vector<float> max_pool_cpu(std::span<const float> in, TensorShape is, const Layer& l, TensorShape os) {

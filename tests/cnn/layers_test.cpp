@@ -126,8 +126,10 @@ INSTANTIATE_TEST_SUITE_P(Shapes, ConvTransposeTest,
                                            UpCase{130, 9, 4, 2, 1, 3, 5, true}));  // storage-buffer weights
 
 TEST_F(GpuTest, MaxPoolMatchesCpu) {
-  for (auto [k, s, p] : {std::tuple{3u, 2u, 1u}, std::tuple{2u, 2u, 0u}, std::tuple{3u, 1u, 1u}}) {
-    const TensorShape in{5, 23, 37};
+  // Odd widths take the per-float rows, widths of 4n with 4·stride a multiple of 4 the vec4 rows.
+  for (auto [k, s, p, w] : {std::tuple{3u, 2u, 1u, 37u}, std::tuple{2u, 2u, 0u, 37u}, std::tuple{3u, 1u, 1u, 37u},
+                            std::tuple{3u, 2u, 1u, 40u}, std::tuple{2u, 2u, 0u, 44u}, std::tuple{3u, 1u, 1u, 36u}}) {
+    const TensorShape in{5, 23, w};
     const TensorShape out{5, conv_out_size(in.h, k, s, p), conv_out_size(in.w, k, s, p)};
     Layer l;
     l.kernel = k, l.stride = s, l.pad = p;
@@ -137,7 +139,7 @@ TEST_F(GpuTest, MaxPoolMatchesCpu) {
     yb.poison();
     MaxPool pool(ctx(), l, in, out);
     test::run_once(ctx(), [&](auto& st) { pool.record(st, whole(xb), whole(yb)); });
-    EXPECT_TRUE(test::all_equal<float>(yb.download(), max_pool_cpu(x, in, l, out))) << k << " " << s << " " << p;
+    EXPECT_TRUE(test::all_equal<float>(yb.download(), max_pool_cpu(x, in, l, out))) << k << " " << s << " " << p << " " << w;
   }
 }
 
