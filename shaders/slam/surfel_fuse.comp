@@ -19,6 +19,9 @@ layout(local_size_x_id = 0, local_size_y_id = 1) in;
 // while its surfel sits just across the border: without a margin ~40% of every frame's pixels
 // appended duplicates instead of merging (measured on a synthetic room at ground-truth poses).
 layout(constant_id = 3) const int SEARCH_MARGIN = 2;
+// Words per index-map pixel: 1 (the two-pass splat's ids) or 2 (slam/surfel_splat64's packed
+// words: the id, then the depth bits, as a little-endian 64-bit word).
+layout(constant_id = 4) const uint INDEX_STRIDE = 1;
 layout(std430, binding = 0) readonly buffer FrameVertices { vec4 frame_vertices[]; };
 layout(std430, binding = 1) readonly buffer FrameNormals { vec4 frame_normals[]; };
 layout(std430, binding = 2) readonly buffer FrameColor { uint frame_color[]; };
@@ -44,7 +47,7 @@ void main() {
       const FuseWindow w = fuse_window(xy, p, SEARCH_MARGIN);
       for (int iy = w.lo.y; iy < w.hi.y; ++iy)
         for (int ix = w.lo.x; ix < w.hi.x; ++ix) {
-          const uint id = index_in[uint(iy * w.width + ix)];
+          const uint id = index_in[uint(iy * w.width + ix) * INDEX_STRIDE];
           if (id == NONE) continue;
           const Surfel s = surfels[id];
           if (!surfel_compatible(s, f.p, f.n, f.cam, f.max_diff, p.min_normal_cos)) continue;
