@@ -3,7 +3,7 @@
 // picture puts the input, the network's classes and the map's side by side.
 #include "cnn/embedded_model.hpp"
 #include "export/colours.hpp"
-#include "io/synth_source.hpp"
+#include "small_pipeline.hpp"
 #include "pipeline/map_views.hpp"
 #include "support/gpu_fixture.hpp"
 
@@ -14,14 +14,9 @@ using test::GpuTest;
 
 TEST_F(GpuTest, MapPicturesAtThreeTimesTheCameraSizeShowTheMapsClasses) {
   if (cnn::embedded_model_bytes().empty()) GTEST_SKIP() << "built without engine/cnn/models/lowres_net.onnx";
-  io::SynthOptions so;
-  so.seed = 12;
-  so.frames = 4;
+  const io::SynthOptions so = test::small_room(12, 4);
   io::SyntheticSource source(so);
-  PipelineConfig config;
-  config.slam.map.capacity = 300000;
-  config.semantic.fusion.label_capacity = 2048;
-  Pipeline pipeline(ctx(), source.intrinsics(), config, source.pose_at(0));
+  Pipeline pipeline(ctx(), source.intrinsics(), test::small_pipeline_config(), source.pose_at(0));
   FrameReport report;
   cv::Mat last_rgb;
   while (auto frame = source.next()) {

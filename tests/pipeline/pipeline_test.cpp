@@ -1,7 +1,7 @@
 // The whole per-frame flow with the shipped model on a few synthetic frames: it runs every
 // stage, keeps the map labelled, and rejects frames of the wrong size without touching the map.
 #include "cnn/embedded_model.hpp"
-#include "io/synth_source.hpp"
+#include "small_pipeline.hpp"
 #include "pipeline/pipeline.hpp"
 #include "semantic/segment_wise_fusion.hpp"
 #include "semantic/semantic_metrics.hpp"
@@ -14,14 +14,9 @@ using test::GpuTest;
 
 TEST_F(GpuTest, EveryStageRunsOnEveryFrame) {
   if (cnn::embedded_model_bytes().empty()) GTEST_SKIP() << "built without engine/cnn/models/lowres_net.onnx";
-  io::SynthOptions so;
-  so.seed = 11;
-  so.frames = 6;
+  const io::SynthOptions so = test::small_room(11, 6);
   io::SyntheticSource source(so);
-  PipelineConfig config;
-  config.slam.map.capacity = 300000;
-  config.semantic.fusion.label_capacity = 2048;
-  Pipeline pipeline(ctx(), source.intrinsics(), config, source.pose_at(0));
+  Pipeline pipeline(ctx(), source.intrinsics(), test::small_pipeline_config(), source.pose_at(0));
   EXPECT_EQ(pipeline.two_queues(), ctx().queues().size() > 1);
   semantic::SemanticMetrics metrics;
   std::size_t n = 0;
@@ -66,9 +61,7 @@ TEST_F(GpuTest, EveryStageRunsOnEveryFrame) {
 // another surfel. That is rare, so nearly every pixel must agree.
 TEST_F(GpuTest, SharedLabelViewGivesTheSameMapsAsDrawingItAgain) {
   if (cnn::embedded_model_bytes().empty()) GTEST_SKIP() << "built without engine/cnn/models/lowres_net.onnx";
-  io::SynthOptions so;
-  so.seed = 13;
-  so.frames = 4;
+  const io::SynthOptions so = test::small_room(13, 4);
   struct Result {
     std::vector<Eigen::Isometry3d> poses;
     std::vector<std::vector<std::uint32_t>> labels;
@@ -78,9 +71,7 @@ TEST_F(GpuTest, SharedLabelViewGivesTheSameMapsAsDrawingItAgain) {
   };
   auto run = [&](bool share) {
     io::SyntheticSource source(so);
-    PipelineConfig config;
-    config.slam.map.capacity = 300000;
-    config.semantic.fusion.label_capacity = 2048;
+    PipelineConfig config = test::small_pipeline_config();
     config.share_label_view = share;
     Pipeline pipeline(ctx(), source.intrinsics(), config, source.pose_at(0));
     EXPECT_EQ(pipeline.slam().config().label_view_footprint_px >= 0.0f, share);
