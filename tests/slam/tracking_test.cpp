@@ -251,16 +251,22 @@ TEST_F(GpuTest, ChainedEightDegreeRotationsAreTrackedFrameByFrame) {
   EXPECT_EQ(slam.failures(), 0u);
 }
 
+// Two 160×120 synthetic frames a small motion apart: frame a at pose a, frame b at pose b.
+struct FramePair {
+  ImageSize size{160, 120};
+  glm::vec4 k{131.25f, 131.25f, 79.5f, 59.5f};
+  Eigen::Isometry3d a = test::synthetic_pose(0.1, -0.1, 0.2, 5, -3);
+  Eigen::Isometry3d b = a * test::synthetic_pose(0.02, -0.01, 0.015, 3, -2);
+  decltype(test::render_synthetic(0, 0, k, a)) fa = test::render_synthetic(size.width, size.height, k, a);
+  decltype(fa) fb = test::render_synthetic(size.width, size.height, k, b);
+};
+
 // The colour joins tracking only where the depth is registered to it (SlamConfig::
 // depth_registered, from io::FrameSource): an unregistered source tracks exactly as the
 // geometry-only tracker does, whatever the photometric weight says, and the registered one not.
 TEST_F(GpuTest, UnregisteredDepthTracksOnGeometryAlone) {
-  const ImageSize size{160, 120};
-  const glm::vec4 k{131.25f, 131.25f, 79.5f, 59.5f};
-  const Eigen::Isometry3d a = test::synthetic_pose(0.1, -0.1, 0.2, 5, -3);
-  const Eigen::Isometry3d b = a * test::synthetic_pose(0.02, -0.01, 0.015, 3, -2);
-  const auto fa = test::render_synthetic(size.width, size.height, k, a);
-  const auto fb = test::render_synthetic(size.width, size.height, k, b);
+  const FramePair pair;
+  const auto& [size, k, a, b, fa, fb] = pair;
   const auto track = [&](bool registered, float rgb_weight) {
     SlamConfig config;
     config.depth_registered = registered;
@@ -283,12 +289,8 @@ TEST_F(GpuTest, UnregisteredDepthTracksOnGeometryAlone) {
 // as such rather than as a failure. The first attempt is made to fail by giving it no iterations
 // (no associations: "too few inliers"); the recovery tracker has its own.
 TEST_F(GpuTest, AFailedFrameIsRecoveredAndCounted) {
-  const ImageSize size{160, 120};
-  const glm::vec4 k{131.25f, 131.25f, 79.5f, 59.5f};
-  const Eigen::Isometry3d a = test::synthetic_pose(0.1, -0.1, 0.2, 5, -3);
-  const Eigen::Isometry3d b = a * test::synthetic_pose(0.02, -0.01, 0.015, 3, -2);
-  const auto fa = test::render_synthetic(size.width, size.height, k, a);
-  const auto fb = test::render_synthetic(size.width, size.height, k, b);
+  const FramePair pair;
+  const auto& [size, k, a, b, fa, fb] = pair;
   for (const bool recover : {true, false}) {
     SlamConfig config;
     config.tracker.iterations = {0, 0, 0};
