@@ -69,10 +69,14 @@ std::vector<std::filesystem::path> write_map_views(exporter::OutputFolder& folde
   return files;
 }
 
+bool is_frame_colour(const cv::Mat& rgb, ImageSize size) {
+  return rgb.type() == CV_8UC3 && rgb.cols == int(size.width) && rgb.rows == int(size.height);
+}
+
 exporter::RgbImage frame_labels_picture(Pipeline& pipeline, const cv::Mat& rgb, const Eigen::Isometry3d& pose,
                                         bool legend) {
   const ImageSize size = pipeline.size();
-  if (rgb.type() != CV_8UC3 || rgb.cols != int(size.width) || rgb.rows != int(size.height))
+  if (!is_frame_colour(rgb, size))
     throw std::invalid_argument("frame labels picture: the colour image is not " + std::to_string(size.width) + "x" +
                                 std::to_string(size.height) + " RGB");
   const cv::Mat input = rgb.isContinuous() ? rgb : rgb.clone();

@@ -51,6 +51,8 @@ std::vector<std::filesystem::path> write_map_views(exporter::OutputFolder& folde
 // frame (semantic/class_view.hpp), where pixels the network filled for lack of a surface are
 // dimmed; with a class legend under them when `legend` (the frame pictures of views/ have none,
 // so that a sheet of them can be stacked: tools/plots/frame_sheet.py takes frame_final.png's).
+// Whether rgb is a colour image frame_labels_picture takes: CV_8UC3 at the pipeline's size.
+bool is_frame_colour(const cv::Mat& rgb, ImageSize size);
 exporter::RgbImage frame_labels_picture(Pipeline& pipeline, const cv::Mat& rgb, const Eigen::Isometry3d& pose,
                                         bool legend = true);
 std::filesystem::path write_frame_labels(exporter::OutputFolder& folder, const std::string& subfolder,

@@ -65,9 +65,7 @@ exporter::RunStats write_results(exporter::OutputFolder& folder, Runner& runner,
         const auto pose = overview_pose(*pipeline, runner.poses(), map.surfels);
         for (const auto& f : write_map_views(folder, "", "overview", *pipeline, map, pose, readable)) written(f);
       });
-      const ImageSize size = pipeline->size();
-      if (options.last_rgb.type() == CV_8UC3 && options.last_rgb.cols == int(size.width) &&
-          options.last_rgb.rows == int(size.height))
+      if (is_frame_colour(options.last_rgb, pipeline->size()))
         attempt("frame_final.png", [&] {
           written(write_frame_labels(folder, "", "final", *pipeline, options.last_rgb, runner.poses().back()));
         });
