@@ -55,7 +55,6 @@ struct Options {
   bool gt_poses = false, fresh = false, dump = false;
   float edge_confidence = segment::SemanticEdgeConfig{}.min_confidence;
   float merge_veto_gamma = semantic::FusionConfig{}.merge_veto_gamma;
-  std::uint32_t split_frames = semantic::FusionConfig{}.split.frames;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -96,10 +95,6 @@ Options parse(int argc, char** argv) {
   o.merge_veto_gamma = float(args.real("merge-veto-gamma", o.merge_veto_gamma,
                                        "refuse merging two labels settled (this confidence) on different classes (0: never)",
                                        0.0, 1e6));
-  o.split_frames = std::uint32_t(args.integer("split-frames", o.split_frames,
-                                              "segment mode: frames in a row before a segment the network names "
-                                              "otherwise leaves its label (0: never)",
-                                              0, 100000));
   o.gt_poses = args.flag("gt-poses", "fuse at the ground-truth poses instead of tracking");
   o.fresh = args.flag("fresh", "ignore rooms already in OUT/rooms and run them again");
   o.dump = args.flag("dump", "write each evaluated frame's class maps as PNGs under OUT/dump/SEED (for analysis)");
@@ -176,8 +171,7 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
             {"eval_every", o.eval_every},
             {"gt_poses", o.gt_poses},
             {"semantic_edge_confidence", o.edge_confidence},
-            {"merge_veto_gamma", o.merge_veto_gamma},
-            {"split_frames", o.split_frames}};
+            {"merge_veto_gamma", o.merge_veto_gamma}};
   Json modes = Json::object(), passes = Json::array();
   for (const Pass& pass : plan(o.modes)) {
     io::SynthOptions so;
@@ -190,7 +184,6 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
     config.gt_poses = o.gt_poses;
     config.pipeline.semantic.semantic_edge_confidence = o.edge_confidence;
     config.pipeline.semantic.fusion.merge_veto_gamma = o.merge_veto_gamma;
-    config.pipeline.semantic.fusion.split.frames = o.split_frames;
     pipeline::Runner runner(ctx, source, config);
     // The comparison stages, driven beside the pipeline on its map and network output.
     std::optional<pipeline::SemanticStage> surfel_stage;
@@ -254,7 +247,6 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
                       {"labels", stats.labels},
                       {"merges", runner.pipeline()->semantic().counts().merges},
                       {"merges_vetoed", runner.pipeline()->semantic().counts().merges_vetoed},
-                      {"splits", runner.pipeline()->semantic().counts().splits},
                       {"prob_bytes_segment", stats.prob_bytes_segment},
                       {"prob_bytes_surfel", stats.prob_bytes_surfel},
                       {"ate_rmse_m", stats.trajectory ? Json(stats.trajectory->ate_rmse_m) : Json(nullptr)},
@@ -431,8 +423,7 @@ int main(int argc, char** argv) {
         Json room = Json::parse(std::ifstream(file));
         if (room["frames"] == o.frames && room["eval_every"] == o.eval_every && room["gt_poses"] == o.gt_poses &&
             room.value("semantic_edge_confidence", -1.0f) == o.edge_confidence &&
-            room.value("merge_veto_gamma", -1.0f) == o.merge_veto_gamma &&
-            room.value("split_frames", 0u) == o.split_frames) {
+            room.value("merge_veto_gamma", -1.0f) == o.merge_veto_gamma) {
           std::fprintf(stderr, "  room %llu: reusing %s\n", static_cast<unsigned long long>(seed), file.c_str());
           rooms.push_back(std::move(room));
           continue;

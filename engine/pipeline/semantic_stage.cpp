@@ -48,7 +48,6 @@ void SemanticStage::process(const slam::FrameLevel& frame, cnn::TensorView prob,
   cnn_done_ = cnn_done;
   const semantic::FusionFrame f{.prob = prob_,
                                 .cnn_classes = cnn_classes,
-                                .cnn_classes_copy = &cnn_classes_,
                                 .segmenter = segmenter_ ? &*segmenter_ : nullptr,
                                 .map = map,
                                 .world_to_camera = world_to_camera,

@@ -66,26 +66,23 @@ void label_write_cpu(std::span<shader::Surfel> surfels, std::span<const std::uin
     if (x < 0 || y < 0 || x >= static_cast<int>(size.width) || y >= static_cast<int>(size.height)) continue;
     const std::size_t i = std::size_t(y) * size.width + x;
     if (!shader::visible_at(q.z, depth[i], visibility.abs, visibility.rel)) continue;
-    const std::uint32_t offered = frame_labels[i];
-    std::uint32_t borrowed = SEMAP_NO_LABEL;
+    std::uint32_t seen = frame_labels[i];
+    if (seen >= label_capacity) seen = SEMAP_NO_LABEL;
     const std::uint32_t held = shader::surfel_label_decode(surfel.label_created.x);
-    if (shader::frame_label_id(offered, label_capacity) == SEMAP_NO_LABEL &&
-        shader::label_may_borrow(held, surfel.label_created.z)) {
+    if (seen == SEMAP_NO_LABEL && shader::label_may_borrow(held, surfel.label_created.z)) {
       int best = 1 << 30;
       for (int dy = -SEMAP_LABEL_FILL_RADIUS; dy <= SEMAP_LABEL_FILL_RADIUS; ++dy)
         for (int dx = -SEMAP_LABEL_FILL_RADIUS; dx <= SEMAP_LABEL_FILL_RADIUS; ++dx) {
           const int nx = x + dx, ny = y + dy;
           if (nx < 0 || ny < 0 || nx >= int(size.width) || ny >= int(size.height) || dx * dx + dy * dy >= best) continue;
           const std::size_t j = std::size_t(ny) * size.width + nx;
-          const std::uint32_t l = shader::frame_label_id(frame_labels[j], label_capacity);
-          if (l == SEMAP_NO_LABEL || !shader::on_rendered_surface(q.z, depth[j], visibility.abs, visibility.rel))
-            continue;
+          const std::uint32_t l = frame_labels[j];
+          if (l >= label_capacity || !shader::on_rendered_surface(q.z, depth[j], visibility.abs, visibility.rel)) continue;
           best = dx * dx + dy * dy;
-          borrowed = l;
+          seen = l;
         }
     }
-    const glm::uvec2 next = shader::label_observe_frame(held, surfel.label_created.z, offered, borrowed,
-                                                        label_capacity, max_confidence);
+    const glm::uvec2 next = shader::label_observe(held, surfel.label_created.z, seen, max_confidence);
     surfel.label_created.x = shader::surfel_label_encode(next.x);
     surfel.label_created.z = next.y;
   }

@@ -19,7 +19,7 @@ public:
   explicit LabelWrite(gpu::Context& ctx, std::uint32_t max_confidence = 10, slam::DepthTolerance visibility = {});
   // surfels: the map's live surfels; depth: the closest depth per pixel (float bits, 0xFFFFFFFF
   // empty) of a rendering at world_to_camera with `intrinsics`; frame_labels: per-pixel labels
-  // from propagate_labels (SEMAP_LABEL_REPLACE set where its segment split off a label).
+  // from propagate_labels.
   void record_write(gpu::CommandStream& s, gpu::Buffer& surfels, std::uint32_t surfel_count, const gpu::Buffer& depth,
                     const gpu::Buffer& frame_labels, const glm::mat4& world_to_camera, glm::vec4 intrinsics,
                     ImageSize size, std::uint32_t label_capacity) const;

@@ -39,11 +39,6 @@ struct FusionConfig {
   // At 4 it refused 3 of 47 and 16 of 79 merges on two validation rooms and cost 0.4–0.6 points
   // of pixel average (benchmarks/RESULTS.md, issue 12): merges were not where the map lost.
   float merge_veto_gamma = 0.0f;
-  // Segment mode only: a segment the network keeps calling another class than the settled one of
-  // the label it would take leaves that label (segment/label_propagation.hpp SplitConfig; frames
-  // 0: never). Its label is "settled" at Γ ≥ split_gamma with P ≥ 0.5.
-  segment::SplitConfig split{};
-  float split_gamma = 4.0f;
   std::uint32_t recycle_interval = 30;  // frames between label recycling passes (0: never)
   float render_footprint_px = 1.5f;     // splat radius cap of the label and class renderings
 };
@@ -53,7 +48,6 @@ struct FusionCounts {
   std::uint64_t labels_refused = 0;  // new labels refused: the table was full
   std::uint64_t merges = 0;
   std::uint64_t merges_vetoed = 0;   // refused: the two labels hold different settled classes
-  std::uint64_t splits = 0;          // segments split off their label (FusionConfig::split)
   std::uint64_t recycled = 0;
   std::uint32_t frame_segments = 0;  // last frame
 };
@@ -62,8 +56,6 @@ struct FusionCounts {
 struct FusionFrame {
   const gpu::Buffer& prob;                       // S̃: N × cells floats (NCHW)
   const gpu::Buffer& cnn_classes;                // its argmax per cell
-  // A host-readable copy of cnn_classes, written by the first submission (read in host_step).
-  const gpu::TypedBuffer<std::uint32_t>* cnn_classes_copy = nullptr;
   const segment::Segmenter* segmenter = nullptr; // this frame's segments, when needs_segments()
   slam::SurfelMap& map;
   glm::mat4 world_to_camera{1.0f};

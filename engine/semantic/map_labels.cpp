@@ -24,18 +24,14 @@ bool settled_classes_differ(std::span<const float> P, std::span<const float> gam
                             std::uint32_t a, std::uint32_t b, float min_gamma) {
   if (std::max(a, b) >= gamma.size() || std::size_t{std::max(a, b) + 1} * classes > P.size())
     throw std::out_of_range("settled_classes_differ: label " + std::to_string(std::max(a, b)) + " beyond the table");
-  const int ca = settled_class(P, gamma, classes, a, min_gamma), cb = settled_class(P, gamma, classes, b, min_gamma);
+  const auto settled = [&](std::uint32_t l) -> int {
+    if (!(gamma[l] >= min_gamma)) return -1;
+    const auto first = P.begin() + std::ptrdiff_t{l} * classes;
+    const auto best = std::max_element(first, first + classes);
+    return *best >= 0.5f ? int(best - first) : -1;
+  };
+  const int ca = settled(a), cb = settled(b);
   return ca >= 0 && cb >= 0 && ca != cb;
-}
-
-int settled_class(std::span<const float> P, std::span<const float> gamma, std::uint32_t classes, std::uint32_t l,
-                  float min_gamma) {
-  if (l >= gamma.size() || std::size_t{l + 1} * classes > P.size())
-    throw std::out_of_range("settled_class: label " + std::to_string(l) + " beyond the table");
-  if (!(gamma[l] >= min_gamma)) return -1;
-  const auto first = P.begin() + std::ptrdiff_t{l} * classes;
-  const auto best = std::max_element(first, first + classes);
-  return *best >= 0.5f ? int(best - first) : -1;
 }
 
 MapLabels::MapLabels(gpu::Context& ctx, std::uint32_t capacity, std::uint32_t classes)

@@ -24,9 +24,6 @@ namespace semap::semantic {
 // contact edge, and uniting them would give both one class.
 bool settled_classes_differ(std::span<const float> P, std::span<const float> gamma, std::uint32_t classes,
                             std::uint32_t a, std::uint32_t b, float min_gamma);
-// Label l's settled class as above (Γ ≥ min_gamma, most likely class at least 0.5), or -1.
-int settled_class(std::span<const float> P, std::span<const float> gamma, std::uint32_t classes, std::uint32_t l,
-                  float min_gamma);
 
 class MapLabels {
 public:

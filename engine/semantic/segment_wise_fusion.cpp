@@ -1,7 +1,5 @@
 #include "semantic/segment_wise_fusion.hpp"
 
-#include "semantic/frame_only_fusion.hpp"
-
 #include <chrono>
 
 namespace semap::shader {
@@ -27,9 +25,6 @@ SegmentWiseFusion::SegmentWiseFusion(gpu::Context& ctx, ImageSize size, glm::vec
       class_prob_(ctx, size.pixels(), "class probability", gpu::MemoryUse::readback) {
   if (config.mode != FusionMode::segment && config.mode != FusionMode::geometric)
     throw std::invalid_argument(std::string("segment-wise fusion cannot run mode ") + mode_name(config.mode));
-  // The geometric-only mode stays the paper's ablation: no network evidence in its segments.
-  split_.config = config.split;
-  if (config.mode == FusionMode::geometric) split_.config.frames = 0;
 }
 
 void SegmentWiseFusion::record_render(gpu::CommandStream& s, slam::SurfelMap& map, const glm::mat4& world_to_camera,
@@ -55,53 +50,24 @@ bool SegmentWiseFusion::host_step(const FusionFrame& f, std::vector<gpu::StageTi
   const auto segments = f.segmenter->segments().download();
   const auto area = f.segmenter->areas().download();
   const auto rendered = rendered_.download();
-  // P and Γ of the labels in use are read only when a merge or a split asks for them.
-  const std::uint32_t n = labels_.classes(), used = labels_.table().high_water();
+  // P and Γ are read only when a merge is proposed (a few frames in ten).
   std::vector<float> P, gamma;
-  const auto read_labels = [&] {
-    if (!gamma.empty() || used == 0) return;
-    P.resize(std::size_t{used} * n);
-    gamma.resize(used);
-    labels_.probabilities().probabilities().download(P);
-    labels_.probabilities().confidence().download(gamma);
-  };
   const segment::MergeVeto veto = [&](std::uint32_t a, std::uint32_t b) {
-    if (!(config_.merge_veto_gamma > 0.0f) || std::max(a, b) >= used) return false;
-    read_labels();
-    return semantic::settled_classes_differ(P, gamma, n, a, b, config_.merge_veto_gamma);
+    if (!(config_.merge_veto_gamma > 0.0f)) return false;
+    if (gamma.empty()) {
+      P = labels_.probabilities().probabilities().download();
+      gamma = labels_.probabilities().confidence().download();
+    }
+    return semantic::settled_classes_differ(P, gamma, labels_.classes(), a, b, config_.merge_veto_gamma);
   };
-  std::vector<std::uint8_t> network;
-  if (split_.config.frames > 0) {
-    if (!f.cnn_classes_copy) throw std::logic_error("segment-wise fusion: the split rule needs the network's classes");
-    const ImageSize cells{size_.width / config_.cell, size_.height / config_.cell};
-    std::vector<std::uint32_t> cell_classes(cells.pixels());
-    f.cnn_classes_copy->download(cell_classes);
-    network = upsample_classes(cell_classes, cells, size_);
-    split_.network = network;
-    split_.settled_class = [&](std::uint32_t l) {
-      if (l >= used) return -1;
-      read_labels();
-      return settled_class(P, gamma, n, l, config_.split_gamma);
-    };
-  }
-  const auto result = segment::propagate_labels(segments, area, rendered, size_, labels_.table(), config_.propagation,
-                                                veto, &split_);
-  split_.settled_class = nullptr;
-  split_.network = {};
+  const auto result =
+      segment::propagate_labels(segments, area, rendered, size_, labels_.table(), config_.propagation, veto);
   counts_.merges_vetoed += result.vetoed;
-  counts_.splits += result.split;
   counts_.frame_segments = result.propagated + result.created + result.refused;
   counts_.merges += result.merges.size();
   counts_.labels_refused = labels_.table().refused();
   labels_.merged(result.merges);
-  if (result.split == 0) {
-    frame_labels_.upload(result.pixel_labels);
-  } else {
-    std::vector<std::uint32_t> offered = result.pixel_labels;
-    for (std::size_t i = 0; i < offered.size(); ++i)
-      if (result.replace[i]) offered[i] |= SEMAP_LABEL_REPLACE;
-    frame_labels_.upload(offered);
-  }
+  frame_labels_.upload(result.pixel_labels);
   host_times.push_back({"label propagation (host)",
                         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()});
   return true;

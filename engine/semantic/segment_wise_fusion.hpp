@@ -53,7 +53,6 @@ private:
   const slam::RenderTarget* drawn_ = nullptr;  // the target holding the last view recorded
   gpu::TypedBuffer<std::uint32_t> rendered_, frame_labels_, holders_, classes_;
   gpu::TypedBuffer<float> class_prob_;
-  segment::LabelSplit split_;                 // the split rule's evidence and history
   std::uint32_t frame_ = 0;
   bool recycle_now_ = false;
 };

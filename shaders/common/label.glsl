@@ -15,26 +15,6 @@ SEMAP_FN uvec2 label_observe(uint label, uint confidence, uint seen, uint max_co
   return uvec2(label, confidence - 1u);
 }
 
-// A frame label with this bit set comes from a segment that label propagation split off the
-// label its surfels held (segment/label_propagation.hpp LabelSplit): they take it at once, with
-// confidence 1, instead of counting their old label's confidence down first.
-#define SEMAP_LABEL_REPLACE 0x80000000u
-
-// The label a frame-label pixel offers; SEMAP_NO_LABEL for none or one beyond the table.
-SEMAP_FN uint frame_label_id(uint value, uint capacity) {
-  const uint l = value & ~SEMAP_LABEL_REPLACE;
-  return l < capacity ? l : SEMAP_NO_LABEL;
-}
-
-// A surfel's (label, confidence) after observing the frame-label pixel `value`, or, where that
-// pixel offers no label, the label `borrowed` from a neighbour (SEMAP_NO_LABEL: none).
-SEMAP_FN uvec2 label_observe_frame(uint label, uint confidence, uint value, uint borrowed, uint capacity,
-                                   uint max_confidence) {
-  const uint own = frame_label_id(value, capacity);
-  if (own != SEMAP_NO_LABEL && (value & SEMAP_LABEL_REPLACE) != 0u) return uvec2(own, 1u);
-  return label_observe(label, confidence, own != SEMAP_NO_LABEL ? own : borrowed, max_confidence);
-}
-
 // Pixels searched around an unlabelled surfel's projection when its own pixel has no frame
 // label (an edge pixel of B, or a dropped small segment): without it, surfels that are only ever
 // seen on edges never take a label, and the class map leaves them blank (~10% of the pixels of

@@ -3,7 +3,7 @@
 // every surfel visible at the current pose (within a depth tolerance of the rendered closest
 // depth at its projection, common/camera.glsl visible_at) observes the frame label of that
 // pixel (label propagation's result) and updates its label and label confidence
-// (common/label.glsl label_observe_frame: a split segment's label replaces at once); an unlabelled surfel on an unlabelled pixel borrows the
+// (common/label.glsl label_observe); an unlabelled surfel on an unlabelled pixel borrows the
 // nearest labelled pixel on its surface within SEMAP_LABEL_FILL_RADIUS. One invocation per surfel, so no two pixels race on one
 // surfel. Label and confidence live in label_created.x (label + 1) and label_created.z.
 #include "common/camera.glsl"
@@ -28,10 +28,10 @@ void main() {
   if (x < 0 || y < 0 || x >= int(p.width) || y >= int(p.height)) return;
   const uint i = uint(y) * p.width + uint(x);
   if (!visible_at(q.z, depth_in[i], p.depth_tol_abs, p.depth_tol_rel)) return;
-  const uint offered = frame_labels[i];
-  uint borrowed = SEMAP_NO_LABEL;
+  uint seen = frame_labels[i];
+  if (seen >= p.label_capacity) seen = SEMAP_NO_LABEL;
   const uint held = surfel_label_decode(surfel.label_created.x);
-  if (frame_label_id(offered, p.label_capacity) == SEMAP_NO_LABEL && label_may_borrow(held, surfel.label_created.z)) {
+  if (seen == SEMAP_NO_LABEL && label_may_borrow(held, surfel.label_created.z)) {
     // The nearest labelled pixel on the same surface (first in scan order among equals).
     int best = 1 << 30;
     for (int dy = -SEMAP_LABEL_FILL_RADIUS; dy <= SEMAP_LABEL_FILL_RADIUS; ++dy)
@@ -39,14 +39,13 @@ void main() {
         const int nx = x + dx, ny = y + dy;
         if (nx < 0 || ny < 0 || nx >= int(p.width) || ny >= int(p.height) || dx * dx + dy * dy >= best) continue;
         const uint j = uint(ny) * p.width + uint(nx);
-        const uint l = frame_label_id(frame_labels[j], p.label_capacity);
-        if (l == SEMAP_NO_LABEL || !on_rendered_surface(q.z, depth_in[j], p.depth_tol_abs, p.depth_tol_rel)) continue;
+        const uint l = frame_labels[j];
+        if (l >= p.label_capacity || !on_rendered_surface(q.z, depth_in[j], p.depth_tol_abs, p.depth_tol_rel)) continue;
         best = dx * dx + dy * dy;
-        borrowed = l;
+        seen = l;
       }
   }
-  const uvec2 next =
-      label_observe_frame(held, surfel.label_created.z, offered, borrowed, p.label_capacity, p.max_confidence);
+  const uvec2 next = label_observe(held, surfel.label_created.z, seen, p.max_confidence);
   surfels[s].label_created.x = surfel_label_encode(next.x);
   surfels[s].label_created.z = next.y;
 }

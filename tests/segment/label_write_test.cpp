@@ -18,8 +18,7 @@ using test::GpuTest;
 
 // Surfels in front of a camera at random pixels, some hidden behind others (beyond the depth
 // tolerance of the rendered depth), with random
-// labels and confidences; frame labels random with holes, some out of the table, some flagged as
-// a split segment's (replace at once). Three frames of label writes must
+// labels and confidences; frame labels random with holes. Three frames of label writes must
 // match the CPU reference exactly, and the histogram must count every labelled surfel.
 TEST_F(GpuTest, LabelWriteAndHistogramMatchReference) {
   const ImageSize size{61, 37};
@@ -53,10 +52,7 @@ TEST_F(GpuTest, LabelWriteAndHistogramMatchReference) {
   gpu::CommandStream s(ctx());
   for (int frame = 0; frame < 3; ++frame) {
     std::vector<std::uint32_t> labels(depth.size());
-    for (auto& l : labels) {
-      l = rng() % 4 == 0 ? 0xFFFFFFFFu : (rng() % 2 ? 3u : rng() % (capacity + 5));
-      if (l != 0xFFFFFFFFu && rng() % 8 == 0) l |= SEMAP_LABEL_REPLACE;  // a split segment's pixels
-    }
+    for (auto& l : labels) l = rng() % 4 == 0 ? 0xFFFFFFFFu : (rng() % 2 ? 3u : rng() % (capacity + 5));
     fl.upload(labels);
     s.begin();
     k_write.record_write(s, sb, count, db, fl, identity, k, size, capacity);

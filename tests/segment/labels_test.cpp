@@ -126,91 +126,6 @@ TEST(LabelPropagation, AVetoedMergeKeepsBothLabels) {
   EXPECT_EQ(table.find(b), a);
 }
 
-// A painting on a wall whose surfels all hold the wall's label a: the frame's segments are the
-// wall (left) and the painting (the right 6 columns, cut out by semantic edges), and both overlap
-// only a. The network calls the right part painting.
-struct PaintingOnTheWall {
-  static constexpr std::uint8_t kWall = 12, kPainting = 8;
-  ImageSize size{20, 10};
-  LabelTable table{16};
-  std::uint32_t a = table.create();
-  std::vector<std::uint32_t> rendered = std::vector<std::uint32_t>(size.pixels(), a);
-  Frame frame{size, halves_at(14)};
-  std::vector<std::uint8_t> network = classes_at(14, kPainting);
-  LabelSplit split{.config = {.frames = 3},
-                   .network = network,
-                   .settled_class = [this](std::uint32_t l) { return l == a ? int(kWall) : -1; },
-                   .history = {}};
-
-  std::vector<int> halves_at(std::uint32_t column) const {
-    std::vector<int> ids(size.pixels());
-    for (std::uint32_t i = 0; i < ids.size(); ++i) ids[i] = i % size.width < column ? 0 : 1;
-    return ids;
-  }
-  std::vector<std::uint8_t> classes_at(std::uint32_t column, std::uint8_t right) const {
-    std::vector<std::uint8_t> c(size.pixels());
-    for (std::uint32_t i = 0; i < c.size(); ++i) c[i] = i % size.width < column ? kWall : right;
-    return c;
-  }
-  std::uint32_t right_pixel() const { return size.width - 1; }
-};
-
-TEST(LabelPropagation, APartTheNetworkKeepsNamingOtherwiseSplitsOffItsLabel) {
-  PaintingOnTheWall t;
-  for (int frame = 1; frame <= 2; ++frame) {  // two frames of evidence: not yet
-    const auto r = propagate_labels(t.frame.segments, t.frame.area, t.rendered, t.size, t.table, {}, {}, &t.split);
-    EXPECT_EQ(r.split, 0u) << frame;
-    EXPECT_EQ(r.pixel_labels[t.right_pixel()], t.a) << frame;
-    EXPECT_EQ(r.replace[t.right_pixel()], 0u);
-  }
-  const auto r = propagate_labels(t.frame.segments, t.frame.area, t.rendered, t.size, t.table, {}, {}, &t.split);
-  EXPECT_EQ(r.split, 1u);
-  const std::uint32_t b = r.pixel_labels[t.right_pixel()];
-  EXPECT_NE(b, t.a);
-  EXPECT_TRUE(t.table.in_use(b));
-  EXPECT_EQ(r.pixel_labels[0], t.a);  // the wall keeps its label
-  for (std::uint32_t i = 0; i < t.size.pixels(); ++i) EXPECT_EQ(r.replace[i], r.pixel_labels[i] == b ? 1u : 0u) << i;
-  EXPECT_TRUE(r.merges.empty());
-  // Without the rule (Tateno et al.) the painting keeps the wall's label however often it is seen.
-  LabelTable plain(16);
-  plain.create();
-  for (int frame = 0; frame < 5; ++frame)
-    EXPECT_EQ(propagate_labels(t.frame.segments, t.frame.area, t.rendered, t.size, plain).pixel_labels[t.right_pixel()],
-              t.a);
-}
-
-TEST(LabelPropagation, NoSplitWhereTheNetworkAgreesWaversOrSeesTheWholeLabel) {
-  {  // the network calls the part wall too
-    PaintingOnTheWall t;
-    t.network = t.classes_at(14, t.kWall);
-    t.split.network = t.network;
-    for (int frame = 0; frame < 5; ++frame)
-      EXPECT_EQ(propagate_labels(t.frame.segments, t.frame.area, t.rendered, t.size, t.table, {}, {}, &t.split).split, 0u);
-  }
-  {  // a frame that does not call it painting starts the count again
-    PaintingOnTheWall t;
-    const auto wall = t.classes_at(14, t.kWall);
-    for (int frame = 0; frame < 6; ++frame) {
-      t.split.network = frame % 3 == 2 ? std::span<const std::uint8_t>(wall) : std::span<const std::uint8_t>(t.network);
-      EXPECT_EQ(propagate_labels(t.frame.segments, t.frame.area, t.rendered, t.size, t.table, {}, {}, &t.split).split, 0u);
-    }
-  }
-  {  // the segment is most of the label's view: a whole object the network misnames, for the fusion
-    PaintingOnTheWall t;
-    t.frame = Frame(t.size, t.halves_at(4));
-    t.network = t.classes_at(4, t.kPainting);
-    t.split.network = t.network;
-    for (int frame = 0; frame < 5; ++frame)
-      EXPECT_EQ(propagate_labels(t.frame.segments, t.frame.area, t.rendered, t.size, t.table, {}, {}, &t.split).split, 0u);
-  }
-  {  // a label with no settled class yet
-    PaintingOnTheWall t;
-    t.split.settled_class = [](std::uint32_t) { return -1; };
-    for (int frame = 0; frame < 5; ++frame)
-      EXPECT_EQ(propagate_labels(t.frame.segments, t.frame.area, t.rendered, t.size, t.table, {}, {}, &t.split).split, 0u);
-  }
-}
-
 TEST(LabelPropagation, UnseenSegmentsGetNewLabelsAndSmallOnesNone) {
   const ImageSize size{20, 10};
   LabelTable table(1);
@@ -242,19 +157,6 @@ TEST(LabelObserve, AgreementRaisesDisagreementLowersAndZeroReplaces) {
   EXPECT_EQ(r, glm::uvec2(3, 1));
   EXPECT_EQ(label_observe(3, 10, 3, 10), glm::uvec2(3, 10));  // capped
   EXPECT_EQ(label_observe(3, 4, SEMAP_NO_LABEL, 10), glm::uvec2(3, 4));
-}
-
-TEST(LabelObserve, ASplitLabelReplacesAtOnceAndBorrowedOnesOnlyWhereTheFrameOffersNone) {
-  using shader::label_observe_frame;
-  const std::uint32_t cap = 16, none = SEMAP_NO_LABEL;
-  EXPECT_EQ(label_observe_frame(7, 9, 3 | SEMAP_LABEL_REPLACE, none, cap, 10), glm::uvec2(3, 1));
-  EXPECT_EQ(label_observe_frame(7, 9, 3, none, cap, 10), glm::uvec2(7, 8));          // plain: counts down
-  EXPECT_EQ(label_observe_frame(7, 9, 7 | SEMAP_LABEL_REPLACE, 2, cap, 10), glm::uvec2(7, 1));
-  EXPECT_EQ(label_observe_frame(none, 0, none, 5, cap, 10), glm::uvec2(5, 1));      // borrowed
-  EXPECT_EQ(label_observe_frame(none, 0, 4, 5, cap, 10), glm::uvec2(4, 1));         // own label first
-  EXPECT_EQ(label_observe_frame(7, 3, 20 | SEMAP_LABEL_REPLACE, none, cap, 10), glm::uvec2(7, 3));  // beyond the table
-  EXPECT_EQ(shader::frame_label_id(5 | SEMAP_LABEL_REPLACE, cap), 5u);
-  EXPECT_EQ(shader::frame_label_id(none, cap), none);
 }
 
 }  // namespace

@@ -65,11 +65,6 @@ pipeline::RunnerConfig read_runner_options(Args& args, const SessionDefaults& de
   const double veto_gamma =
       args.real("merge-veto-gamma", double(semantic::FusionConfig{}.merge_veto_gamma),
                 "refuse to merge two labels each settled with this confidence on different classes (0: never)", 0.0, 1e6);
-  const long split_frames =
-      args.integer("split-frames", long(semantic::FusionConfig{}.split.frames),
-                   "segment mode: split a segment off its label after the network names another class on it this many "
-                   "frames in a row (0: never)",
-                   0, kMany);
   const long warmup = args.integer("warmup", defaults.warmup, "frames left out of the timings", 0, kMany);
   const long eval_every = args.integer("eval-every", long(defaults.eval_every),
                                        "evaluate the map against the labels every N-th labelled frame (0: never)", 0, kMany);
@@ -86,7 +81,6 @@ pipeline::RunnerConfig read_runner_options(Args& args, const SessionDefaults& de
   r.pipeline.semantic.fusion.label_capacity = std::uint32_t(labels);
   r.pipeline.semantic.semantic_edge_confidence = float(edge_confidence);
   r.pipeline.semantic.fusion.merge_veto_gamma = float(veto_gamma);
-  r.pipeline.semantic.fusion.split.frames = std::uint32_t(split_frames);
   r.pipeline.slam.warmup_frames = std::size_t(warmup);
   if (model) r.pipeline.model = *model;
   r.eval_every = std::size_t(eval_every);
