@@ -362,15 +362,16 @@ std::string report(const Options& o, const std::vector<Json>& rooms, Json& summa
     t << "| " << it.key() << " | " << cell("pixel_acc") << " | " << cell("class_acc") << " | " << cell("miou") << " | "
       << cell("coverage") << " | " << cell("on_map_pixel_acc") << " | " << cell("on_map_class_acc") << " |\n";
   }
-  // Paired differences against the frame mode, room by room (the spread of a difference is what
-  // says whether it holds across rooms).
-  if (by_mode.count("frame")) {
-    t << "\nRoom by room against the frame mode (points; mean ± sd, rooms where the mode is ahead):\n\n"
-         "| mode | pixel avg − frame | class avg − frame |\n|---|---|---|\n";
-    const auto& f = by_mode["frame"].all;
+  // Paired differences, room by room, against the network alone and against per-surfel fusion
+  // (the spread of a difference is what says whether it holds across rooms).
+  for (const std::string reference : {"frame", "surfel"}) {
+    if (!by_mode.count(reference)) continue;
+    t << "\nRoom by room against the " << reference << " mode (points; mean ± sd, rooms where the mode is ahead):\n\n"
+      << "| mode | pixel avg − " << reference << " | class avg − " << reference << " |\n|---|---|---|\n";
+    const auto& f = by_mode[reference].all;
     for (const auto m : o.modes) {
       const std::string name = semantic::mode_name(m);
-      if (name == "frame" || !by_mode.count(name)) continue;
+      if (name == reference || name == "frame" || !by_mode.count(name)) continue;
       const auto& v = by_mode[name].all;
       std::vector<double> dp, dc;
       for (std::size_t r = 0; r < std::min(v.size(), f.size()); ++r)
