@@ -94,6 +94,9 @@ void write_lists(const fs::path& dir, const std::vector<StampedPose>& poses, con
     rgb << buf << "rgb/" << stem(i) << ".png\n";
     depth << buf << "depth/" << stem(i) << ".png\n";
   }
+  rgb.close();
+  depth.close();
+  if (!rgb || !depth) throw IoError(dir.string() + ": error writing rgb.txt / depth.txt (disk full?)");
   write_tum_trajectory(dir / "groundtruth.txt", poses);
   write_camera_file(dir / "camera.txt", k, 5000.0, what + ": pinhole intrinsics shared by colour, depth and labels");
 }

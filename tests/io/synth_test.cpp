@@ -248,6 +248,24 @@ TEST_F(SynthFiles, SequenceIsDeterministicAndReadsBackThroughTheTumSource) {
   EXPECT_NE(read_all(dir() / "a" / "rgb" / "000000.png"), read_all(dir() / "c" / "rgb" / "000000.png"));
 }
 
+// A frame list that cannot be written whole (here: rgb.txt is /dev/full, as on a full disk) is an
+// error naming it, not a folder with a truncated list and exit status 0.
+TEST_F(SynthFiles, AListThatCannotBeWrittenWholeIsAnError) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  SynthOptions o;
+  o.seed = 42;
+  o.frames = 2;
+  o.threads = 1;
+  fs::create_directories(dir() / "full");
+  fs::create_symlink("/dev/full", dir() / "full" / "rgb.txt");
+  try {
+    write_sequence(dir() / "full", o);
+    FAIL() << "writing into /dev/full succeeded";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("rgb.txt"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(SynthFiles, TrainingSetSplitsByRoom) {
   TrainingSetOptions o;
   o.seed = 9;
