@@ -11,6 +11,8 @@
 // surfels, so each needs its own map). The first pass also drives the per-surfel fusion as a
 // second semantic stage on the same SLAM map and CNN output, and scores the frame mode from the
 // same network output, so the modes compare on one trajectory and one set of network outputs.
+// The network runs in the first pass only: the later passes take its outputs of the same frames
+// (pipeline::NetworkOutput), which are the same, and skip the network's cost.
 // Each room's confusion matrices go to OUT/rooms/SEED.json as soon as the room is done; a rerun
 // reuses them (--fresh starts over), so an interrupted benchmark resumes. The tables give, per
 // mode, the mean and spread over rooms of pixel average, class average and mIoU, and the
@@ -173,6 +175,10 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
             {"semantic_edge_confidence", o.edge_confidence},
             {"merge_veto_gamma", o.merge_veto_gamma}};
   Json modes = Json::object(), passes = Json::array();
+  // The first pass's network outputs, per frame, for the later passes (the same frames give the
+  // same outputs: the network runs once per room).
+  std::map<std::size_t, pipeline::NetworkOutput> network_outputs;
+  bool first_pass = true;
   for (const Pass& pass : plan(o.modes)) {
     io::SynthOptions so;
     so.seed = seed;
@@ -190,8 +196,14 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
     pipeline::SemanticEvaluation surfel_eval(o.eval_every), frame_eval(o.eval_every);
     std::exception_ptr failure;
     const auto dump_dir = o.out / "dump" / std::to_string(seed);
+    if (!first_pass)
+      runner.given_network = [&](const io::Frame& f) -> const pipeline::NetworkOutput* {
+        const auto it = network_outputs.find(f.index);
+        return it == network_outputs.end() ? nullptr : &it->second;
+      };
     runner.on_frame = [&](pipeline::Pipeline& pipe, const io::Frame& frame, const pipeline::FrameReport& report) {
       try {
+        if (first_pass) network_outputs[frame.index] = pipe.network_output();
         const glm::mat4 w2c = glm::inverse(slam::to_glm(report.pose));
         if (pass.with_surfel) {
           if (!surfel_stage) {
@@ -251,6 +263,7 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
                       {"prob_bytes_surfel", stats.prob_bytes_surfel},
                       {"ate_rmse_m", stats.trajectory ? Json(stats.trajectory->ate_rmse_m) : Json(nullptr)},
                       {"stages_ms", stages}});
+    first_pass = false;
     std::fprintf(stderr, "  room %llu, pass %s: %zu frames, %.2f frames/s, %u surfels, %u labels, %u tracking failures\n",
                  static_cast<unsigned long long>(seed), semantic::mode_name(pass.primary), stats.frames, stats.fps,
                  stats.surfels, stats.labels, stats.tracking_failures);

@@ -61,19 +61,33 @@ Pipeline::Pipeline(gpu::Context& ctx, const io::Intrinsics& k, PipelineConfig co
                                 std::to_string(config.semantic.fusion.cell) + " of the image");
 }
 
-FrameReport Pipeline::process(const io::Frame& frame, const std::optional<Eigen::Isometry3d>& known_pose) {
+FrameReport Pipeline::process(const io::Frame& frame, const std::optional<Eigen::Isometry3d>& known_pose,
+                              const NetworkOutput* given) {
   if (frame.rgb.cols != int(size_.width) || frame.rgb.rows != int(size_.height) || frame.rgb.type() != CV_8UC3 ||
       frame.depth.cols != int(size_.width) || frame.depth.rows != int(size_.height) || frame.depth.type() != CV_32FC1)
     throw FrameRejected("pipeline: frame '" + frame.name + "' is not " + std::to_string(size_.width) + "x" +
                                 std::to_string(size_.height) + " RGB8 + float depth");
+  const cnn::TensorView prob = network_.output();
+  if (given && (given->prob.size() * sizeof(float) != prob.bytes || given->labels.size() != network_.labels().size()))
+    throw std::invalid_argument("pipeline: frame '" + frame.name + "': the given network output has " +
+                                std::to_string(given->prob.size()) + " probabilities and " +
+                                std::to_string(given->labels.size()) + " cell labels, the network " +
+                                std::to_string(prob.bytes / sizeof(float)) + " and " +
+                                std::to_string(network_.labels().size()));
   const auto t0 = std::chrono::steady_clock::now();
   // CNN first: on a second queue it runs while SLAM works (paper Fig. 2, the concurrent branch).
   const cv::Mat rgb = frame.rgb.isContinuous() ? frame.rgb : frame.rgb.clone();
-  network_.rgb8().write(std::span(reinterpret_cast<const std::byte*>(rgb.data), rgb.total() * 3));
-  cnn_stream_.begin();
-  cnn_stream_.begin_stage("cnn");
-  network_.record_from_rgb8(cnn_stream_);
-  cnn_stream_.end_stage();
+  if (given) {
+    prob.buffer->write(std::as_bytes(std::span(given->prob)), prob.offset);
+    network_.labels().upload(given->labels);
+    cnn_stream_.begin();  // nothing to run; its submission still signals the output as ready
+  } else {
+    network_.rgb8().write(std::span(reinterpret_cast<const std::byte*>(rgb.data), rgb.total() * 3));
+    cnn_stream_.begin();
+    cnn_stream_.begin_stage("cnn");
+    network_.record_from_rgb8(cnn_stream_);
+    cnn_stream_.end_stage();
+  }
   const gpu::TimelinePoint cnn_done{&cnn_timeline_, ++cnn_frames_};
   cnn_stream_.submit({}, std::span(&cnn_done, 1));
 
@@ -98,6 +112,13 @@ FrameReport Pipeline::process(const io::Frame& frame, const std::optional<Eigen:
   report.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   reports_.push_back(report);
   return report;
+}
+
+NetworkOutput Pipeline::network_output() {
+  const cnn::TensorView prob = network_.output();
+  NetworkOutput out{std::vector<float>(prob.bytes / sizeof(float)), network_.labels().download()};
+  prob.buffer->read(std::as_writable_bytes(std::span(out.prob)), prob.offset);
+  return out;
 }
 
 std::vector<std::uint8_t> Pipeline::class_map(const Eigen::Isometry3d& camera_to_world) {

@@ -52,6 +52,15 @@ struct FrameReport {
   double wall_ms = 0;
 };
 
+// One frame's network output as the semantic stage reads it: S̃ (N × cells floats, NCHW) and its
+// argmax per cell. The network is deterministic, so the output of a frame is the same on every
+// pass over the same input: a benchmark that maps a room once per mode keeps the first pass's
+// outputs and gives them to the later passes instead of running the network again.
+struct NetworkOutput {
+  std::vector<float> prob;
+  std::vector<std::uint32_t> labels;
+};
+
 class Pipeline {
 public:
   Pipeline(gpu::Context& ctx, const io::Intrinsics& intrinsics, PipelineConfig config = {},
@@ -59,7 +68,12 @@ public:
 
   // One frame (rgb CV_8UC3 RGB, depth CV_32F metres at the pipeline's size). known_pose: fuse at
   // it instead of the tracked pose (mapping with ground-truth poses).
-  FrameReport process(const io::Frame& frame, const std::optional<Eigen::Isometry3d>& known_pose = std::nullopt);
+  // given: this frame's network output from an earlier pass (network_output()), used instead of
+  // running the network; its sizes must be the network's.
+  FrameReport process(const io::Frame& frame, const std::optional<Eigen::Isometry3d>& known_pose = std::nullopt,
+                      const NetworkOutput* given = nullptr);
+  // The network output of the frame just processed.
+  NetworkOutput network_output();
 
   // The class per pixel (0 unknown) seen from camera_to_world, as the evaluation protocol reads it.
   std::vector<std::uint8_t> class_map(const Eigen::Isometry3d& camera_to_world);

@@ -119,7 +119,7 @@ FrameReport Runner::feed(const io::Frame& frame) {
   if (!pipeline_) build_pipeline(frame);
   FrameReport report;
   try {
-    report = pipeline_->process(frame, known_pose(frame));
+    report = pipeline_->process(frame, known_pose(frame), given_network ? given_network(frame) : nullptr);
   } catch (const FrameRejected&) {
     ++skipped_;
     wall_s_ += seconds_since(t0);
@@ -145,7 +145,7 @@ FrameReport Runner::feed(const io::Frame& frame) {
 bool Runner::process(const io::Frame& frame, Clock::time_point started) {
   FrameReport report;
   try {
-    report = pipeline_->process(frame, known_pose(frame));
+    report = pipeline_->process(frame, known_pose(frame), given_network ? given_network(frame) : nullptr);
   } catch (const FrameRejected& e) {
     // Refused before anything was recorded (a frame of the wrong size or type): skip it.
     ++skipped_;

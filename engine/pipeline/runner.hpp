@@ -58,6 +58,9 @@ public:
   // After every processed frame (intermediate views, per-frame logs); an exception it throws is
   // turned into a warning.
   std::function<void(Pipeline&, const io::Frame&, const FrameReport&)> on_frame;
+  // Optional: a frame's network output from an earlier pass over the same input, used instead of
+  // running the network (Pipeline::process); null for frames it does not have.
+  std::function<const NetworkOutput*(const io::Frame&)> given_network;
 
   // Runs to the end of the source, until *stop becomes true (checked before each frame) or a
   // stop condition. Throws only when the pipeline cannot be built for the first frame (and

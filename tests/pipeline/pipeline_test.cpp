@@ -1,5 +1,6 @@
 // The whole per-frame flow with the shipped model on a few synthetic frames: it runs every
 // stage, keeps the map labelled, and rejects frames of the wrong size without touching the map.
+#include "base/classes.hpp"
 #include "cnn/embedded_model.hpp"
 #include "small_pipeline.hpp"
 #include "pipeline/pipeline.hpp"
@@ -51,6 +52,45 @@ TEST_F(GpuTest, EveryStageRunsOnEveryFrame) {
     EXPECT_NE(std::string(e.what()).find("tiny.png"), std::string::npos);
   }
   EXPECT_EQ(pipeline.slam().map().counts().surfels, surfels);
+}
+
+// A network output given from an earlier pass replaces the network: the semantic stage reads it
+// (here a made-up one, floor everywhere), the network does not run, and a given output of the
+// wrong size is refused with the frame's name before anything is recorded.
+TEST_F(GpuTest, AGivenNetworkOutputReplacesTheNetwork) {
+  if (cnn::embedded_model_bytes().empty()) GTEST_SKIP() << "built without engine/cnn/models/lowres_net.onnx";
+  io::SyntheticSource source(test::small_room(11, 2));
+  Pipeline pipeline(ctx(), source.intrinsics(), test::small_pipeline_config(), source.pose_at(0));
+  pipeline.process(*source.next());
+  const NetworkOutput first = pipeline.network_output();
+  ASSERT_FALSE(first.prob.empty());
+  EXPECT_EQ(first.prob.size(), first.labels.size() * std::size_t(class_count));
+  const std::uint32_t floor = 5;
+  ASSERT_EQ(class_names[floor], std::string_view("floor"));
+  NetworkOutput floor_everywhere{std::vector<float>(first.prob.size(), 0.0f),
+                                 std::vector<std::uint32_t>(first.labels.size(), floor)};
+  const std::size_t cells = first.labels.size();
+  for (std::size_t i = 0; i < cells; ++i) floor_everywhere.prob[floor * cells + i] = 1.0f;
+
+  io::Frame bad_output_frame = *source.next();
+  NetworkOutput short_output = floor_everywhere;
+  short_output.labels.pop_back();
+  const auto surfels = pipeline.slam().map().counts().surfels;
+  try {
+    pipeline.process(bad_output_frame, std::nullopt, &short_output);
+    FAIL() << "a network output one cell short was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'" + bad_output_frame.name + "'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("network output"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(pipeline.slam().map().counts().surfels, surfels);
+
+  pipeline.process(bad_output_frame, std::nullopt, &floor_everywhere);
+  const auto classes = pipeline.semantic().network_classes();
+  EXPECT_EQ(std::count(classes.begin(), classes.end(), std::uint8_t(floor)), std::ptrdiff_t(classes.size()));
+  const NetworkOutput read_back = pipeline.network_output();
+  EXPECT_EQ(read_back.prob, floor_everywhere.prob);
+  EXPECT_EQ(read_back.labels, floor_everywhere.labels);
 }
 
 // SLAM's label view (drawn with the model maps in one pass) serves the segment-wise fusion: the
