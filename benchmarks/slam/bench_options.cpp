@@ -45,6 +45,8 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
                                                       "frames between surfel-map cleanups", 1, kMany));
   c.track_min_conf = float(args.real("track-min-conf", c.track_min_conf,
                                      "confidence a surfel needs to be drawn into the tracking model", 0.0, 1e6));
+  c.render_at_prediction = args.flag("render-at-prediction",
+                                     "draw the next frame's tracking model at the pose the constant-velocity model predicts");
   c.constant_velocity = !args.flag("no-constant-velocity", "start tracking at the last pose, not at the extrapolated one");
   c.preprocess.range.max_m = float(args.real("max-depth-m", c.preprocess.range.max_m, "depth beyond this is invalid, metres", 0.2, 100.0));
   c.preprocess.bilateral = !args.flag("no-bilateral", "leave the bilateral depth filter out");
@@ -56,6 +58,10 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
   c.tracker.rgb_weight = float(args.real("rgb-weight", c.tracker.rgb_weight, "weight of the photometric term", 0.0, 1e6));
   c.tracker.photometric_levels = int(args.integer("photometric-levels", c.tracker.photometric_levels,
                                                   "the photometric term on the finest this many pyramid levels", 0, 3));
+  c.tracker.conf_full = float(args.real("track-conf-full", c.tracker.conf_full,
+                                        "weight tracking correspondences by min(1, model confidence / this) (0: off)",
+                                        0.0, 1e6));
+  c.recovery.conf_full = c.tracker.conf_full;
   c.tracker.huber_m = float(args.real("huber-m", c.tracker.huber_m, "Huber threshold of the ICP residuals, metres", 0.0, 10.0));
   c.tracker.max_dist_m = float(args.real("max-dist-m", c.tracker.max_dist_m,
                                          "largest point distance of an ICP association, metres", 0.0, 10.0));

@@ -71,7 +71,7 @@ TrackResult DenseSlam::recover(const TrackResult& failed, const Eigen::Isometry3
   std::vector<Eigen::Isometry3d> starts{last_good_};
   if (!guess.isApprox(last_good_, 1e-12)) starts.push_back(guess);
   for (const auto& start : starts) {
-    TrackResult retry = track_frame(recovery_tracker_, stream_, preprocess_, model_, last_good_, start, valid, &frame_times_);
+    TrackResult retry = track_frame(recovery_tracker_, stream_, preprocess_, model_, model_pose_, start, valid, &frame_times_);
     if (retry.ok) return retry;
   }
   return failed;
@@ -97,7 +97,7 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
     r.tracked = true;
   } else {
     const Eigen::Isometry3d guess = last_good_ * predicted_motion(timestamp);
-    r.tracking = track_frame(tracker_, stream_, preprocess_, model_, last_good_, guess, valid, &frame_times_);
+    r.tracking = track_frame(tracker_, stream_, preprocess_, model_, model_pose_, guess, valid, &frame_times_);
     if (!r.tracking.ok && config_.recover) {
       r.tracking = recover(r.tracking, guess, valid);
       r.recovered = r.tracking.ok;
@@ -120,6 +120,10 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
     // The interval the velocity spans (from the last good frame), when the frames are stamped.
     velocity_dt_ = r.tracked && timestamp && last_good_time_ ? *timestamp - *last_good_time_ : 0.0;
   }
+  // Where the next frame's tracking model is drawn (velocity_ is this frame's motion by now,
+  // identity on the first frame).
+  const bool predicted = config_.render_at_prediction && config_.constant_velocity;
+  const Eigen::Isometry3d model_pose = predicted ? orthonormalized(r.pose * velocity_) : r.pose;
   if (r.tracked) {
     const glm::mat4 c2w = to_glm(r.pose);
     stream_.begin_stage("fusion");
@@ -133,9 +137,15 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
     const SecondView label{.target = label_target_ ? &*label_target_ : nullptr,
                            .min_conf = config_.label_view_min_conf,
                            .max_footprint_px = config_.label_view_footprint_px};
-    const auto rendered = map_.record_render(stream_, model_, glm::inverse(c2w), min_conf, config_.render_footprint_px,
-                                             config_.model_blend_rel, label_target_ ? &label : nullptr);
-    if (label_target_) label_view_ = rendered.second;
+    const bool label_with_model = label_target_ && !predicted;
+    const auto rendered = map_.record_render(stream_, model_, glm::inverse(to_glm(model_pose)), min_conf,
+                                             config_.render_footprint_px, config_.model_blend_rel,
+                                             label_with_model ? &label : nullptr);
+    if (label_with_model) label_view_ = rendered.second;
+    else if (label_target_)
+      label_view_ = map_.record_render(stream_, *label_target_, glm::inverse(c2w), config_.label_view_min_conf,
+                                       config_.label_view_footprint_px)
+                        .target;
     stream_.end_stage();
   }
   // Also when the frame failed: the preprocessing must run when no iteration took it along.
@@ -143,6 +153,7 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
   if (r.tracked) {
     map_.sync();
     last_good_ = r.pose;
+    model_pose_ = model_pose;
     last_good_time_ = timestamp;
     r.fused = true;
   }

@@ -61,6 +61,11 @@ struct SlamConfig {
   // rendering towards the camera; the first bootstrap_frames draw every surfel.
   float track_min_conf = 1.5f;
   std::uint32_t bootstrap_frames = 3;
+  // The tracking model for the next frame drawn at the pose the constant-velocity model predicts
+  // for it (this frame's pose times this frame's motion) instead of at this frame's pose: under
+  // fast rotation the next frame then finds model surfaces where it looks, not only where this
+  // one did. The label view, when on, is drawn at this frame's pose in a second pass.
+  bool render_at_prediction = false;
   // A label view drawn with the model maps, in the same pass over the surfels (SurfelMap::
   // SecondView): every surfel of confidence >= label_view_min_conf as a disc capped at this many
   // pixels, at the model maps' pose; negative: none. The pipeline sets it to the semantic stage's
@@ -103,7 +108,10 @@ public:
   const std::vector<Eigen::Isometry3d>& trajectory() const { return trajectory_; }
   const gpu::StageStatistics& stage_statistics() const { return stats_; }
   SurfelMap& map() { return map_; }
-  const RenderTarget& model() const { return model_; }  // rendered at the last fused pose
+  const RenderTarget& model() const { return model_; }  // rendered at model_pose()
+  // Where model() was drawn: the last fused pose (SlamConfig::render_at_prediction: the pose
+  // predicted from it for the next frame).
+  const Eigen::Isometry3d& model_pose() const { return model_pose_; }
   // The label view (SlamConfig::label_view_footprint_px) as last rendered, with the model maps;
   // null when it is off or nothing was rendered yet.
   const RenderedView* label_view() const { return label_view_ ? &*label_view_ : nullptr; }
@@ -138,6 +146,7 @@ private:
   gpu::StageStatistics stats_;
   std::vector<gpu::StageTime> frame_times_;
   Eigen::Isometry3d last_good_;
+  Eigen::Isometry3d model_pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  // the last tracked motion ...
   double velocity_dt_ = 0;                                       // ... and its interval (0: unknown)
   std::optional<double> last_good_time_;

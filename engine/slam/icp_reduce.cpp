@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace semap::shader {
 #include "common/camera.glsl"
@@ -47,15 +49,19 @@ glm::vec4 sample_gradient(const IcpModelCpu& m, glm::vec2 uv) {
 IcpSystem unpack_icp_system(std::span<const float> sums) { return unpack(sums); }
 IcpSystem unpack_icp_system(std::span<const double> sums) { return unpack(sums); }
 
-IcpReduce::IcpReduce(gpu::Context& ctx, float photometric_huber, std::uint32_t max_groups)
-    : kernel_(ctx, kernels::slam_icp_reduce, gpu::linear_workgroup(ctx), gpu::SpecConstants().set(kernels::slam_icp_reduce.PHOTO_HUBER, photometric_huber)),
+IcpReduce::IcpReduce(gpu::Context& ctx, float photometric_huber, float conf_full, std::uint32_t max_groups)
+    : kernel_(ctx, kernels::slam_icp_reduce, gpu::linear_workgroup(ctx),
+              gpu::SpecConstants()
+                  .set(kernels::slam_icp_reduce.PHOTO_HUBER, photometric_huber)
+                  .set(kernels::slam_icp_reduce.CONF_FULL, conf_full)),
       // One row per subgroup; sized for subgroups of one lane, whatever the device reports.
       partials_(ctx, std::size_t{max_groups} * gpu::linear_workgroup(ctx).x * kIcpRowFloats * sizeof(float),
                 "icp partials"),
       groups_done_(ctx, 4, "icp finished subgroups"),
       max_groups_(max_groups),
       subgroup_size_(ctx.info().subgroup_size),
-      photometric_huber_(photometric_huber) {
+      photometric_huber_(photometric_huber),
+      conf_full_(conf_full) {
   groups_done_.fill_bytes(0);
 }
 
@@ -67,6 +73,7 @@ void IcpReduce::record(gpu::CommandStream& s, const IcpFrame& frame, const IcpMo
   model.vertices.check_range(0, model.size.pixels() * 16, "slam/icp_reduce model vertices");
   model.normals.check_range(0, model.size.pixels() * 16, "slam/icp_reduce model normals");
   model.gradient.check_range(0, model.size.pixels() * 16, "slam/icp_reduce model gradient");
+  model.colors.check_range(0, model.size.pixels() * 16, "slam/icp_reduce model colours");
   const std::uint32_t wg = kernel_.workgroup().x;
   const auto pixels = static_cast<std::uint32_t>(frame.size.pixels());
   const std::uint32_t groups = std::max(1u, std::min(max_groups_, (pixels + wg - 1) / wg));
@@ -75,7 +82,8 @@ void IcpReduce::record(gpu::CommandStream& s, const IcpFrame& frame, const IcpMo
   // 27 weighted products, ~150 more for the photometric row (common/tracking.glsl).
   const bool rgb = params.rgb_weight > 0.0f;
   const double rows = double(groups) * wg / std::max(1u, subgroup_size_);
-  s.annotate({.read_bytes = double(pixels) * (32 + 32 + (rgb ? 4 + 16 : 0)) + rows * kIcpRowFloats * 4,
+  s.annotate({.read_bytes = double(pixels) * (32 + 32 + (rgb ? 4 + 16 : 0) + (conf_full_ > 0.0f ? 16 : 0)) +
+                            rows * kIcpRowFloats * 4,
               .written_bytes = (rows + 1) * kIcpRowFloats * 4,
               .flops = double(pixels) * (170 + (rgb ? 150 : 0)),
               .flops_known = true});
@@ -83,12 +91,18 @@ void IcpReduce::record(gpu::CommandStream& s, const IcpFrame& frame, const IcpMo
              {gpu::reads(frame.vertices), gpu::reads(frame.normals), gpu::reads(frame.intensity),
               gpu::reads(model.vertices), gpu::reads(model.normals), gpu::reads(model.gradient),
               gpu::reads_writes(partials_, 0, std::size_t{groups} * wg * kIcpRowFloats * 4),
-              gpu::writes(out, out_offset_floats * 4, kIcpRowFloats * 4), gpu::reads_writes(groups_done_)},
+              gpu::writes(out, out_offset_floats * 4, kIcpRowFloats * 4), gpu::reads_writes(groups_done_),
+              gpu::reads(model.colors)},
              params, {groups, 1, 1});
 }
 
 std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const IcpModelCpu& model,
-                                                 const shader::IcpParams& p, float photometric_huber) {
+                                                 const shader::IcpParams& p, float photometric_huber,
+                                                 float conf_full) {
+  if (conf_full > 0.0f && model.colors.size() != model.size.pixels())
+    throw std::invalid_argument("icp_reduce_cpu: confidence weights need the model's colour map (" +
+                                std::to_string(model.colors.size()) + " of " +
+                                std::to_string(model.size.pixels()) + " pixels)");
   std::array<double, kIcpRowFloats> acc{};
   const glm::mat3 rot(p.frame_to_model);
   for (std::size_t i = 0; i < frame.size.pixels(); ++i) {
@@ -106,14 +120,15 @@ std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const
     if (!shader::icp_compatible(q, nq, glm::vec3(vm), glm::vec3(nm), p.max_dist, p.min_normal_cos)) continue;
     const auto row = shader::icp_row(q, glm::vec3(vm), glm::vec3(nm));
     const double w = shader::huber_weight(row.r, p.huber);
-    add_row(acc, row, w);
+    const double cw = conf_full > 0.0f ? shader::confidence_weight(model.colors[j].w, conf_full) : 1.0;
+    add_row(acc, row, cw * w);
     acc[27] += w * row.r * row.r;
     acc[28] += 1.0;
     if (p.rgb_weight > 0.0f) {
       const glm::vec4 g = sample_gradient(model, uv);
       if (g.w > 0.999f) {
         const auto pr = shader::photometric_row(q, p.model_intrinsics, frame.intensity[i], glm::vec3(g));
-        add_row(acc, pr, p.rgb_weight * shader::huber_weight(pr.r, photometric_huber));
+        add_row(acc, pr, cw * p.rgb_weight * shader::huber_weight(pr.r, photometric_huber));
       }
     }
   }

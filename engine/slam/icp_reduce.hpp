@@ -28,6 +28,7 @@ struct IcpModel {
   const gpu::Buffer& vertices;
   const gpu::Buffer& normals;
   const gpu::Buffer& gradient;
+  const gpu::Buffer& colors;  // rgb, w = the surfel's confidence (read only with conf_full > 0)
   ImageSize size;
 };
 
@@ -43,11 +44,14 @@ IcpSystem unpack_icp_system(std::span<const double> sums);
 
 class IcpReduce {
 public:
-  explicit IcpReduce(gpu::Context& ctx, float photometric_huber = 0.1f, std::uint32_t max_groups = 64);
+  // conf_full > 0: each correspondence weighted by min(1, model confidence / conf_full).
+  explicit IcpReduce(gpu::Context& ctx, float photometric_huber = 0.1f, float conf_full = 0.0f,
+                     std::uint32_t max_groups = 64);
   // Records the reduction (one dispatch); the 29 sums land in out[out_offset_floats ...].
   void record(gpu::CommandStream& s, const IcpFrame& frame, const IcpModel& model, const shader::IcpParams& params,
               gpu::Buffer& out, std::size_t out_offset_floats = 0);
   float photometric_huber() const { return photometric_huber_; }
+  float conf_full() const { return conf_full_; }
 
 private:
   gpu::TypedKernel<shader::IcpParams> kernel_;
@@ -56,6 +60,7 @@ private:
   std::uint32_t max_groups_;
   std::uint32_t subgroup_size_;
   float photometric_huber_;
+  float conf_full_;
 };
 
 // CPU reference (the same per-pixel functions, summed in double).
@@ -66,9 +71,11 @@ struct IcpFrameCpu {
 };
 struct IcpModelCpu {
   std::span<const glm::vec4> vertices, normals, gradient;
+  std::span<const glm::vec4> colors;  // may be empty when conf_full <= 0
   ImageSize size;
 };
 std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const IcpModelCpu& model,
-                                                 const shader::IcpParams& params, float photometric_huber = 0.1f);
+                                                 const shader::IcpParams& params, float photometric_huber = 0.1f,
+                                                 float conf_full = 0.0f);
 
 }  // namespace semap::slam

@@ -42,7 +42,7 @@ Eigen::Isometry3d to_eigen(const glm::mat4& m) {
 
 Tracker::Tracker(gpu::Context& ctx, TrackerConfig config)
     : config_(config),
-      reduce_(ctx, config.photometric_huber),
+      reduce_(ctx, config.photometric_huber, config.conf_full),
       sums_(ctx, kIcpRowFloats, "icp sums", gpu::MemoryUse::readback) {}
 
 void Tracker::start(const Preprocess& frame, const RenderTarget& model, const Eigen::Isometry3d& model_pose,
@@ -72,7 +72,7 @@ bool Tracker::record_iteration(gpu::CommandStream& s) {
   if (level_ < 0) return false;
   const FrameLevel& fl = frame_->level(level_);
   const IcpFrame f{fl.vertices, fl.normals, fl.intensity, fl.size};
-  const IcpModel m{model_->vertices, model_->normals, model_->gradient, model_->size};
+  const IcpModel m{model_->vertices, model_->normals, model_->gradient, model_->colors, model_->size};
   const shader::IcpParams p{.frame_to_model = to_glm(rel_),
                             .intrinsics = fl.intrinsics,
                             .model_intrinsics = model_->intrinsics,

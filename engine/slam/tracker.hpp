@@ -41,6 +41,11 @@ struct TrackerConfig {
   // after it takes that back): measured with all levels on, level 0 only is not yet measured.
   int photometric_levels = 3;
   float photometric_huber = 0.1f;
+  // > 0: each correspondence (ICP and photometric) weighted by min(1, conf / this), conf the
+  // model surfel's confidence (≈ its observations); 0: every drawn surfel alike. With a tracking
+  // model that draws every surfel (SlamConfig::track_min_conf 0), surfaces seen once take part
+  // without pulling the solve as much as confirmed ones (benchmarks/RESULTS.md, issue 14).
+  float conf_full = 0.0f;
   // Failure tests on the final (finest) iteration.
   float min_inlier_ratio = 0.1f;            // inliers / valid frame pixels
   float max_rms_m = 0.03f;                  // √(Σ w r² / inliers)

@@ -42,4 +42,11 @@ SEMAP_FN float huber_weight(float r, float k) {
   return a <= k ? 1.0f : k / a;
 }
 
+// Weight of a correspondence with a model surfel of confidence conf (≈ its observations): 1 from
+// `full` up, conf / full below it; full <= 0 weighs every surfel alike. Lets the tracking model
+// draw surfels seen once without their pulling the solve as much as confirmed ones.
+SEMAP_FN float confidence_weight(float conf, float full) {
+  return full > 0.0f ? min(1.0f, conf / full) : 1.0f;
+}
+
 #endif

@@ -1,7 +1,8 @@
 #version 450
 // One Gauss-Newton iteration of frame-to-model tracking at one pyramid level: per frame pixel,
 // projective association with the rendered model, the point-to-plane row and (with λ > 0) the
-// photometric row (common/tracking.glsl), Huber-weighted; summed per workgroup into 29 floats:
+// photometric row (common/tracking.glsl), Huber-weighted (and, with CONF_FULL > 0, weighted by the
+// model surfel's confidence); summed per workgroup into 29 floats:
 // the upper triangle of JᵀWJ (21), JᵀWr (6), Σ w r² of the ICP term and the inlier count.
 // Each subgroup sums its lanes with subgroupAdd (any subgroup size: lavapipe 4, 8 or 16, GPUs 32
 // or 64) into one row of partials; the last subgroup to finish (an atomic count of finished
@@ -19,6 +20,9 @@
 
 layout(local_size_x_id = 0) in;
 layout(constant_id = 3) const float PHOTO_HUBER = 0.1f;  // Huber threshold of intensity residuals
+// Model confidence at which a correspondence has full weight (common/tracking.glsl
+// confidence_weight; 0: every drawn surfel weighs alike).
+layout(constant_id = 4) const float CONF_FULL = 0.0f;
 
 layout(std430, binding = 0) readonly buffer FrameVertices { vec4 frame_vertices[]; };
 layout(std430, binding = 1) readonly buffer FrameNormals { vec4 frame_normals[]; };
@@ -29,6 +33,7 @@ layout(std430, binding = 5) readonly buffer ModelGradient { vec4 model_gradient[
 layout(std430, binding = 6) coherent buffer Partials { float partials[]; };
 layout(std430, binding = 7) writeonly buffer Sums { float sums[]; };
 layout(std430, binding = 8) coherent buffer Done { uint rows_done; };
+layout(std430, binding = 9) readonly buffer ModelColors { vec4 model_colors[]; };  // w = confidence
 layout(push_constant) uniform Push { IcpParams p; };
 
 
@@ -82,14 +87,15 @@ void accumulate(uint i) {
   if (!icp_compatible(q, nq, vm.xyz, nm.xyz, p.max_dist, p.min_normal_cos)) return;
   const JacobianRow row = icp_row(q, vm.xyz, nm.xyz);
   const float w = huber_weight(row.r, p.huber);
-  add_row(row, w);
+  const float cw = CONF_FULL > 0.0f ? confidence_weight(model_colors[j].w, CONF_FULL) : 1.0f;
+  add_row(row, cw * w);
   acc[27] += w * row.r * row.r;
   acc[28] += 1.0f;
   if (p.rgb_weight > 0.0f) {
     const vec4 g = sample_gradient(uv);
     if (g.w > 0.999f) {
       const JacobianRow pr = photometric_row(q, p.model_intrinsics, frame_intensity[i], g.xyz);
-      add_row(pr, p.rgb_weight * huber_weight(pr.r, PHOTO_HUBER));
+      add_row(pr, cw * p.rgb_weight * huber_weight(pr.r, PHOTO_HUBER));
     }
   }
 }

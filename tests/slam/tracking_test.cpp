@@ -62,45 +62,94 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
   Preprocess pre(ctx(), size, k);
   RenderTarget model(ctx(), size, k);
   fill_model(model, a);
+  // Confidences 0.25-4 in a pattern, for the confidence-weighted reduction (conf_full 2).
+  std::vector<glm::vec4> colors(size.pixels());
+  for (std::size_t j = 0; j < colors.size(); ++j) colors[j] = glm::vec4(0.5f, 0.5f, 0.5f, 0.25f * float(1 + (j * 7) % 16));
+  model.colors.upload(colors);
   pre.upload(b.depth, b.rgba);
-  IcpReduce reduce(ctx(), 0.1f);
   gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums"), again(ctx(), kIcpRowFloats, "sums again");
-  for (std::uint32_t level = 0; level < 2; ++level) {
-    const FrameLevel& fl = pre.level(level);
-    shader::IcpParams p{.frame_to_model = to_glm(test::synthetic_pose(0.02, 0, 0.01, 1, 0)),
-                        .intrinsics = fl.intrinsics,
-                        .model_intrinsics = k,
-                        .width = fl.size.width,
-                        .height = fl.size.height,
-                        .model_width = size.width,
-                        .model_height = size.height,
-                        .max_dist = 0.2f,
-                        .min_normal_cos = 0.7f,
-                        .huber = 0.01f,
-                        .rgb_weight = 0.5f};
-    sums.poison();
-    again.poison();
-    gpu::CommandStream s(ctx());
-    s.begin();
-    pre.record(s);
-    reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size}, {model.vertices, model.normals, model.gradient, size},
-                  p, sums);
-    // A second dispatch in the same recording: the kernel's count of finished groups was reset.
-    reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size}, {model.vertices, model.normals, model.gradient, size},
-                  p, again);
-    s.submit();
-    s.wait();
-    EXPECT_EQ(again.download(), sums.download()) << "the same reduction twice in one recording";
-    const auto fv = fl.vertices.download(), fn = fl.normals.download();
-    const auto fi = fl.intensity.download();
-    const auto mv = model.vertices.download(), mn = model.normals.download(), mg = model.gradient.download();
-    const auto expected = icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, size}, p, 0.1f);
-    const auto got = sums.download();
-    const std::vector<double> actual(got.begin(), got.end());
-    EXPECT_GT(expected[28], fl.size.pixels() / 4.0) << "too few associations to be a meaningful test";
-    EXPECT_EQ(actual[28], expected[28]) << "inlier counts are exact";
-    EXPECT_TRUE(test::nmse_below(actual, std::vector<double>(expected.begin(), expected.end()), 1e-9)) << level;
+  std::array<double, kIcpRowFloats> unweighted{};
+  for (const float conf_full : {0.0f, 2.0f}) {
+    IcpReduce reduce(ctx(), 0.1f, conf_full);
+    for (std::uint32_t level = 0; level < 2; ++level) {
+      const FrameLevel& fl = pre.level(level);
+      shader::IcpParams p{.frame_to_model = to_glm(test::synthetic_pose(0.02, 0, 0.01, 1, 0)),
+                          .intrinsics = fl.intrinsics,
+                          .model_intrinsics = k,
+                          .width = fl.size.width,
+                          .height = fl.size.height,
+                          .model_width = size.width,
+                          .model_height = size.height,
+                          .max_dist = 0.2f,
+                          .min_normal_cos = 0.7f,
+                          .huber = 0.01f,
+                          .rgb_weight = 0.5f};
+      sums.poison();
+      again.poison();
+      gpu::CommandStream s(ctx());
+      s.begin();
+      pre.record(s);
+      const IcpModel m{model.vertices, model.normals, model.gradient, model.colors, size};
+      reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size}, m, p, sums);
+      // A second dispatch in the same recording: the kernel's count of finished groups was reset.
+      reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size}, m, p, again);
+      s.submit();
+      s.wait();
+      EXPECT_EQ(again.download(), sums.download()) << "the same reduction twice in one recording";
+      const auto fv = fl.vertices.download(), fn = fl.normals.download();
+      const auto fi = fl.intensity.download();
+      const auto mv = model.vertices.download(), mn = model.normals.download(), mg = model.gradient.download();
+      const auto expected = icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, colors, size}, p, 0.1f, conf_full);
+      const auto got = sums.download();
+      const std::vector<double> actual(got.begin(), got.end());
+      EXPECT_GT(expected[28], fl.size.pixels() / 4.0) << "too few associations to be a meaningful test";
+      EXPECT_EQ(actual[28], expected[28]) << "inlier counts are exact";
+      EXPECT_TRUE(test::nmse_below(actual, std::vector<double>(expected.begin(), expected.end()), 1e-9))
+          << "level " << level << ", conf_full " << conf_full;
+      if (level == 0 && conf_full == 0.0f) unweighted = expected;
+      if (level == 0 && conf_full > 0.0f) {
+        // The weights reach the sums: the same associations, smaller normal equations.
+        EXPECT_EQ(expected[28], unweighted[28]);
+        EXPECT_LT(expected[0], 0.9 * unweighted[0]) << "confidence weights left JᵀWJ as it was";
+      }
+    }
   }
+}
+
+// The CPU reference's confidence weight, against the unweighted sums: surfels at or above
+// conf_full count fully, a model of confidence conf_full / 4 everywhere scales every sum of the
+// normal equations by 1/4 (and leaves the residual and the inlier count alone).
+TEST(IcpReduceCpu, ConfidenceWeights) {
+  const ImageSize size{64, 48};
+  const glm::vec4 k{60.0f, 60.0f, 31.5f, 23.5f};
+  const auto a = test::render_synthetic(size.width, size.height, k, test::synthetic_pose(0, 0, 0, 0, 0));
+  const auto b = test::render_synthetic(size.width, size.height, k, test::synthetic_pose(0.01, -0.01, 0.01, 1, -1));
+  const auto mv = vertex_map_cpu(a.depth, size, k), mn = normal_map_cpu(mv, size);
+  const auto mg = intensity_gradient_cpu(intensity_cpu(a.rgba, size, 1), size);
+  const auto fv = vertex_map_cpu(b.depth, size, k), fn = normal_map_cpu(fv, size);
+  const auto fi = intensity_cpu(b.rgba, size, 1);
+  const shader::IcpParams p{.frame_to_model = glm::mat4(1.0f),
+                            .intrinsics = k,
+                            .model_intrinsics = k,
+                            .width = size.width,
+                            .height = size.height,
+                            .model_width = size.width,
+                            .model_height = size.height,
+                            .max_dist = 0.1f,
+                            .min_normal_cos = 0.8f,
+                            .huber = 0.01f,
+                            .rgb_weight = 0.2f};
+  const auto plain = icp_reduce_cpu({fv, fn, fi, size}, {mv, mn, mg, {}, size}, p, 0.1f);
+  ASSERT_GT(plain[28], size.pixels() / 4.0);
+  std::vector<glm::vec4> conf(size.pixels(), glm::vec4(0.0f, 0.0f, 0.0f, 3.0f));
+  const auto full = icp_reduce_cpu({fv, fn, fi, size}, {mv, mn, mg, conf, size}, p, 0.1f, 3.0f);
+  for (std::size_t i = 0; i < kIcpRowFloats; ++i) EXPECT_DOUBLE_EQ(full[i], plain[i]) << i;
+  for (auto& c : conf) c.w = 0.75f;
+  const auto quarter = icp_reduce_cpu({fv, fn, fi, size}, {mv, mn, mg, conf, size}, p, 0.1f, 3.0f);
+  for (std::size_t i = 0; i < 27; ++i) EXPECT_NEAR(quarter[i], 0.25 * plain[i], 1e-9 * (1 + std::abs(plain[i]))) << i;
+  EXPECT_DOUBLE_EQ(quarter[27], plain[27]);
+  EXPECT_DOUBLE_EQ(quarter[28], plain[28]);
+  EXPECT_THROW(icp_reduce_cpu({fv, fn, fi, size}, {mv, mn, mg, {}, size}, p, 0.1f, 3.0f), std::invalid_argument);
 }
 
 // Independent reference: the motion that made frame B from the same analytic scene.
@@ -372,13 +421,13 @@ TEST_F(GpuTest, IcpReduceMatchesReferenceOnRealFrames) {
   gpu::CommandStream s(ctx());
   s.begin();
   pre.record(s);
-  reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size}, {model.vertices, model.normals, model.gradient, size},
-                p, sums);
+  reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size},
+                {model.vertices, model.normals, model.gradient, model.colors, size}, p, sums);
   s.submit();
   s.wait();
   const auto fv = fl.vertices.download(), fn = fl.normals.download();
   const auto fi = fl.intensity.download();
-  const auto expected = icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, size}, p, 0.1f);
+  const auto expected = icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, {}, size}, p, 0.1f);
   const auto got = sums.download();
   const std::vector<double> actual(got.begin(), got.end());
   EXPECT_GT(expected[28], fl.size.pixels() / 4.0) << "too few associations to be a meaningful test";
