@@ -64,7 +64,12 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
   c.recovery.conf_full = c.tracker.conf_full;
   c.tracker.huber_m = float(args.real("huber-m", c.tracker.huber_m, "Huber threshold of the ICP residuals, metres", 0.0, 10.0));
   c.tracker.max_dist_m = float(args.real("max-dist-m", c.tracker.max_dist_m,
-                                         "largest point distance of an ICP association, metres", 0.0, 10.0));
+                                         "largest point distance of an ICP association at the finest level, metres", 0.0, 10.0));
+  c.tracker.max_dist_growth = float(args.real("max-dist-growth", c.tracker.max_dist_growth,
+                                              "factor of that distance per coarser pyramid level", 0.1, 100.0));
+  c.tracker.max_dist_ref_depth_m = float(args.real("max-dist-ref-depth-m", c.tracker.max_dist_ref_depth_m,
+                                                   "beyond this depth the association distance grows with depth squared (0: off)",
+                                                   0.0, 100.0));
   c.map.min_normal_cos = float(args.real("fuse-normal-cos", c.map.min_normal_cos,
                                          "least normal agreement (cosine) for a pixel to merge into a surfel", -1.0, 1.0));
   c.map.depth_diff_rel = float(args.real("fuse-depth-rel", c.map.depth_diff_rel,

@@ -49,11 +49,13 @@ glm::vec4 sample_gradient(const IcpModelCpu& m, glm::vec2 uv) {
 IcpSystem unpack_icp_system(std::span<const float> sums) { return unpack(sums); }
 IcpSystem unpack_icp_system(std::span<const double> sums) { return unpack(sums); }
 
-IcpReduce::IcpReduce(gpu::Context& ctx, float photometric_huber, float conf_full, std::uint32_t max_groups)
+IcpReduce::IcpReduce(gpu::Context& ctx, float photometric_huber, float conf_full, float dist_ref_depth,
+                     std::uint32_t max_groups)
     : kernel_(ctx, kernels::slam_icp_reduce, gpu::linear_workgroup(ctx),
               gpu::SpecConstants()
                   .set(kernels::slam_icp_reduce.PHOTO_HUBER, photometric_huber)
-                  .set(kernels::slam_icp_reduce.CONF_FULL, conf_full)),
+                  .set(kernels::slam_icp_reduce.CONF_FULL, conf_full)
+                  .set(kernels::slam_icp_reduce.DIST_REF_DEPTH, dist_ref_depth)),
       // One row per subgroup; sized for subgroups of one lane, whatever the device reports.
       partials_(ctx, std::size_t{max_groups} * gpu::linear_workgroup(ctx).x * kIcpRowFloats * sizeof(float),
                 "icp partials"),
@@ -61,7 +63,8 @@ IcpReduce::IcpReduce(gpu::Context& ctx, float photometric_huber, float conf_full
       max_groups_(max_groups),
       subgroup_size_(ctx.info().subgroup_size),
       photometric_huber_(photometric_huber),
-      conf_full_(conf_full) {
+      conf_full_(conf_full),
+      dist_ref_depth_(dist_ref_depth) {
   groups_done_.fill_bytes(0);
 }
 
@@ -98,7 +101,7 @@ void IcpReduce::record(gpu::CommandStream& s, const IcpFrame& frame, const IcpMo
 
 std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const IcpModelCpu& model,
                                                  const shader::IcpParams& p, float photometric_huber,
-                                                 float conf_full) {
+                                                 float conf_full, float dist_ref_depth) {
   if (conf_full > 0.0f && model.colors.size() != model.size.pixels())
     throw std::invalid_argument("icp_reduce_cpu: confidence weights need the model's colour map (" +
                                 std::to_string(model.colors.size()) + " of " +
@@ -117,7 +120,9 @@ std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const
     const std::size_t j = std::size_t(py) * model.size.width + px;
     const glm::vec4 vm = model.vertices[j], nm = model.normals[j];
     if (vm.w == 0.0f || nm.w == 0.0f) continue;
-    if (!shader::icp_compatible(q, nq, glm::vec3(vm), glm::vec3(nm), p.max_dist, p.min_normal_cos)) continue;
+    if (!shader::icp_compatible(q, nq, glm::vec3(vm), glm::vec3(nm),
+                                shader::association_distance(p.max_dist, q.z, dist_ref_depth), p.min_normal_cos))
+      continue;
     const auto row = shader::icp_row(q, glm::vec3(vm), glm::vec3(nm));
     const double w = shader::huber_weight(row.r, p.huber);
     const double cw = conf_full > 0.0f ? shader::confidence_weight(model.colors[j].w, conf_full) : 1.0;

@@ -45,13 +45,15 @@ IcpSystem unpack_icp_system(std::span<const double> sums);
 class IcpReduce {
 public:
   // conf_full > 0: each correspondence weighted by min(1, model confidence / conf_full).
+  // dist_ref_depth > 0: the association distance grows with (z / dist_ref_depth)² beyond it.
   explicit IcpReduce(gpu::Context& ctx, float photometric_huber = 0.1f, float conf_full = 0.0f,
-                     std::uint32_t max_groups = 64);
+                     float dist_ref_depth = 0.0f, std::uint32_t max_groups = 64);
   // Records the reduction (one dispatch); the 29 sums land in out[out_offset_floats ...].
   void record(gpu::CommandStream& s, const IcpFrame& frame, const IcpModel& model, const shader::IcpParams& params,
               gpu::Buffer& out, std::size_t out_offset_floats = 0);
   float photometric_huber() const { return photometric_huber_; }
   float conf_full() const { return conf_full_; }
+  float dist_ref_depth() const { return dist_ref_depth_; }
 
 private:
   gpu::TypedKernel<shader::IcpParams> kernel_;
@@ -61,6 +63,7 @@ private:
   std::uint32_t subgroup_size_;
   float photometric_huber_;
   float conf_full_;
+  float dist_ref_depth_;
 };
 
 // CPU reference (the same per-pixel functions, summed in double).
@@ -76,6 +79,6 @@ struct IcpModelCpu {
 };
 std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const IcpModelCpu& model,
                                                  const shader::IcpParams& params, float photometric_huber = 0.1f,
-                                                 float conf_full = 0.0f);
+                                                 float conf_full = 0.0f, float dist_ref_depth = 0.0f);
 
 }  // namespace semap::slam

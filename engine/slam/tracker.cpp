@@ -42,7 +42,7 @@ Eigen::Isometry3d to_eigen(const glm::mat4& m) {
 
 Tracker::Tracker(gpu::Context& ctx, TrackerConfig config)
     : config_(config),
-      reduce_(ctx, config.photometric_huber, config.conf_full),
+      reduce_(ctx, config.photometric_huber, config.conf_full, config.max_dist_ref_depth_m),
       sums_(ctx, kIcpRowFloats, "icp sums", gpu::MemoryUse::readback) {}
 
 void Tracker::start(const Preprocess& frame, const RenderTarget& model, const Eigen::Isometry3d& model_pose,
@@ -80,7 +80,7 @@ bool Tracker::record_iteration(gpu::CommandStream& s) {
                             .height = fl.size.height,
                             .model_width = model_->size.width,
                             .model_height = model_->size.height,
-                            .max_dist = config_.max_dist_m * float(1 << level_),
+                            .max_dist = config_.max_dist_m * std::pow(config_.max_dist_growth, float(level_)),
                             .min_normal_cos = config_.min_normal_cos,
                             .huber = config_.huber_m,
                             .rgb_weight = level_ < config_.photometric_levels ? config_.rgb_weight : 0.0f};

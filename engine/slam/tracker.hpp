@@ -25,7 +25,9 @@ struct TrackerConfig {
   // system, t held) before the level's full 6-DoF iterations: under fast rotation the coarse
   // level's first steps otherwise trade rotation for translation (InfiniTAM's 'r' levels).
   std::array<int, 3> rotation_iterations{0, 0, 0};
-  float max_dist_m = 0.1f;                  // association distance at the finest level (doubled per coarser level)
+  float max_dist_m = 0.1f;                  // association distance at the finest level ...
+  float max_dist_growth = 2.0f;             // ... times this per coarser level ...
+  float max_dist_ref_depth_m = 0.0f;        // ... and (z / this)² beyond this depth (0: at any depth)
   float min_normal_cos = 0.8f;              // association: normals within ~37°
   // Huber threshold of point-to-plane residuals. 1 cm rather than 2: on 80 frames of TUM fr1/rpy
   // 2.71 against 3.38 cm ATE, the synthetic handheld sequence 0.17 against 0.19 cm, 7scenes-a

@@ -20,6 +20,14 @@ SEMAP_FN bool icp_compatible(vec3 p, vec3 np, vec3 vm, vec3 nm, float max_dist, 
   return dot(d, d) <= max_dist * max_dist && dot(np, nm) >= min_normal_cos;
 }
 
+// The association distance for a point at depth z: max_dist up to ref_depth, growing with z²
+// beyond it (the axial noise of a structured-light sensor grows with z²); ref_depth <= 0: max_dist.
+SEMAP_FN float association_distance(float max_dist, float z, float ref_depth) {
+  if (ref_depth <= 0.0f) return max_dist;
+  const float s = max(1.0f, z / ref_depth);
+  return max_dist * s * s;
+}
+
 // Point-to-plane residual r = n_m · (p - v_m) and its derivative with respect to ξ
 // (Low 2004: ∂r/∂t = n_m, ∂r/∂ω = p × n_m).
 SEMAP_FN JacobianRow icp_row(vec3 p, vec3 vm, vec3 nm) {

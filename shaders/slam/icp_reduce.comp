@@ -23,6 +23,9 @@ layout(constant_id = 3) const float PHOTO_HUBER = 0.1f;  // Huber threshold of i
 // Model confidence at which a correspondence has full weight (common/tracking.glsl
 // confidence_weight; 0: every drawn surfel weighs alike).
 layout(constant_id = 4) const float CONF_FULL = 0.0f;
+// Depth beyond which the association distance grows with z² (common/tracking.glsl
+// association_distance; 0: p.max_dist at every depth).
+layout(constant_id = 5) const float DIST_REF_DEPTH = 0.0f;
 
 layout(std430, binding = 0) readonly buffer FrameVertices { vec4 frame_vertices[]; };
 layout(std430, binding = 1) readonly buffer FrameNormals { vec4 frame_normals[]; };
@@ -84,7 +87,8 @@ void accumulate(uint i) {
   const vec4 vm = model_vertices[j];
   const vec4 nm = model_normals[j];
   if (vm.w == 0.0f || nm.w == 0.0f) return;
-  if (!icp_compatible(q, nq, vm.xyz, nm.xyz, p.max_dist, p.min_normal_cos)) return;
+  if (!icp_compatible(q, nq, vm.xyz, nm.xyz, association_distance(p.max_dist, q.z, DIST_REF_DEPTH), p.min_normal_cos))
+    return;
   const JacobianRow row = icp_row(q, vm.xyz, nm.xyz);
   const float w = huber_weight(row.r, p.huber);
   const float cw = CONF_FULL > 0.0f ? confidence_weight(model_colors[j].w, CONF_FULL) : 1.0f;

@@ -68,9 +68,16 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
   model.colors.upload(colors);
   pre.upload(b.depth, b.rgba);
   gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums"), again(ctx(), kIcpRowFloats, "sums again");
-  std::array<double, kIcpRowFloats> unweighted{};
-  for (const float conf_full : {0.0f, 2.0f}) {
-    IcpReduce reduce(ctx(), 0.1f, conf_full);
+  const double fl0_pixels = double(pre.level(0).size.pixels());
+  // Plain, confidence-weighted, a tight association distance alone and growing with depth.
+  struct Variant {
+    float conf_full, dist_ref_depth, max_dist;
+  };
+  std::array<std::array<double, kIcpRowFloats>, 4> level0{};
+  const std::array<Variant, 4> variants{{{0.0f, 0.0f, 0.2f}, {2.0f, 0.0f, 0.2f}, {0.0f, 0.0f, 0.012f}, {0.0f, 0.5f, 0.012f}}};
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    const auto [conf_full, dist_ref_depth, max_dist] = variants[v];
+    IcpReduce reduce(ctx(), 0.1f, conf_full, dist_ref_depth);
     for (std::uint32_t level = 0; level < 2; ++level) {
       const FrameLevel& fl = pre.level(level);
       shader::IcpParams p{.frame_to_model = to_glm(test::synthetic_pose(0.02, 0, 0.01, 1, 0)),
@@ -80,7 +87,7 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
                           .height = fl.size.height,
                           .model_width = size.width,
                           .model_height = size.height,
-                          .max_dist = 0.2f,
+                          .max_dist = max_dist,
                           .min_normal_cos = 0.7f,
                           .huber = 0.01f,
                           .rgb_weight = 0.5f};
@@ -99,21 +106,26 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
       const auto fv = fl.vertices.download(), fn = fl.normals.download();
       const auto fi = fl.intensity.download();
       const auto mv = model.vertices.download(), mn = model.normals.download(), mg = model.gradient.download();
-      const auto expected = icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, colors, size}, p, 0.1f, conf_full);
+      const auto expected =
+          icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, colors, size}, p, 0.1f, conf_full, dist_ref_depth);
       const auto got = sums.download();
       const std::vector<double> actual(got.begin(), got.end());
-      EXPECT_GT(expected[28], fl.size.pixels() / 4.0) << "too few associations to be a meaningful test";
+      // (The tight distance leaves few associations at the coarse level; some must remain.)
+      EXPECT_GT(expected[28], max_dist > 0.1f ? fl.size.pixels() / 4.0 : 0.0)
+          << "too few associations to be a meaningful test";
       EXPECT_EQ(actual[28], expected[28]) << "inlier counts are exact";
       EXPECT_TRUE(test::nmse_below(actual, std::vector<double>(expected.begin(), expected.end()), 1e-9))
-          << "level " << level << ", conf_full " << conf_full;
-      if (level == 0 && conf_full == 0.0f) unweighted = expected;
-      if (level == 0 && conf_full > 0.0f) {
-        // The weights reach the sums: the same associations, smaller normal equations.
-        EXPECT_EQ(expected[28], unweighted[28]);
-        EXPECT_LT(expected[0], 0.9 * unweighted[0]) << "confidence weights left JᵀWJ as it was";
-      }
+          << "level " << level << ", variant " << v;
+      if (level == 0) level0[v] = expected;
     }
   }
+  EXPECT_GT(level0[2][28], fl0_pixels / 50.0);
+  // The weights reach the sums: the same associations, smaller normal equations.
+  EXPECT_EQ(level0[1][28], level0[0][28]);
+  EXPECT_LT(level0[1][0], 0.9 * level0[0][0]) << "confidence weights left JᵀWJ as it was";
+  // The tight distance rejects associations, the depth-grown one takes some of them back.
+  EXPECT_LT(level0[2][28], 0.9 * level0[0][28]);
+  EXPECT_GT(level0[3][28], 1.1 * level0[2][28]) << "the association distance did not grow with depth";
 }
 
 // The CPU reference's confidence weight, against the unweighted sums: surfels at or above
@@ -281,23 +293,33 @@ TEST_F(GpuTest, ChainedEightDegreeRotationsAreTrackedFrameByFrame) {
   const Eigen::Isometry3d start = test::synthetic_pose(0.1, -0.1, 0.3, -30, 5);
   const Eigen::Vector3d axis = Eigen::Vector3d(0.25, 1.0, 0.35).normalized();  // camera frame
   const double step_deg = 8.0;
-  DenseSlam slam(ctx(), size, k, {}, start);
-  Eigen::Isometry3d truth_prev = start, est_prev = start;
-  for (int i = 0; i < 9; ++i) {
-    Eigen::Isometry3d truth = start;
-    truth.linear() = start.linear() * Eigen::AngleAxisd(i * step_deg * M_PI / 180.0, axis).toRotationMatrix();
-    const auto f = test::render_synthetic(size.width, size.height, k, truth);
-    const auto r = slam.process(f.depth, f.rgba, std::nullopt, i / 30.0);
-    ASSERT_TRUE(r.tracked) << "frame " << i << ": " << r.tracking.failure;
-    if (i > 0) {
-      const Eigen::Isometry3d err = (truth_prev.inverse() * truth).inverse() * (est_prev.inverse() * r.pose);
-      EXPECT_LT(angle_deg(err), 0.2) << "frame " << i;
-      EXPECT_LT(err.translation().norm(), 0.005) << "frame " << i;
+  // Also with the tracking model drawn at the predicted pose (SlamConfig::render_at_prediction),
+  // which must then be where model_pose() says: this frame's pose moved on by this frame's motion.
+  for (const bool predicted : {false, true}) {
+    SlamConfig config;
+    config.render_at_prediction = predicted;
+    DenseSlam slam(ctx(), size, k, config, start);
+    Eigen::Isometry3d truth_prev = start, est_prev = start;
+    for (int i = 0; i < 9; ++i) {
+      Eigen::Isometry3d truth = start;
+      truth.linear() = start.linear() * Eigen::AngleAxisd(i * step_deg * M_PI / 180.0, axis).toRotationMatrix();
+      const auto f = test::render_synthetic(size.width, size.height, k, truth);
+      const auto r = slam.process(f.depth, f.rgba, std::nullopt, i / 30.0);
+      ASSERT_TRUE(r.tracked) << "frame " << i << ": " << r.tracking.failure;
+      if (i > 0) {
+        const Eigen::Isometry3d err = (truth_prev.inverse() * truth).inverse() * (est_prev.inverse() * r.pose);
+        EXPECT_LT(angle_deg(err), 0.2) << "frame " << i << (predicted ? ", model at the prediction" : "");
+        EXPECT_LT(err.translation().norm(), 0.005) << "frame " << i << (predicted ? ", model at the prediction" : "");
+        const Eigen::Isometry3d expected_model = predicted ? r.pose * (est_prev.inverse() * r.pose) : r.pose;
+        const Eigen::Isometry3d off = expected_model.inverse() * slam.model_pose();
+        EXPECT_LT(angle_deg(off), 1e-6) << "frame " << i;
+        EXPECT_LT(off.translation().norm(), 1e-9) << "frame " << i;
+      }
+      truth_prev = truth;
+      est_prev = r.pose;
     }
-    truth_prev = truth;
-    est_prev = r.pose;
+    EXPECT_EQ(slam.failures(), 0u);
   }
-  EXPECT_EQ(slam.failures(), 0u);
 }
 
 // Two 160×120 synthetic frames a small motion apart: frame a at pose a, frame b at pose b.
