@@ -45,6 +45,8 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
                                                       "frames between surfel-map cleanups", 1, kMany));
   c.track_min_conf = float(args.real("track-min-conf", c.track_min_conf,
                                      "confidence a surfel needs to be drawn into the tracking model", 0.0, 1e6));
+  c.render_at_prediction = args.flag("render-at-prediction",
+                                     "draw the next frame's tracking model at the pose the constant-velocity model predicts");
   c.constant_velocity = !args.flag("no-constant-velocity", "start tracking at the last pose, not at the extrapolated one");
   c.preprocess.range.max_m = float(args.real("max-depth-m", c.preprocess.range.max_m, "depth beyond this is invalid, metres", 0.2, 100.0));
   c.preprocess.bilateral = !args.flag("no-bilateral", "leave the bilateral depth filter out");
@@ -56,9 +58,18 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
   c.tracker.rgb_weight = float(args.real("rgb-weight", c.tracker.rgb_weight, "weight of the photometric term", 0.0, 1e6));
   c.tracker.photometric_levels = int(args.integer("photometric-levels", c.tracker.photometric_levels,
                                                   "the photometric term on the finest this many pyramid levels", 0, 3));
+  c.tracker.conf_full = float(args.real("track-conf-full", c.tracker.conf_full,
+                                        "weight tracking correspondences by min(1, model confidence / this) (0: off)",
+                                        0.0, 1e6));
+  c.recovery.conf_full = c.tracker.conf_full;
   c.tracker.huber_m = float(args.real("huber-m", c.tracker.huber_m, "Huber threshold of the ICP residuals, metres", 0.0, 10.0));
   c.tracker.max_dist_m = float(args.real("max-dist-m", c.tracker.max_dist_m,
-                                         "largest point distance of an ICP association, metres", 0.0, 10.0));
+                                         "largest point distance of an ICP association at the finest level, metres", 0.0, 10.0));
+  c.tracker.max_dist_growth = float(args.real("max-dist-growth", c.tracker.max_dist_growth,
+                                              "factor of that distance per coarser pyramid level", 0.1, 100.0));
+  c.tracker.max_dist_ref_depth_m = float(args.real("max-dist-ref-depth-m", c.tracker.max_dist_ref_depth_m,
+                                                   "beyond this depth the association distance grows with depth squared (0: off)",
+                                                   0.0, 100.0));
   c.map.min_normal_cos = float(args.real("fuse-normal-cos", c.map.min_normal_cos,
                                          "least normal agreement (cosine) for a pixel to merge into a surfel", -1.0, 1.0));
   c.map.depth_diff_rel = float(args.real("fuse-depth-rel", c.map.depth_diff_rel,
