@@ -1,6 +1,8 @@
 #include "segment/label_write.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace semap::shader {
 #include "common/camera.glsl"
@@ -43,14 +45,16 @@ void LabelWrite::record_write(gpu::CommandStream& s, gpu::Buffer& surfels, std::
              write_.groups_for(surfel_count));
 }
 
-void LabelWrite::record_histogram(gpu::CommandStream& s, const gpu::Buffer& surfels, std::uint32_t surfel_count,
-                                  gpu::Buffer& holders, std::uint32_t label_capacity) const {
+void LabelWrite::record_histogram(gpu::CommandStream& s, gpu::Buffer& surfels, std::uint32_t surfel_count,
+                                  const gpu::Buffer& resolve, gpu::Buffer& holders, std::uint32_t label_capacity) const {
   holders.check_range(0, std::size_t{label_capacity} * 4, "segment/label_histogram output");
+  resolve.check_range(0, std::size_t{label_capacity} * 4, "segment/label_histogram resolve table");
   s.fill(holders, 0, 0, std::size_t{label_capacity} * 4);
   if (surfel_count == 0) return;
   const shader::LabelHistogramParams p{
       .surfel_count = surfel_count, .label_capacity = label_capacity, .pad0 = 0u, .pad1 = 0u};
-  s.dispatch(histogram_, {gpu::reads(surfels), gpu::reads_writes(holders)}, p, histogram_.groups_for(surfel_count));
+  s.dispatch(histogram_, {gpu::reads_writes(surfels), gpu::reads_writes(holders), gpu::reads(resolve)}, p,
+             histogram_.groups_for(surfel_count));
 }
 
 void label_write_cpu(std::span<shader::Surfel> surfels, std::span<const std::uint32_t> depth,
@@ -88,11 +92,20 @@ void label_write_cpu(std::span<shader::Surfel> surfels, std::span<const std::uin
   }
 }
 
-std::vector<std::uint32_t> label_histogram_cpu(std::span<const shader::Surfel> surfels, std::uint32_t label_capacity) {
+std::vector<std::uint32_t> label_histogram_cpu(std::span<shader::Surfel> surfels, std::span<const std::uint32_t> resolve,
+                                               std::uint32_t label_capacity) {
+  if (resolve.size() < label_capacity)
+    throw std::invalid_argument("label_histogram_cpu: the resolve table has fewer than " +
+                                std::to_string(label_capacity) + " entries");
   std::vector<std::uint32_t> holders(label_capacity, 0);
-  for (const auto& s : surfels) {
-    const std::uint32_t l = shader::surfel_label_decode(s.label_created.x);
-    if (l < label_capacity) ++holders[l];
+  for (auto& s : surfels) {
+    std::uint32_t l = shader::surfel_label_decode(s.label_created.x);
+    if (l >= label_capacity) continue;
+    if (const std::uint32_t root = resolve[l]; root != l && root < label_capacity) {
+      s.label_created.x = shader::surfel_label_encode(root);
+      l = root;
+    }
+    ++holders[l];
   }
   return holders;
 }

@@ -1,6 +1,7 @@
 // Kernels segment/label_write and segment/label_histogram: the surfels visible at the current
 // pose take their frame segment's label (with the label-confidence rule of common/label.glsl),
-// and the count of surfels per label that label recycling needs.
+// and the count of surfels per label that label recycling needs (surfels of merged-away labels
+// moved to the labels they merged into).
 #pragma once
 
 #include "gpu/command_stream.hpp"
@@ -23,9 +24,10 @@ public:
   void record_write(gpu::CommandStream& s, gpu::Buffer& surfels, std::uint32_t surfel_count, const gpu::Buffer& depth,
                     const gpu::Buffer& frame_labels, const glm::mat4& world_to_camera, glm::vec4 intrinsics,
                     ImageSize size, std::uint32_t label_capacity) const;
-  // holders: label_capacity uints, overwritten.
-  void record_histogram(gpu::CommandStream& s, const gpu::Buffer& surfels, std::uint32_t surfel_count,
-                        gpu::Buffer& holders, std::uint32_t label_capacity) const;
+  // holders: label_capacity uints, overwritten; resolve: label_capacity uints, each label's root
+  // (>= label_capacity: none). Surfels holding a merged-away label move to its root.
+  void record_histogram(gpu::CommandStream& s, gpu::Buffer& surfels, std::uint32_t surfel_count,
+                        const gpu::Buffer& resolve, gpu::Buffer& holders, std::uint32_t label_capacity) const;
 
 private:
   std::uint32_t max_confidence_;
@@ -39,6 +41,7 @@ void label_write_cpu(std::span<shader::Surfel> surfels, std::span<const std::uin
                      std::span<const std::uint32_t> frame_labels, const glm::mat4& world_to_camera,
                      glm::vec4 intrinsics, ImageSize size, std::uint32_t label_capacity, std::uint32_t max_confidence,
                      slam::DepthTolerance visibility = {});
-std::vector<std::uint32_t> label_histogram_cpu(std::span<const shader::Surfel> surfels, std::uint32_t label_capacity);
+std::vector<std::uint32_t> label_histogram_cpu(std::span<shader::Surfel> surfels, std::span<const std::uint32_t> resolve,
+                                               std::uint32_t label_capacity);
 
 }  // namespace semap::segment

@@ -87,7 +87,8 @@ void SegmentWiseFusion::record_second(gpu::CommandStream& s, const FusionFrame& 
   s.end_stage();
   recycle_now_ = config_.recycle_interval > 0 && frame_ % config_.recycle_interval == 0;
   if (recycle_now_)
-    label_write_.record_histogram(s, f.map.surfels(), f.map.counts().surfels, holders_, labels_.capacity());
+    label_write_.record_histogram(s, f.map.surfels(), f.map.counts().surfels, labels_.resolve(), holders_,
+                                  labels_.capacity());
 }
 
 void SegmentWiseFusion::finish(const FusionFrame& f) {

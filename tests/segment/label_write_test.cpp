@@ -19,7 +19,8 @@ using test::GpuTest;
 // Surfels in front of a camera at random pixels, some hidden behind others (beyond the depth
 // tolerance of the rendered depth), with random
 // labels and confidences; frame labels random with holes. Three frames of label writes must
-// match the CPU reference exactly, and the histogram must count every labelled surfel.
+// match the CPU reference exactly, and the histogram must count every labelled surfel, the
+// surfels of merged-away labels moved to the labels they merged into.
 TEST_F(GpuTest, LabelWriteAndHistogramMatchReference) {
   const ImageSize size{61, 37};
   const glm::vec4 k{50.0f, 50.0f, 30.0f, 18.0f};
@@ -49,6 +50,12 @@ TEST_F(GpuTest, LabelWriteAndHistogramMatchReference) {
   holders.poison();
   LabelWrite k_write(ctx(), 5);
   const glm::mat4 identity(1.0f);
+  // Labels 5, 6 and 7 were merged into 2 (7 through 6), 9 into 0; 15 is not in use.
+  std::vector<std::uint32_t> resolve(capacity);
+  for (std::uint32_t l = 0; l < capacity; ++l) resolve[l] = l;
+  resolve[5] = resolve[6] = resolve[7] = 2, resolve[9] = 0, resolve[15] = 0xFFFFFFFFu;
+  TypedBuffer<std::uint32_t> rb(ctx(), capacity, "resolve");
+  rb.upload(resolve);
   gpu::CommandStream s(ctx());
   for (int frame = 0; frame < 3; ++frame) {
     std::vector<std::uint32_t> labels(depth.size());
@@ -56,20 +63,25 @@ TEST_F(GpuTest, LabelWriteAndHistogramMatchReference) {
     fl.upload(labels);
     s.begin();
     k_write.record_write(s, sb, count, db, fl, identity, k, size, capacity);
-    k_write.record_histogram(s, sb, count, holders, capacity);
+    k_write.record_histogram(s, sb, count, rb, holders, capacity);
     s.submit();
     s.wait();
     label_write_cpu(surfels, depth, labels, identity, k, size, capacity, 5);
+    const auto expected_holders = label_histogram_cpu(surfels, resolve, capacity);
     const auto gpu = sb.download();
     for (std::uint32_t i = 0; i < count; ++i) {
       ASSERT_EQ(gpu[i].label_created.x, surfels[i].label_created.x) << "surfel " << i << " frame " << frame;
       ASSERT_EQ(gpu[i].label_created.z, surfels[i].label_created.z) << "surfel " << i << " frame " << frame;
       ASSERT_EQ(gpu[i].pos_conf, surfels[i].pos_conf);  // geometry untouched
     }
-    EXPECT_TRUE(test::all_equal<std::uint32_t>(holders.download(), label_histogram_cpu(surfels, capacity)));
+    EXPECT_TRUE(test::all_equal<std::uint32_t>(holders.download(), expected_holders));
+    // No surfel holds a merged-away label after the pass.
+    for (const std::uint32_t merged : {5u, 6u, 7u, 9u}) EXPECT_EQ(expected_holders[merged], 0u) << merged;
   }
-  // After repeated observation of label 3, many surfels hold it.
-  EXPECT_GT(label_histogram_cpu(surfels, capacity)[3], count / 4);
+  // After repeated observation of label 3, many surfels hold it; merged-away labels were moved.
+  const auto final_holders = label_histogram_cpu(surfels, resolve, capacity);
+  EXPECT_GT(final_holders[3], count / 4);
+  EXPECT_GT(final_holders[2], 0u);
 }
 
 // A surfel on an unlabelled (edge) pixel borrows the nearest labelled pixel of its own surface:
