@@ -176,10 +176,12 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
             {"merge_veto_gamma", o.merge_veto_gamma}};
   Json modes = Json::object(), passes = Json::array();
   // The first pass's network outputs, per frame, for the later passes (the same frames give the
-  // same outputs: the network runs once per room).
+  // same outputs: the network runs once per room); kept only when a later pass will read them.
+  const std::vector<Pass> room_passes = plan(o.modes);
   std::map<std::size_t, pipeline::NetworkOutput> network_outputs;
-  bool first_pass = true;
-  for (const Pass& pass : plan(o.modes)) {
+  for (std::size_t pass_index = 0; pass_index < room_passes.size(); ++pass_index) {
+    const Pass& pass = room_passes[pass_index];
+    const bool keep_network = pass_index == 0 && room_passes.size() > 1;
     io::SynthOptions so;
     so.seed = seed;
     so.frames = o.frames;
@@ -196,14 +198,14 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
     pipeline::SemanticEvaluation surfel_eval(o.eval_every), frame_eval(o.eval_every);
     std::exception_ptr failure;
     const auto dump_dir = o.out / "dump" / std::to_string(seed);
-    if (!first_pass)
+    if (pass_index > 0)
       runner.given_network = [&](const io::Frame& f) -> const pipeline::NetworkOutput* {
         const auto it = network_outputs.find(f.index);
         return it == network_outputs.end() ? nullptr : &it->second;
       };
     runner.on_frame = [&](pipeline::Pipeline& pipe, const io::Frame& frame, const pipeline::FrameReport& report) {
       try {
-        if (first_pass) network_outputs[frame.index] = pipe.network_output();
+        if (keep_network) network_outputs[frame.index] = pipe.network_output();
         const glm::mat4 w2c = glm::inverse(slam::to_glm(report.pose));
         if (pass.with_surfel) {
           if (!surfel_stage) {
@@ -263,7 +265,6 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
                       {"prob_bytes_surfel", stats.prob_bytes_surfel},
                       {"ate_rmse_m", stats.trajectory ? Json(stats.trajectory->ate_rmse_m) : Json(nullptr)},
                       {"stages_ms", stages}});
-    first_pass = false;
     std::fprintf(stderr, "  room %llu, pass %s: %zu frames, %.2f frames/s, %u surfels, %u labels, %u tracking failures\n",
                  static_cast<unsigned long long>(seed), semantic::mode_name(pass.primary), stats.frames, stats.fps,
                  stats.surfels, stats.labels, stats.tracking_failures);
