@@ -52,6 +52,7 @@ struct Options {
   std::vector<std::uint64_t> seeds;
   std::size_t frames = 300;
   std::size_t eval_every = 10;
+  std::size_t memory_frames = 0;  // the first pass runs on to this frame for the memory figure (0: --frames)
   std::vector<FusionMode> modes;
   std::filesystem::path out;
   bool gt_poses = false, fresh = false, dump = false;
@@ -89,6 +90,10 @@ Options parse(int argc, char** argv) {
   o.seeds = parse_seeds(args.text("seeds", "7001-7010", "rooms (synthetic sequence seeds): A-B ranges and single seeds"));
   o.frames = std::size_t(args.integer("frames", 300, "frames per room", 1, 100000));
   o.eval_every = std::size_t(args.integer("eval-every", 10, "evaluate every K-th frame", 1, 100000));
+  o.memory_frames = std::size_t(args.integer(
+      "memory-frames", 0,
+      "the first pass runs on to this frame, unevaluated, for the class-probability storage there (0: --frames)", 0,
+      100000));
   for (const auto& m : split(args.text("modes", "segment,geometric,surfel,frame", "semantic modes to compare")))
     o.modes.push_back(semantic::parse_mode(m));
   o.out = args.text("out", "results/semantic_modes", "results folder (rooms/SEED.json, table.md, summary.json)");
@@ -97,6 +102,9 @@ Options parse(int argc, char** argv) {
   o.merge_veto_gamma = float(args.real("merge-veto-gamma", o.merge_veto_gamma,
                                        "refuse merging two labels settled (this confidence) on different classes (0: never)",
                                        0.0, 1e6));
+  if (o.memory_frames != 0 && o.memory_frames < o.frames)
+    throw cli::UsageError("--memory-frames: " + std::to_string(o.memory_frames) + " is before --frames " +
+                          std::to_string(o.frames));
   o.gt_poses = args.flag("gt-poses", "fuse at the ground-truth poses instead of tracking");
   o.fresh = args.flag("fresh", "ignore rooms already in OUT/rooms and run them again");
   o.dump = args.flag("dump", "write each evaluated frame's class maps as PNGs under OUT/dump/SEED (for analysis)");
@@ -171,6 +179,7 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
   Json room{{"seed", seed},
             {"frames", o.frames},
             {"eval_every", o.eval_every},
+            {"memory_frames", std::max(o.frames, o.memory_frames)},
             {"gt_poses", o.gt_poses},
             {"semantic_edge_confidence", o.edge_confidence},
             {"merge_veto_gamma", o.merge_veto_gamma}};
@@ -184,18 +193,23 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
     const bool keep_network = pass_index == 0 && room_passes.size() > 1;
     io::SynthOptions so;
     so.seed = seed;
-    so.frames = o.frames;
+    // The first pass may run on past the evaluated frames (--memory-frames): unevaluated, without
+    // the ride-along stages, for the storage figure at its end.
+    so.frames = pass_index == 0 ? std::max(o.frames, o.memory_frames) : o.frames;
     io::SyntheticSource source(so);
     pipeline::RunnerConfig config;
     config.pipeline.semantic.fusion.mode = pass.primary;
     config.eval_every = o.eval_every;
+    config.eval_until = o.frames;
     config.gt_poses = o.gt_poses;
     config.pipeline.semantic.semantic_edge_confidence = o.edge_confidence;
     config.pipeline.semantic.fusion.merge_veto_gamma = o.merge_veto_gamma;
     pipeline::Runner runner(ctx, source, config);
     // The comparison stages, driven beside the pipeline on its map and network output.
     std::optional<pipeline::SemanticStage> surfel_stage;
-    pipeline::SemanticEvaluation surfel_eval(o.eval_every), frame_eval(o.eval_every);
+    pipeline::SemanticEvaluation surfel_eval(o.eval_every, std::uint32_t(class_count), o.frames),
+        frame_eval(o.eval_every, std::uint32_t(class_count), o.frames);
+    Json at_frames;  // the storage at the last evaluated frame
     std::exception_ptr failure;
     const auto dump_dir = o.out / "dump" / std::to_string(seed);
     if (pass_index > 0)
@@ -205,6 +219,14 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
       };
     runner.on_frame = [&](pipeline::Pipeline& pipe, const io::Frame& frame, const pipeline::FrameReport& report) {
       try {
+        if (frame.index + 1 == o.frames)
+          at_frames = {{"frame", o.frames},
+                       {"surfels", pipe.slam().map().counts().surfels},
+                       {"labels", pipe.semantic().counts().labels},
+                       {"prob_bytes_segment", pipe.semantic().fusion().segment_prob_bytes()},
+                       {"prob_bytes_surfel",
+                        semantic::per_surfel_prob_bytes(pipe.slam().map().counts().surfels, pipe.semantic().classes())}};
+        if (frame.index >= o.frames) return;
         if (keep_network) network_outputs[frame.index] = pipe.network_output();
         const glm::mat4 w2c = glm::inverse(slam::to_glm(report.pose));
         if (pass.with_surfel) {
@@ -263,6 +285,8 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
                       {"merges_vetoed", runner.pipeline()->semantic().counts().merges_vetoed},
                       {"prob_bytes_segment", stats.prob_bytes_segment},
                       {"prob_bytes_surfel", stats.prob_bytes_surfel},
+                      {"frames", stats.frames},
+                      {"at_frames", at_frames},
                       {"ate_rmse_m", stats.trajectory ? Json(stats.trajectory->ate_rmse_m) : Json(nullptr)},
                       {"stages_ms", stages}});
     std::fprintf(stderr, "  room %llu, pass %s: %zu frames, %.2f frames/s, %u surfels, %u labels, %u tracking failures\n",
@@ -305,6 +329,67 @@ std::string pm(const Spread& s) { return pct(s.mean) + " ± " + pct(s.sd); }
 struct ModeRooms {
   std::vector<semantic::SemanticSummary> all, on_map;
 };
+
+// Class-probability storage of the segment-wise passes, room by room: labels × (N + 1) floats against
+// the surfels × N floats per-surfel fusion would hold, at the last evaluated frame and, where the
+// pass ran on (--memory-frames), at its end.
+std::string storage_table(const std::vector<Json>& rooms, Json& summary) {
+  std::ostringstream t;
+  const auto ratio = [](const Json& p) {
+    const double surfel = p["prob_bytes_surfel"].get<double>();
+    return surfel > 0 ? p["prob_bytes_segment"].get<double>() / surfel : NAN;
+  };
+  const auto percent3 = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3f %%", 100.0 * v);
+    return std::string(b);
+  };
+  for (const std::string mode : {"segment", "geometric"}) {
+    std::vector<double> at_eval, at_end;
+    std::ostringstream rows;
+    std::size_t end_frame = 0, eval_frame = 0;
+    for (const Json& room : rooms)
+      for (const Json& p : room["passes"]) {
+        if (p["primary"] != mode) continue;
+        const Json& mid = p.value("at_frames", Json());
+        const bool ran_on = mid.is_object() && p.value("frames", std::size_t(0)) > mid["frame"].get<std::size_t>();
+        rows << "| " << room["seed"].get<std::uint64_t>() << " | ";
+        if (mid.is_object()) {
+          eval_frame = mid["frame"].get<std::size_t>();
+          at_eval.push_back(ratio(mid));
+          rows << mid["labels"].get<std::size_t>() << " / " << mid["surfels"].get<std::size_t>() << " / "
+               << percent3(at_eval.back());
+        } else {
+          rows << "–";
+        }
+        rows << " | ";
+        if (ran_on) {
+          end_frame = p["frames"].get<std::size_t>();
+          at_end.push_back(ratio(p));
+          rows << p["labels"].get<std::size_t>() << " / " << p["surfels"].get<std::size_t>() << " / "
+               << p["prob_bytes_segment"].get<std::size_t>() << " B / " << percent3(at_end.back());
+        } else {
+          rows << "–";
+        }
+        rows << " |\n";
+      }
+    if (at_eval.empty() && at_end.empty()) continue;
+    const auto eval_spread = spread(at_eval), end_spread = spread(at_end);
+    t << "\nClass-probability storage, " << mode << " pass (labels × (N+1) floats against surfels × N floats):\n\n"
+      << "| room | frame " << eval_frame << ": labels / surfels / ratio | frame "
+      << (end_frame ? std::to_string(end_frame) : std::string("–")) << ": labels / surfels / bytes / ratio |\n"
+      << "|---|---|---|\n"
+      << rows.str() << "| mean | " << (at_eval.empty() ? "–" : percent3(eval_spread.mean)) << " (max "
+      << (at_eval.empty() ? "–" : percent3(eval_spread.max)) << ") | "
+      << (at_end.empty() ? "–" : percent3(end_spread.mean) + " (max " + percent3(end_spread.max) + ")") << " |\n";
+    summary["storage"][mode] = {{"eval_frame", eval_frame},
+                                {"ratio_at_eval_mean", at_eval.empty() ? Json(nullptr) : Json(eval_spread.mean)},
+                                {"end_frame", end_frame},
+                                {"ratio_at_end_mean", at_end.empty() ? Json(nullptr) : Json(end_spread.mean)},
+                                {"ratio_at_end_max", at_end.empty() ? Json(nullptr) : Json(end_spread.max)}};
+  }
+  return t.str();
+}
 
 std::string report(const Options& o, const std::vector<Json>& rooms, Json& summary) {
   std::ostringstream t;
@@ -421,6 +506,7 @@ std::string report(const Options& o, const std::vector<Json>& rooms, Json& summa
     }
     t << " class probabilities (largest room): " << seg << " B segment-wise vs " << surf << " B per-surfel\n";
   }
+  t << storage_table(rooms, summary);
   return t.str();
 }
 
@@ -437,6 +523,7 @@ int main(int argc, char** argv) {
       if (!o.fresh && std::filesystem::exists(file)) {
         Json room = Json::parse(std::ifstream(file));
         if (room["frames"] == o.frames && room["eval_every"] == o.eval_every && room["gt_poses"] == o.gt_poses &&
+            room.value("memory_frames", o.frames) == std::max(o.frames, o.memory_frames) &&
             room.value("semantic_edge_confidence", -1.0f) == o.edge_confidence &&
             room.value("merge_veto_gamma", -1.0f) == o.merge_veto_gamma) {
           std::fprintf(stderr, "  room %llu: reusing %s\n", static_cast<unsigned long long>(seed), file.c_str());

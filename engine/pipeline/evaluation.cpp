@@ -8,8 +8,8 @@
 
 namespace semap::pipeline {
 
-SemanticEvaluation::SemanticEvaluation(std::size_t every, std::uint32_t classes)
-    : every_(every), metrics_(classes), covered_(classes) {}
+SemanticEvaluation::SemanticEvaluation(std::size_t every, std::uint32_t classes, std::size_t until)
+    : every_(every), until_(until), metrics_(classes), covered_(classes) {}
 
 semantic::SemanticSummary SemanticEvaluation::with_coverage(semantic::SemanticSummary all,
                                                             const semantic::SemanticSummary& covered) {
@@ -18,7 +18,7 @@ semantic::SemanticSummary SemanticEvaluation::with_coverage(semantic::SemanticSu
 }
 
 bool SemanticEvaluation::wants(const io::Frame& frame) const {
-  return every_ != 0 && !frame.labels.empty() && (frame.index + 1) % every_ == 0;
+  return every_ != 0 && !frame.labels.empty() && (frame.index + 1) % every_ == 0 && (until_ == 0 || frame.index < until_);
 }
 
 bool SemanticEvaluation::add(Pipeline& pipeline, const io::Frame& frame, const FrameReport& report) {

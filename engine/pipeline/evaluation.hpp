@@ -19,7 +19,9 @@ namespace semap::pipeline {
 class SemanticEvaluation {
 public:
   // every: evaluate frames whose index + 1 is a multiple of it (1: every labelled frame; 0: none).
-  explicit SemanticEvaluation(std::size_t every = 1, std::uint32_t classes = class_count);
+  // until: only frames with a smaller index (0: no limit), for a run that goes on past its
+  // evaluated frames (a memory figure further on).
+  explicit SemanticEvaluation(std::size_t every = 1, std::uint32_t classes = class_count, std::size_t until = 0);
 
   // Call right after pipeline.process(frame) returned `report`. Returns whether the frame was evaluated.
   bool add(Pipeline& pipeline, const io::Frame& frame, const FrameReport& report);
@@ -40,7 +42,7 @@ public:
   std::size_t every() const { return every_; }
 
 private:
-  std::size_t every_;
+  std::size_t every_, until_;
   semantic::SemanticMetrics metrics_, covered_;
 };
 

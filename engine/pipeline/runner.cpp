@@ -38,14 +38,14 @@ const char* stop_reason_name(StopReason reason) {
 
 Runner::Runner(gpu::Context& ctx, io::FrameSource& source, RunnerConfig config)
     : ctx_(ctx), source_(&source), intrinsics_(source.intrinsics()), config_(std::move(config)),
-      evaluation_(config_.eval_every, std::uint32_t(class_count)) {
+      evaluation_(config_.eval_every, std::uint32_t(class_count), config_.eval_until) {
   // The source knows whether its colour may join tracking (slam::SlamConfig::depth_registered).
   config_.pipeline.slam.depth_registered = source.depth_registered();
 }
 
 Runner::Runner(gpu::Context& ctx, const io::Intrinsics& intrinsics, std::string description, RunnerConfig config)
     : ctx_(ctx), intrinsics_(intrinsics), description_(std::move(description)), config_(std::move(config)),
-      evaluation_(config_.eval_every, std::uint32_t(class_count)) {}
+      evaluation_(config_.eval_every, std::uint32_t(class_count), config_.eval_until) {}
 
 void Runner::warn(const std::string& message) {
   ++warnings_total_;

@@ -25,6 +25,7 @@ struct RunnerConfig {
   bool gt_start = true;              // start at the first frame's ground-truth pose when it has one
   bool gt_poses = false;             // fuse at ground-truth poses (mapping with known poses)
   std::size_t eval_every = 1;        // evaluate every n-th labelled frame (0: never)
+  std::size_t eval_until = 0;        // evaluate only frames with a smaller index (0: no limit)
   std::size_t max_bad_frames = 10;   // unreadable or refused frames in a row before the run stops
   std::size_t max_lost_frames = 0;   // tracking failures in a row before the run stops (0: never)
   bool stop_when_full = false;       // stop once the surfel map or the label table refuses entries
