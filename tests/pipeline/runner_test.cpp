@@ -5,6 +5,7 @@
 // (push mode) keeps the same books as one that pulls them.
 #include "cnn/embedded_model.hpp"
 #include "io/synth_source.hpp"
+#include "pipeline/evaluation.hpp"
 #include "pipeline/results.hpp"
 #include "pipeline/runner.hpp"
 #include "support/gpu_fixture.hpp"
@@ -207,6 +208,25 @@ TEST_F(RunnerTest, PushModeKeepsTheSameBooksAsARunAndRaisesErrors) {
   // Per-frame stage times of the last frame, warm-up or not.
   const auto last = fed.pipeline()->last_stage_ms();
   EXPECT_TRUE(last.count("cnn") && last.count("preprocess"));
+}
+
+TEST(SemanticEvaluationFrames, EveryKthLabelledFrameBeforeTheLimit) {
+  io::Frame f;
+  f.labels = cv::Mat(2, 2, CV_8UC1, cv::Scalar(1));
+  const auto wanted = [&](const SemanticEvaluation& e) {
+    std::vector<std::size_t> v;
+    for (std::size_t i = 0; i < 40; ++i) {
+      f.index = i;
+      if (e.wants(f)) v.push_back(i);
+    }
+    return v;
+  };
+  EXPECT_EQ(wanted(SemanticEvaluation(10)), (std::vector<std::size_t>{9, 19, 29, 39}));
+  EXPECT_EQ(wanted(SemanticEvaluation(10, class_count, 30)), (std::vector<std::size_t>{9, 19, 29}));
+  EXPECT_EQ(wanted(SemanticEvaluation(10, class_count, 29)), (std::vector<std::size_t>{9, 19}));
+  EXPECT_TRUE(wanted(SemanticEvaluation(0)).empty());
+  f.labels = cv::Mat();  // a frame without ground truth is never scored
+  EXPECT_TRUE(wanted(SemanticEvaluation(1)).empty());
 }
 
 TEST(SemanticTable, ListsTheClassesPresentAndTheAverages) {
