@@ -210,6 +210,8 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
     pipeline::SemanticEvaluation surfel_eval(o.eval_every, std::uint32_t(class_count), o.frames),
         frame_eval(o.eval_every, std::uint32_t(class_count), o.frames);
     Json at_frames;  // the storage at the last evaluated frame
+    // The storage after every frame of a segment-wise pass (OUT/memory.csv, tools/plots/plot_memory.py).
+    Json memory = Json::array();
     std::exception_ptr failure;
     const auto dump_dir = o.out / "dump" / std::to_string(seed);
     if (pass_index > 0)
@@ -219,13 +221,16 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
       };
     runner.on_frame = [&](pipeline::Pipeline& pipe, const io::Frame& frame, const pipeline::FrameReport& report) {
       try {
+        const std::uint32_t surfels = pipe.slam().map().counts().surfels, labels = pipe.semantic().counts().labels;
+        const std::size_t segment_bytes = pipe.semantic().fusion().segment_prob_bytes(),
+                          surfel_bytes = semantic::per_surfel_prob_bytes(surfels, pipe.semantic().classes());
+        if (segment_wise(pass.primary)) memory.push_back({frame.index + 1, surfels, labels, segment_bytes, surfel_bytes});
         if (frame.index + 1 == o.frames)
           at_frames = {{"frame", o.frames},
-                       {"surfels", pipe.slam().map().counts().surfels},
-                       {"labels", pipe.semantic().counts().labels},
-                       {"prob_bytes_segment", pipe.semantic().fusion().segment_prob_bytes()},
-                       {"prob_bytes_surfel",
-                        semantic::per_surfel_prob_bytes(pipe.slam().map().counts().surfels, pipe.semantic().classes())}};
+                       {"surfels", surfels},
+                       {"labels", labels},
+                       {"prob_bytes_segment", segment_bytes},
+                       {"prob_bytes_surfel", surfel_bytes}};
         if (frame.index >= o.frames) return;
         if (keep_network) network_outputs[frame.index] = pipe.network_output();
         const glm::mat4 w2c = glm::inverse(slam::to_glm(report.pose));
@@ -287,6 +292,7 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
                       {"prob_bytes_surfel", stats.prob_bytes_surfel},
                       {"frames", stats.frames},
                       {"at_frames", at_frames},
+                      {"memory", memory},
                       {"ate_rmse_m", stats.trajectory ? Json(stats.trajectory->ate_rmse_m) : Json(nullptr)},
                       {"stages_ms", stages}});
     std::fprintf(stderr, "  room %llu, pass %s: %zu frames, %.2f frames/s, %u surfels, %u labels, %u tracking failures\n",
@@ -389,6 +395,21 @@ std::string storage_table(const std::vector<Json>& rooms, Json& summary) {
                                 {"ratio_at_end_max", at_end.empty() ? Json(nullptr) : Json(end_spread.max)}};
   }
   return t.str();
+}
+
+// One row per frame of each segment-wise pass: frames processed so far, surfels, labels in use,
+// and the two storages in bytes.
+void write_memory_csv(const std::filesystem::path& file, const std::vector<Json>& rooms) {
+  std::ofstream out(file);
+  out << "mode,seed,frame,surfels,labels,prob_bytes_segment,prob_bytes_surfel\n";
+  for (const Json& room : rooms)
+    for (const Json& p : room["passes"])
+      for (const Json& row : p.value("memory", Json::array())) {
+        out << p["primary"].get<std::string>() << "," << room["seed"].get<std::uint64_t>();
+        for (const Json& v : row) out << "," << v.get<std::uint64_t>();
+        out << "\n";
+      }
+  if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
 std::string report(const Options& o, const std::vector<Json>& rooms, Json& summary) {
@@ -541,6 +562,7 @@ int main(int argc, char** argv) {
     std::cout << table;
     std::ofstream(o.out / "table.md") << table;
     std::ofstream(o.out / "summary.json") << summary.dump(1) << "\n";
+    write_memory_csv(o.out / "memory.csv", rooms);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "semantic_modes: " << e.what() << "\n";
