@@ -70,6 +70,18 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
   c.tracker.max_dist_ref_depth_m = float(args.real("max-dist-ref-depth-m", c.tracker.max_dist_ref_depth_m,
                                                    "beyond this depth the association distance grows with depth squared (0: off)",
                                                    0.0, 100.0));
+  c.tracker.icp_t_nu = float(args.real("icp-t-nu", c.tracker.icp_t_nu,
+                                       "Student-t weights (this nu) on the ICP residuals, their scale estimated each iteration (0: Huber)",
+                                       0.0, 1e3));
+  c.tracker.photometric_t_nu = float(args.real("photometric-t-nu", c.tracker.photometric_t_nu,
+                                               "the same for the photometric residuals (0: Huber)", 0.0, 1e3));
+  c.tracker.gate_sigmas = float(args.real("gate-sigmas", c.tracker.gate_sigmas,
+                                          "with --icp-t-nu: association distance this many ICP scales (0: fixed distance)",
+                                          0.0, 1e3));
+  c.tracker.min_gate_m = float(args.real("min-gate-m", c.tracker.min_gate_m,
+                                         "least association distance with --gate-sigmas, metres", 0.0, 10.0));
+  c.tracker.icp_scale_min_m = float(args.real("icp-scale-min-m", c.tracker.icp_scale_min_m,
+                                              "lower bound of the estimated ICP scale, metres", 1e-5, 10.0));
   c.map.min_normal_cos = float(args.real("fuse-normal-cos", c.map.min_normal_cos,
                                          "least normal agreement (cosine) for a pixel to merge into a surfel", -1.0, 1.0));
   c.map.depth_diff_rel = float(args.real("fuse-depth-rel", c.map.depth_diff_rel,

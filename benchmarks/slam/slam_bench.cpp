@@ -153,7 +153,8 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
         }
         std::cerr << seq.name << " " << i << (r.tracked ? " ok " : " FAIL ") << r.tracking.failure << " inl "
                   << r.tracking.inlier_ratio << " rms " << r.tracking.rms_m << " cond " << r.tracking.condition
-                  << " it " << r.tracking.iterations << " surfels " << slam.map().counts().surfels << " err "
+                  << " it " << r.tracking.iterations << " scale " << r.tracking.icp_scale_m << " pscale "
+                  << r.tracking.photometric_scale << " gate " << r.tracking.gate_m << " surfels " << slam.map().counts().surfels << " err "
                   << (f.gt ? (f.gt->translation() - r.pose.translation()).norm() : -1.0) << " rot err "
                   << (f.gt ? Eigen::AngleAxisd((f.gt->inverse() * r.pose).linear()).angle() * 57.2958 : -1.0)
                   << " gt step deg " << gt_step << " step err deg " << step_r << " mm " << step_t * 1000 << "\n";

@@ -22,6 +22,8 @@ IcpSystem unpack(std::span<const T> s) {
   for (int a = 0; a < 6; ++a) sys.b(a) = s[21 + a];
   sys.error = s[27];
   sys.inliers = s[28];
+  sys.photometric_error = s[29];
+  sys.photometric_count = s[30];
   return sys;
 }
 
@@ -124,7 +126,7 @@ std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const
                                 shader::association_distance(p.max_dist, q.z, dist_ref_depth), p.min_normal_cos))
       continue;
     const auto row = shader::icp_row(q, glm::vec3(vm), glm::vec3(nm));
-    const double w = shader::huber_weight(row.r, p.huber);
+    const double w = shader::robust_weight(row.r, p.huber, p.robust.x);
     const double cw = conf_full > 0.0f ? shader::confidence_weight(model.colors[j].w, conf_full) : 1.0;
     add_row(acc, row, cw * w);
     acc[27] += w * row.r * row.r;
@@ -133,7 +135,10 @@ std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const
       const glm::vec4 g = sample_gradient(model, uv);
       if (g.w > 0.999f) {
         const auto pr = shader::photometric_row(q, p.model_intrinsics, frame.intensity[i], glm::vec3(g));
-        add_row(acc, pr, cw * p.rgb_weight * shader::huber_weight(pr.r, photometric_huber));
+        const double wp = shader::robust_weight(pr.r, p.robust.y > 0.0f ? p.robust.y : photometric_huber, p.robust.z);
+        add_row(acc, pr, cw * p.rgb_weight * wp);
+        acc[29] += wp * pr.r * pr.r;
+        acc[30] += 1.0;
       }
     }
   }

@@ -1,5 +1,5 @@
 // Kernel slam/icp_reduce: the normal equations of one Gauss-Newton iteration of frame-to-model
-// tracking (point-to-plane ICP + photometric term), reduced on the GPU to 29 floats.
+// tracking (point-to-plane ICP + photometric term), reduced on the GPU to 31 floats.
 #pragma once
 
 #include "gpu/command_stream.hpp"
@@ -14,7 +14,8 @@
 
 namespace semap::slam {
 
-inline constexpr std::uint32_t kIcpRowFloats = 29;  // 21 (JᵀWJ upper) + 6 (JᵀWr) + error + count
+// 21 (JᵀWJ upper) + 6 (JᵀWr) + the ICP term's Σ w r² and count + the photometric term's.
+inline constexpr std::uint32_t kIcpRowFloats = 31;
 
 // The frame at one pyramid level (camera-space vertices/normals, intensity) and the model maps
 // rendered at the reference pose (model camera space; gradient = (I, dI/dx, dI/dy, valid)).
@@ -36,8 +37,10 @@ struct IcpModel {
 struct IcpSystem {
   Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
-  double error = 0;   // Σ w r² of the ICP term
+  double error = 0;   // Σ w r² of the ICP term (w its robust weight)
   double inliers = 0; // associated pixels
+  double photometric_error = 0;  // Σ w r² of the photometric term (w its robust weight, without λ)
+  double photometric_count = 0;  // pixels with a photometric row
 };
 IcpSystem unpack_icp_system(std::span<const float> sums);
 IcpSystem unpack_icp_system(std::span<const double> sums);
@@ -48,7 +51,7 @@ public:
   // dist_ref_depth > 0: the association distance grows with (z / dist_ref_depth)² beyond it.
   explicit IcpReduce(gpu::Context& ctx, float photometric_huber = 0.1f, float conf_full = 0.0f,
                      float dist_ref_depth = 0.0f, std::uint32_t max_groups = 64);
-  // Records the reduction (one dispatch); the 29 sums land in out[out_offset_floats ...].
+  // Records the reduction (one dispatch); the 31 sums land in out[out_offset_floats ...].
   void record(gpu::CommandStream& s, const IcpFrame& frame, const IcpModel& model, const shader::IcpParams& params,
               gpu::Buffer& out, std::size_t out_offset_floats = 0);
   float photometric_huber() const { return photometric_huber_; }

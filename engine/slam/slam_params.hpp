@@ -11,7 +11,7 @@ namespace semap::shader {
 SEMAP_STD430_SIZE(semap::shader::BilateralParams, 32);
 SEMAP_STD430_SIZE(semap::shader::IntensityParams, 32);
 SEMAP_STD430_SIZE(semap::shader::IcpParams, 128);
-SEMAP_STD430_OFFSET(semap::shader::IcpParams, intrinsics, 64);
+SEMAP_STD430_OFFSET(semap::shader::IcpParams, robust, 64);
 SEMAP_STD430_OFFSET(semap::shader::IcpParams, width, 96);
 SEMAP_STD430_OFFSET(semap::shader::IcpParams, rgb_weight, 124);
 SEMAP_STD430_SIZE(semap::shader::SurfelRenderParams, 128);

@@ -43,7 +43,10 @@ Eigen::Isometry3d to_eigen(const glm::mat4& m) {
 Tracker::Tracker(gpu::Context& ctx, TrackerConfig config)
     : config_(config),
       reduce_(ctx, config.photometric_huber, config.conf_full, config.max_dist_ref_depth_m),
-      sums_(ctx, kIcpRowFloats, "icp sums", gpu::MemoryUse::readback) {}
+      sums_(ctx, kIcpRowFloats, "icp sums", gpu::MemoryUse::readback) {
+  icp_scale_.fill(config.huber_m);
+  photometric_scale_.fill(config.photometric_huber);
+}
 
 void Tracker::start(const Preprocess& frame, const RenderTarget& model, const Eigen::Isometry3d& model_pose,
                     const Eigen::Isometry3d& guess) {
@@ -73,16 +76,24 @@ bool Tracker::record_iteration(gpu::CommandStream& s) {
   const FrameLevel& fl = frame_->level(level_);
   const IcpFrame f{fl.vertices, fl.normals, fl.intensity, fl.size};
   const IcpModel m{model_->vertices, model_->normals, model_->gradient, model_->colors, model_->size};
+  const float fixed_gate = config_.max_dist_m * std::pow(config_.max_dist_growth, float(level_));
+  const bool adaptive_icp = config_.icp_t_nu > 0.0f, adaptive_photometric = config_.photometric_t_nu > 0.0f;
+  // The level's own residuals set the gate only once this frame has measured them (its second iteration).
+  gate_m_ = adaptive_icp && config_.gate_sigmas > 0.0f && iteration_ > 0
+                ? std::clamp(config_.gate_sigmas * icp_scale_[level_], std::min(config_.min_gate_m, fixed_gate), fixed_gate)
+                : fixed_gate;
   const shader::IcpParams p{.frame_to_model = to_glm(rel_),
-                            .intrinsics = fl.intrinsics,
+                            .robust = {adaptive_icp ? config_.icp_t_nu : 0.0f,
+                                       adaptive_photometric ? photometric_scale_[level_] : config_.photometric_huber,
+                                       adaptive_photometric ? config_.photometric_t_nu : 0.0f, 0.0f},
                             .model_intrinsics = model_->intrinsics,
                             .width = fl.size.width,
                             .height = fl.size.height,
                             .model_width = model_->size.width,
                             .model_height = model_->size.height,
-                            .max_dist = config_.max_dist_m * std::pow(config_.max_dist_growth, float(level_)),
+                            .max_dist = gate_m_,
                             .min_normal_cos = config_.min_normal_cos,
-                            .huber = config_.huber_m,
+                            .huber = adaptive_icp ? icp_scale_[level_] : config_.huber_m,
                             .rgb_weight = level_ < config_.photometric_levels ? config_.rgb_weight : 0.0f};
   rotation_phase_ = iteration_ < config_.rotation_iterations[level_];
   s.begin_stage("tracking");
@@ -95,6 +106,17 @@ void Tracker::update() {
   ++iterations_;
   ++iteration_;
   last_ = unpack_icp_system(sums_.download());
+  // The scales' fixed-point step: σ² = (ν+1)/ν · Σ w r² / n with this iteration's weights.
+  const auto rescale = [](float& scale, float nu, double wr2, double n, float lo, float hi) {
+    if (nu <= 0.0f || n < 6) return;
+    const double s = std::sqrt((nu + 1.0) / nu * wr2 / n);
+    if (std::isfinite(s)) scale = float(std::clamp(s, double(lo), double(hi)));
+  };
+  rescale(icp_scale_[level_], config_.icp_t_nu, last_.error, last_.inliers, config_.icp_scale_min_m,
+          config_.icp_scale_max_m);
+  if (level_ < config_.photometric_levels && config_.rgb_weight > 0.0f)
+    rescale(photometric_scale_[level_], config_.photometric_t_nu, last_.photometric_error, last_.photometric_count,
+            config_.photometric_scale_min, config_.photometric_scale_max);
   if (last_.inliers < 6) {
     level_done_ = true;
     return;
@@ -118,6 +140,9 @@ void Tracker::update() {
 TrackResult Tracker::result(std::size_t valid) const {
   TrackResult result;
   result.iterations = iterations_;
+  result.icp_scale_m = config_.icp_t_nu > 0.0f ? icp_scale_[0] : config_.huber_m;
+  result.photometric_scale = config_.photometric_t_nu > 0.0f ? photometric_scale_[0] : config_.photometric_huber;
+  result.gate_m = gate_m_;
   // Re-orthonormalised: Isometry3d::inverse() transposes the rotation, so a rotation off by ε
   // comes back from P · (P⁻¹ · guess) off by about 3ε; chained over frames that grew from
   // rounding (1e-16) to centimetre pose errors in ~25 frames (benchmarks/RESULTS.md, SLAM).

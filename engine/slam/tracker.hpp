@@ -48,6 +48,23 @@ struct TrackerConfig {
   // model that draws every surfel (SlamConfig::track_min_conf 0), surfaces seen once take part
   // without pulling the solve as much as confirmed ones (benchmarks/RESULTS.md, issue 14).
   float conf_full = 0.0f;
+  // Robust residual scales estimated from the residuals (issue 14, round four; DVO, Kerl et al.
+  // 2013). icp_t_nu > 0: the point-to-plane residuals weighted by a Student-t weight with ν =
+  // icp_t_nu (common/tracking.glsl student_t_weight) instead of Huber's, with a scale σ per pyramid
+  // level that each iteration moves to σ² = (ν+1)/ν · Σ w r² / n of the iteration before (the
+  // t distribution's fixed point), clamped to icp_scale_min_m .. icp_scale_max_m; it starts at
+  // huber_m on the first frame and at the previous frame's final value after it.
+  // photometric_t_nu: the same for the intensity residuals (from photometric_huber, clamped to
+  // photometric_scale_min .. max). 0: Huber with the fixed thresholds above.
+  float icp_t_nu = 0.0f;
+  float photometric_t_nu = 0.0f;
+  float icp_scale_min_m = 0.002f, icp_scale_max_m = 0.05f;
+  float photometric_scale_min = 0.01f, photometric_scale_max = 0.5f;
+  // > 0 (with icp_t_nu > 0): from a level's second iteration on, the association distance is
+  // gate_sigmas · σ of that level, at least min_gate_m and at most the fixed distance above
+  // (max_dist_m · growth^level): each frame gets the gate its own residuals ask for.
+  float gate_sigmas = 0.0f;
+  float min_gate_m = 0.01f;
   // Failure tests on the final (finest) iteration.
   float min_inlier_ratio = 0.1f;            // inliers / valid frame pixels
   float max_rms_m = 0.03f;                  // √(Σ w r² / inliers)
@@ -69,6 +86,9 @@ struct TrackResult {
   double rms_m = 0;
   double condition = 0;
   int iterations = 0;
+  double icp_scale_m = 0;       // the finest level's robust scale at the end (the Huber threshold when fixed)
+  double photometric_scale = 0; // the same for the photometric term
+  double gate_m = 0;            // the finest level's last association distance
 };
 
 // Gauss-Newton over the pyramid, one iteration at a time: the tracker records each iteration's
@@ -106,6 +126,10 @@ private:
   int level_ = -1, iteration_ = 0, iterations_ = 0;
   bool rotation_phase_ = false;  // the recorded iteration solves for the rotation alone
   bool level_done_ = false;
+  // Robust scales per level (TrackerConfig::icp_t_nu, photometric_t_nu), kept from frame to frame,
+  // and the association distance of the recorded iteration.
+  std::array<float, 3> icp_scale_{}, photometric_scale_{};
+  float gate_m_ = 0.0f;
 };
 
 // The Gauss-Newton loop with its submissions, the one place where tracking submits: `s` is

@@ -29,7 +29,10 @@ struct IntensityParams {  // slam/intensity, slam/intensity_gradient
 
 struct IcpParams {  // slam/icp_reduce: one Gauss-Newton iteration at one pyramid level
   mat4 frame_to_model;   // current estimate: frame camera -> model (rendering) camera
-  vec4 intrinsics;       // frame level: fx, fy, cx, cy
+  // Robust weights (common/tracking.glsl robust_weight): x = ν of the ICP term's Student-t weight
+  // (0: Huber with threshold `huber`, else `huber` is the t scale σ), y = the photometric
+  // residuals' scale (Huber threshold, or t scale; 0: icp_reduce's PHOTO_HUBER), z = ν of the photometric term (0: Huber), w = 0.
+  vec4 robust;
   vec4 model_intrinsics; // model maps (full resolution)
   uint width;            // frame level size
   uint height;
@@ -37,7 +40,7 @@ struct IcpParams {  // slam/icp_reduce: one Gauss-Newton iteration at one pyrami
   uint model_height;
   float max_dist;        // association: |p - v_m| below this (metres)
   float min_normal_cos;  // association: n·n_m above this
-  float huber;           // Huber threshold of the point-to-plane residual (metres)
+  float huber;           // Huber threshold (or Student-t scale) of the point-to-plane residual (metres)
   float rgb_weight;      // relative weight λ of the photometric term (0 disables it)
 };
 

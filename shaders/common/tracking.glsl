@@ -50,6 +50,21 @@ SEMAP_FN float huber_weight(float r, float k) {
   return a <= k ? 1.0f : k / a;
 }
 
+// Student-t weight (Kerl et al. 2013, DVO) of a residual with scale σ and ν degrees of freedom,
+// normalised to 1 at r = 0 so that it trades against the other term as the Huber weight does:
+// ν / (ν + (r/σ)²). The t distribution's scale is then the fixed point of
+// σ² = (ν + 1)/ν · Σ w r² / n (w at the previous σ), which the host iterates from the reduction's sums.
+SEMAP_FN float student_t_weight(float r, float scale, float nu) {
+  const float x = r / scale;
+  return nu / (nu + x * x);
+}
+
+// The robust weight of a residual: Student-t with ν = nu > 0 and scale `scale`, else Huber with
+// threshold `scale`.
+SEMAP_FN float robust_weight(float r, float scale, float nu) {
+  return nu > 0.0f ? student_t_weight(r, scale, nu) : huber_weight(r, scale);
+}
+
 // Weight of a correspondence with a model surfel of confidence conf (≈ its observations): 1 from
 // `full` up, conf / full below it; full <= 0 weighs every surfel alike. Lets the tracking model
 // draw surfels seen once without their pulling the solve as much as confirmed ones.

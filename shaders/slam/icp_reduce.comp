@@ -1,9 +1,11 @@
 #version 450
 // One Gauss-Newton iteration of frame-to-model tracking at one pyramid level: per frame pixel,
 // projective association with the rendered model, the point-to-plane row and (with λ > 0) the
-// photometric row (common/tracking.glsl), Huber-weighted (and, with CONF_FULL > 0, weighted by the
-// model surfel's confidence); summed per workgroup into 29 floats:
-// the upper triangle of JᵀWJ (21), JᵀWr (6), Σ w r² of the ICP term and the inlier count.
+// photometric row (common/tracking.glsl), each with its robust weight (Huber, or Student-t: IcpParams
+// robust) and, with CONF_FULL > 0, weighted by the model surfel's confidence; summed per workgroup
+// into 31 floats: the upper triangle of JᵀWJ (21), JᵀWr (6), Σ w r² of the ICP term and the inlier
+// count, Σ w r² of the photometric term and its count (w the robust weight alone: the scales'
+// fixed-point updates on the host).
 // Each subgroup sums its lanes with subgroupAdd (any subgroup size: lavapipe 4, 8 or 16, GPUs 32
 // or 64) into one row of partials; the last subgroup to finish (an atomic count of finished
 // subgroups) sums all rows into `sums` and resets the count for the next dispatch: one dispatch
@@ -16,12 +18,13 @@
 #include "common/slam_params.glsl"
 #include "common/tracking.glsl"
 
-#define ROW 29
+#define ROW 31
 
 layout(local_size_x_id = 0) in;
-layout(constant_id = 3) const float PHOTO_HUBER = 0.1f;  // Huber threshold of intensity residuals
 // Model confidence at which a correspondence has full weight (common/tracking.glsl
 // confidence_weight; 0: every drawn surfel weighs alike).
+// The photometric residuals' Huber threshold (or Student-t scale) where IcpParams robust.y is 0.
+layout(constant_id = 3) const float PHOTO_HUBER = 0.1f;
 layout(constant_id = 4) const float CONF_FULL = 0.0f;
 // Depth beyond which the association distance grows with z² (common/tracking.glsl
 // association_distance; 0: p.max_dist at every depth).
@@ -90,7 +93,7 @@ void accumulate(uint i) {
   if (!icp_compatible(q, nq, vm.xyz, nm.xyz, association_distance(p.max_dist, q.z, DIST_REF_DEPTH), p.min_normal_cos))
     return;
   const JacobianRow row = icp_row(q, vm.xyz, nm.xyz);
-  const float w = huber_weight(row.r, p.huber);
+  const float w = robust_weight(row.r, p.huber, p.robust.x);
   const float cw = CONF_FULL > 0.0f ? confidence_weight(model_colors[j].w, CONF_FULL) : 1.0f;
   add_row(row, cw * w);
   acc[27] += w * row.r * row.r;
@@ -99,7 +102,10 @@ void accumulate(uint i) {
     const vec4 g = sample_gradient(uv);
     if (g.w > 0.999f) {
       const JacobianRow pr = photometric_row(q, p.model_intrinsics, frame_intensity[i], g.xyz);
-      add_row(pr, cw * p.rgb_weight * huber_weight(pr.r, PHOTO_HUBER));
+      const float wp = robust_weight(pr.r, p.robust.y > 0.0f ? p.robust.y : PHOTO_HUBER, p.robust.z);
+      add_row(pr, cw * p.rgb_weight * wp);
+      acc[29] += wp * pr.r * pr.r;
+      acc[30] += 1.0f;
     }
   }
 }

@@ -18,6 +18,11 @@
 
 #include <fstream>
 
+namespace semap::shader {
+#include "common/camera.glsl"
+#include "common/tracking.glsl"
+}  // namespace semap::shader
+
 namespace semap::slam {
 namespace {
 
@@ -69,19 +74,25 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
   pre.upload(b.depth, b.rgba);
   gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums"), again(ctx(), kIcpRowFloats, "sums again");
   const double fl0_pixels = double(pre.level(0).size.pixels());
-  // Plain, confidence-weighted, a tight association distance alone and growing with depth.
+  // Plain, confidence-weighted, a tight association distance alone and growing with depth, and
+  // Student-t weights on both terms with their own scales (IcpParams::robust).
   struct Variant {
     float conf_full, dist_ref_depth, max_dist;
+    glm::vec4 robust;
   };
-  std::array<std::array<double, kIcpRowFloats>, 4> level0{};
-  const std::array<Variant, 4> variants{{{0.0f, 0.0f, 0.2f}, {2.0f, 0.0f, 0.2f}, {0.0f, 0.0f, 0.012f}, {0.0f, 0.5f, 0.012f}}};
+  std::array<std::array<double, kIcpRowFloats>, 5> level0{};
+  const std::array<Variant, 5> variants{{{0.0f, 0.0f, 0.2f, glm::vec4(0.0f)},
+                                         {2.0f, 0.0f, 0.2f, glm::vec4(0.0f)},
+                                         {0.0f, 0.0f, 0.012f, glm::vec4(0.0f)},
+                                         {0.0f, 0.5f, 0.012f, glm::vec4(0.0f)},
+                                         {0.0f, 0.0f, 0.2f, glm::vec4(5.0f, 0.02f, 3.0f, 0.0f)}}};
   for (std::size_t v = 0; v < variants.size(); ++v) {
-    const auto [conf_full, dist_ref_depth, max_dist] = variants[v];
+    const auto [conf_full, dist_ref_depth, max_dist, robust] = variants[v];
     IcpReduce reduce(ctx(), 0.1f, conf_full, dist_ref_depth);
     for (std::uint32_t level = 0; level < 2; ++level) {
       const FrameLevel& fl = pre.level(level);
       shader::IcpParams p{.frame_to_model = to_glm(test::synthetic_pose(0.02, 0, 0.01, 1, 0)),
-                          .intrinsics = fl.intrinsics,
+                          .robust = robust,
                           .model_intrinsics = k,
                           .width = fl.size.width,
                           .height = fl.size.height,
@@ -126,6 +137,30 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
   // The tight distance rejects associations, the depth-grown one takes some of them back.
   EXPECT_LT(level0[2][28], 0.9 * level0[0][28]);
   EXPECT_GT(level0[3][28], 1.1 * level0[2][28]) << "the association distance did not grow with depth";
+  // The photometric sums are there, and the Student-t weights reach both terms' sums.
+  EXPECT_GT(level0[0][30], fl0_pixels / 10.0);
+  EXPECT_GT(level0[0][29], 0.0);
+  EXPECT_EQ(level0[4][28], level0[0][28]);
+  EXPECT_EQ(level0[4][30], level0[0][30]);
+  EXPECT_LT(level0[4][27], 0.9 * level0[0][27]) << "the ICP term's t weights left Σ w r² as it was";
+  EXPECT_LT(level0[4][29], 0.9 * level0[0][29]) << "the photometric term's t weights left Σ w r² as it was";
+  EXPECT_NE(level0[4][0], level0[0][0]);
+}
+
+// The Student-t weight (common/tracking.glsl): 1 at r = 0, ν / (ν + 1) at one scale, falling as
+// ν σ² / r² far out; robust_weight with ν = 0 is the Huber weight. And the scale's fixed point:
+// residuals at ±a give σ² = (ν+1)/ν · a² w(a; σ), solved by σ = a.
+TEST(IcpReduceCpu, StudentTWeight) {
+  EXPECT_FLOAT_EQ(shader::student_t_weight(0.0f, 0.01f, 5.0f), 1.0f);
+  EXPECT_FLOAT_EQ(shader::student_t_weight(0.01f, 0.01f, 5.0f), 5.0f / 6.0f);
+  EXPECT_FLOAT_EQ(shader::student_t_weight(-0.01f, 0.01f, 5.0f), 5.0f / 6.0f);
+  EXPECT_NEAR(shader::student_t_weight(1.0f, 0.01f, 5.0f), 5.0f * 1e-4f, 1e-6f);
+  EXPECT_FLOAT_EQ(shader::robust_weight(0.03f, 0.01f, 0.0f), shader::huber_weight(0.03f, 0.01f));
+  EXPECT_FLOAT_EQ(shader::robust_weight(0.03f, 0.01f, 3.0f), shader::student_t_weight(0.03f, 0.01f, 3.0f));
+  const float a = 0.004f, nu = 5.0f;
+  float sigma = 0.02f;
+  for (int i = 0; i < 60; ++i) sigma = std::sqrt((nu + 1) / nu * a * a * shader::student_t_weight(a, sigma, nu));
+  EXPECT_NEAR(sigma, a, 1e-6f);
 }
 
 // The CPU reference's confidence weight, against the unweighted sums: surfels at or above
@@ -141,7 +176,7 @@ TEST(IcpReduceCpu, ConfidenceWeights) {
   const auto fv = vertex_map_cpu(b.depth, size, k), fn = normal_map_cpu(fv, size);
   const auto fi = intensity_cpu(b.rgba, size, 1);
   const shader::IcpParams p{.frame_to_model = glm::mat4(1.0f),
-                            .intrinsics = k,
+                            .robust = glm::vec4(0.0f),
                             .model_intrinsics = k,
                             .width = size.width,
                             .height = size.height,
@@ -184,6 +219,25 @@ TEST_F(GpuTest, TrackerRecoversKnownRigidMotion) {
     EXPECT_LT(err.translation().norm(), 1e-3) << "rgb weight " << rgb_weight;
     EXPECT_LT(angle_deg(err), 0.1) << "rgb weight " << rgb_weight;
   }
+  // Student-t weights with scales from the residuals, the association distance from the ICP scale
+  // (TrackerConfig::icp_t_nu, photometric_t_nu, gate_sigmas): exact depth, so the ICP scale
+  // falls to its lower bound and the gate to that many scales, and the motion is still found.
+  PreprocessConfig pc;
+  pc.bilateral = false;
+  TrackerConfig tc;
+  tc.rgb_weight = 0.05f;
+  tc.icp_t_nu = 5.0f;
+  tc.photometric_t_nu = 5.0f;
+  tc.gate_sigmas = 6.0f;
+  const auto r = track_once(ctx(), size, k, a, b, pc, tc, pose_a, pose_a);
+  EXPECT_TRUE(r.ok) << r.failure;
+  const Eigen::Isometry3d err = pose_b.inverse() * r.pose;
+  EXPECT_LT(err.translation().norm(), 1e-3);
+  EXPECT_LT(angle_deg(err), 0.1);
+  EXPECT_FLOAT_EQ(float(r.icp_scale_m), tc.icp_scale_min_m);
+  EXPECT_FLOAT_EQ(float(r.gate_m), tc.gate_sigmas * tc.icp_scale_min_m);
+  EXPECT_LT(r.photometric_scale, tc.photometric_huber) << "the photometric scale did not follow its residuals";
+  EXPECT_GE(r.photometric_scale, tc.photometric_scale_min);
 }
 
 // Every pyramid level on its own must agree with the full-resolution model of the same frame:
@@ -429,7 +483,7 @@ TEST_F(GpuTest, IcpReduceMatchesReferenceOnRealFrames) {
   gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums");
   const FrameLevel& fl = pre.level(0);
   const shader::IcpParams p{.frame_to_model = to_glm(rel),
-                            .intrinsics = fl.intrinsics,
+                            .robust = glm::vec4(0.0f),
                             .model_intrinsics = k,
                             .width = fl.size.width,
                             .height = fl.size.height,
