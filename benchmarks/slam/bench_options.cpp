@@ -122,6 +122,7 @@ SlamBenchOptions read_slam_bench_options(cli::Args& args) {
     o.trajectories = *dir;
   o.agreement = !args.flag("no-agreement", "leave the depth agreement of the trajectories out");
   o.gt_map_frames = std::size_t(args.integer("gt-map-frames", 0, "fuse the first N frames at their ground-truth poses", 0, kMany));
+  o.gt_motion_guess = args.flag("gt-motion-guess", "a probe: start each frame's tracking from the ground truth's motion since the last frame");
   o.model_check = args.flag("model-check", "per frame: the model's depth against the input depth, on stderr");
   o.verbose = args.flag("verbose", "per frame: the tracking result and pose errors, on stderr");
   return o;

@@ -31,6 +31,7 @@ struct SlamBenchOptions {
   bool agreement = true;            // depth agreement of the trajectories (depth_agreement.hpp)
   std::size_t gt_map_frames = 0;    // the first N frames fused at the ground-truth poses
   bool model_check = false;         // per frame: model depth against the input depth, on stderr
+  bool gt_motion_guess = false;     // a probe: tracking starts from the ground truth's motion
   bool verbose = false;             // per frame: tracking result and pose errors, on stderr
   SequenceOptions sequence;
   slam::SlamConfig slam;

@@ -119,6 +119,7 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
       const auto f = i == 0 ? first : seq.frame(i);
       const auto t0 = std::chrono::steady_clock::now();
       const bool gt_map = i < o.gt_map_frames;
+      if (o.gt_motion_guess && f.gt && prev_gt) slam.set_motion_guess(prev_gt->inverse() * *f.gt);
       const auto r = slam.process(f.depth, f.rgba, gt_map ? f.gt : std::nullopt, f.timestamp);
       const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (i >= config.warmup_frames) {

@@ -96,7 +96,7 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
     r.pose = known_pose.value_or(initial_);
     r.tracked = true;
   } else {
-    const Eigen::Isometry3d guess = last_good_ * predicted_motion(timestamp);
+    const Eigen::Isometry3d guess = last_good_ * (motion_guess_ ? *motion_guess_ : predicted_motion(timestamp));
     r.tracking = track_frame(tracker_, stream_, preprocess_, model_, model_pose_, guess, valid, &frame_times_);
     if (!r.tracking.ok && config_.recover) {
       r.tracking = recover(r.tracking, guess, valid);
@@ -157,6 +157,7 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
     last_good_time_ = timestamp;
     r.fused = true;
   }
+  motion_guess_.reset();
   stats_.add_frame(frame_times_);
   trajectory_.push_back(r.pose);
   ++frame_;

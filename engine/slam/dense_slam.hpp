@@ -102,6 +102,11 @@ public:
                       const std::optional<Eigen::Isometry3d>& known_pose = std::nullopt,
                       std::optional<double> timestamp = std::nullopt);
 
+  // The next frame's tracking starts from the last good pose moved by `motion` instead of the
+  // constant-velocity prediction (once; a probe of where the solve converges from a given start,
+  // e.g. the ground truth's motion: bench_slam --gt-motion-guess).
+  void set_motion_guess(const Eigen::Isometry3d& motion) { motion_guess_ = motion; }
+
   std::uint32_t frames() const { return frame_; }
   std::uint32_t failures() const { return failures_; }      // frames whose tracking was rejected
   std::uint32_t recoveries() const { return recoveries_; }  // frames tracked only by the second attempt
@@ -147,6 +152,7 @@ private:
   std::vector<gpu::StageTime> frame_times_;
   Eigen::Isometry3d last_good_;
   Eigen::Isometry3d model_pose_ = Eigen::Isometry3d::Identity();
+  std::optional<Eigen::Isometry3d> motion_guess_;  // set_motion_guess, for the next frame only
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  // the last tracked motion ...
   double velocity_dt_ = 0;                                       // ... and its interval (0: unknown)
   std::optional<double> last_good_time_;

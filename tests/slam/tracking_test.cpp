@@ -386,6 +386,26 @@ struct FramePair {
   decltype(fa) fb = test::render_synthetic(size.width, size.height, k, b);
 };
 
+// DenseSlam::set_motion_guess (bench_slam --gt-motion-guess): the next frame starts where the
+// guess says and only that frame. A guess turned 90° away loses the frame (no recovery here);
+// the same frame again, without a guess, starts from the last good pose and is tracked.
+TEST_F(GpuTest, MotionGuessStartsTheNextFrameOnly) {
+  const FramePair pair;
+  const auto& [size, k, a, b, fa, fb] = pair;
+  SlamConfig config;
+  config.recover = false;
+  DenseSlam slam(ctx(), size, k, config, a);
+  slam.process(fa.depth, fa.rgba);
+  slam.set_motion_guess(test::synthetic_pose(0, 0, 0, 90, 0));
+  const auto lost = slam.process(fb.depth, fb.rgba);
+  EXPECT_FALSE(lost.tracked) << "tracked from a guess 90 degrees away";
+  const auto r = slam.process(fb.depth, fb.rgba);
+  ASSERT_TRUE(r.tracked) << r.tracking.failure;
+  const Eigen::Isometry3d err = b.inverse() * r.pose;
+  EXPECT_LT(err.translation().norm(), 2e-3);
+  EXPECT_LT(angle_deg(err), 0.1);
+}
+
 // The colour joins tracking only where the depth is registered to it (SlamConfig::
 // depth_registered, from io::FrameSource): an unregistered source tracks exactly as the
 // geometry-only tracker does, whatever the photometric weight says, and the registered one not.
