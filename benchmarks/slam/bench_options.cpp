@@ -62,7 +62,7 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
                                         "weight tracking correspondences by min(1, model confidence / this) (0: off)",
                                         0.0, 1e6));
   c.recovery.conf_full = c.tracker.conf_full;
-  c.tracker.huber_m = float(args.real("huber-m", c.tracker.huber_m, "Huber threshold of the ICP residuals, metres", 0.0, 10.0));
+  c.tracker.huber_m = float(args.real("huber-m", c.tracker.huber_m, "Huber threshold of the ICP residuals (with --icp-t-nu 0; else the first frame's scale), metres", 0.0, 10.0));
   c.tracker.max_dist_m = float(args.real("max-dist-m", c.tracker.max_dist_m,
                                          "largest point distance of an ICP association at the finest level, metres", 0.0, 10.0));
   c.tracker.max_dist_growth = float(args.real("max-dist-growth", c.tracker.max_dist_growth,
@@ -82,6 +82,8 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
                                          "least association distance with --gate-sigmas, metres", 0.0, 10.0));
   c.tracker.icp_scale_min_m = float(args.real("icp-scale-min-m", c.tracker.icp_scale_min_m,
                                               "lower bound of the estimated ICP scale, metres", 1e-5, 10.0));
+  c.recovery.icp_t_nu = c.tracker.icp_t_nu;
+  c.recovery.icp_scale_min_m = c.tracker.icp_scale_min_m;
   c.map.min_normal_cos = float(args.real("fuse-normal-cos", c.map.min_normal_cos,
                                          "least normal agreement (cosine) for a pixel to merge into a surfel", -1.0, 1.0));
   c.map.depth_diff_rel = float(args.real("fuse-depth-rel", c.map.depth_diff_rel,

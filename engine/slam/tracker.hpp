@@ -29,7 +29,7 @@ struct TrackerConfig {
   float max_dist_growth = 2.0f;             // ... times this per coarser level ...
   float max_dist_ref_depth_m = 0.0f;        // ... and (z / this)² beyond this depth (0: at any depth)
   float min_normal_cos = 0.8f;              // association: normals within ~37°
-  // Huber threshold of point-to-plane residuals. 1 cm rather than 2: on 80 frames of TUM fr1/rpy
+  // Huber threshold of point-to-plane residuals (with icp_t_nu = 0). 1 cm rather than 2: on 80 frames of TUM fr1/rpy
   // 2.71 against 3.38 cm ATE, the synthetic handheld sequence 0.17 against 0.19 cm, 7scenes-a
   // 0.56 against 0.59 cm (benchmarks/RESULTS.md, issue 14).
   float huber_m = 0.01f;
@@ -56,13 +56,21 @@ struct TrackerConfig {
   // huber_m on the first frame and at the previous frame's final value after it.
   // photometric_t_nu: the same for the intensity residuals (from photometric_huber, clamped to
   // photometric_scale_min .. max). 0: Huber with the fixed thresholds above.
-  float icp_t_nu = 0.0f;
+  // The default, ν = 5 with σ ≥ 1 cm (the Huber threshold's value), weighs residuals within ~1 cm
+  // as Huber 1 cm did and lets farther ones pull less the farther they are (Huber: a constant
+  // 1 cm), σ following the residuals where they are wider: whole sequences, TUM fr1/rpy 2.47 ->
+  // 2.36 cm ATE (steps over 1.5 cm 12-13 -> 7, the worst 42 -> 27 mm), 7scenes-a 5.03 -> 4.95 cm,
+  // the synthetic handheld sequence 0.22 -> 0.22 cm; a floor of 2 mm instead costs 7scenes-a
+  // 0.4 cm and the synthetic sequence 0.02 cm (benchmarks/RESULTS.md, issue 14, round four).
+  float icp_t_nu = 5.0f;
   float photometric_t_nu = 0.0f;
-  float icp_scale_min_m = 0.002f, icp_scale_max_m = 0.05f;
+  float icp_scale_min_m = 0.01f, icp_scale_max_m = 0.05f;
   float photometric_scale_min = 0.01f, photometric_scale_max = 0.5f;
   // > 0 (with icp_t_nu > 0): from a level's second iteration on, the association distance is
   // gate_sigmas · σ of that level, at least min_gate_m and at most the fixed distance above
-  // (max_dist_m · growth^level): each frame gets the gate its own residuals ask for.
+  // (max_dist_m · growth^level): each frame gets the gate its own residuals ask for. Off: it
+  // helps TUM on 80 frames (4σ: 2.82 -> 2.09 cm) and costs the synthetic sequence and 7scenes-a,
+  // whose residual scales are smaller than TUM's although they want the wider gate.
   float gate_sigmas = 0.0f;
   float min_gate_m = 0.01f;
   // Failure tests on the final (finest) iteration.
