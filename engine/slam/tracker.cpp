@@ -80,7 +80,8 @@ bool Tracker::record_iteration(gpu::CommandStream& s) {
   const bool adaptive_icp = config_.icp_t_nu > 0.0f, adaptive_photometric = config_.photometric_t_nu > 0.0f;
   // The level's own residuals set the gate only once this frame has measured them (its second iteration).
   gate_m_ = adaptive_icp && config_.gate_sigmas > 0.0f && iteration_ > 0
-                ? std::clamp(config_.gate_sigmas * icp_scale_[level_], std::min(config_.min_gate_m, fixed_gate), fixed_gate)
+                ? std::clamp(config_.gate_sigmas * icp_scale_[level_], std::min(config_.min_gate_m, fixed_gate),
+                             fixed_gate)
                 : fixed_gate;
   const shader::IcpParams p{.frame_to_model = to_glm(rel_),
                             .robust = {adaptive_icp ? config_.icp_t_nu : 0.0f,
