@@ -125,6 +125,9 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
       EXPECT_GT(expected[28], max_dist > 0.1f ? fl.size.pixels() / 4.0 : 0.0)
           << "too few associations to be a meaningful test";
       EXPECT_EQ(actual[28], expected[28]) << "inlier counts are exact";
+      EXPECT_EQ(actual[30], expected[30]) << "photometric counts are exact";
+      EXPECT_NEAR(actual[29], expected[29], 1e-4 * (1.0 + std::abs(expected[29])))
+          << "level " << level << ", variant " << v;
       EXPECT_TRUE(test::nmse_below(actual, std::vector<double>(expected.begin(), expected.end()), 1e-9))
           << "level " << level << ", variant " << v;
       if (level == 0) level0[v] = expected;
