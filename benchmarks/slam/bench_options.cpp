@@ -62,7 +62,7 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
                                         "weight tracking correspondences by min(1, model confidence / this) (0: off)",
                                         0.0, 1e6));
   c.recovery.conf_full = c.tracker.conf_full;
-  c.tracker.huber_m = float(args.real("huber-m", c.tracker.huber_m, "Huber threshold of the ICP residuals, metres", 0.0, 10.0));
+  c.tracker.huber_m = float(args.real("huber-m", c.tracker.huber_m, "Huber threshold of the ICP residuals (with --icp-t-nu 0; else the first frame's scale), metres", 0.0, 10.0));
   c.tracker.max_dist_m = float(args.real("max-dist-m", c.tracker.max_dist_m,
                                          "largest point distance of an ICP association at the finest level, metres", 0.0, 10.0));
   c.tracker.max_dist_growth = float(args.real("max-dist-growth", c.tracker.max_dist_growth,
@@ -70,6 +70,20 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
   c.tracker.max_dist_ref_depth_m = float(args.real("max-dist-ref-depth-m", c.tracker.max_dist_ref_depth_m,
                                                    "beyond this depth the association distance grows with depth squared (0: off)",
                                                    0.0, 100.0));
+  c.tracker.icp_t_nu = float(args.real("icp-t-nu", c.tracker.icp_t_nu,
+                                       "Student-t weights (this nu) on the ICP residuals, their scale estimated each iteration (0: Huber)",
+                                       0.0, 1e3));
+  c.tracker.photometric_t_nu = float(args.real("photometric-t-nu", c.tracker.photometric_t_nu,
+                                               "the same for the photometric residuals (0: Huber)", 0.0, 1e3));
+  c.tracker.gate_sigmas = float(args.real("gate-sigmas", c.tracker.gate_sigmas,
+                                          "with --icp-t-nu: association distance this many ICP scales (0: fixed distance)",
+                                          0.0, 1e3));
+  c.tracker.min_gate_m = float(args.real("min-gate-m", c.tracker.min_gate_m,
+                                         "least association distance with --gate-sigmas, metres", 0.0, 10.0));
+  c.tracker.icp_scale_min_m = float(args.real("icp-scale-min-m", c.tracker.icp_scale_min_m,
+                                              "lower bound of the estimated ICP scale, metres", 1e-5, 10.0));
+  c.recovery.icp_t_nu = c.tracker.icp_t_nu;
+  c.recovery.icp_scale_min_m = c.tracker.icp_scale_min_m;
   c.map.min_normal_cos = float(args.real("fuse-normal-cos", c.map.min_normal_cos,
                                          "least normal agreement (cosine) for a pixel to merge into a surfel", -1.0, 1.0));
   c.map.depth_diff_rel = float(args.real("fuse-depth-rel", c.map.depth_diff_rel,
@@ -110,6 +124,7 @@ SlamBenchOptions read_slam_bench_options(cli::Args& args) {
     o.trajectories = *dir;
   o.agreement = !args.flag("no-agreement", "leave the depth agreement of the trajectories out");
   o.gt_map_frames = std::size_t(args.integer("gt-map-frames", 0, "fuse the first N frames at their ground-truth poses", 0, kMany));
+  o.gt_motion_guess = args.flag("gt-motion-guess", "a probe: start each frame's tracking from the ground truth's motion since the last frame");
   o.model_check = args.flag("model-check", "per frame: the model's depth against the input depth, on stderr");
   o.verbose = args.flag("verbose", "per frame: the tracking result and pose errors, on stderr");
   return o;
