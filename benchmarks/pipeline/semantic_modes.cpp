@@ -52,7 +52,7 @@ struct Options {
   std::vector<std::uint64_t> seeds;
   std::size_t frames = 300;
   std::size_t eval_every = 10;
-  std::size_t memory_frames = 0;  // the first pass runs on to this frame for the memory figure (0: --frames)
+  std::size_t memory_frames = 0;  // the first pass runs on to this frame for the memory figure (≥ frames)
   std::vector<FusionMode> modes;
   std::filesystem::path out;
   bool gt_poses = false, fresh = false, dump = false;
@@ -102,7 +102,8 @@ Options parse(int argc, char** argv) {
   o.merge_veto_gamma = float(args.real("merge-veto-gamma", o.merge_veto_gamma,
                                        "refuse merging two labels settled (this confidence) on different classes (0: never)",
                                        0.0, 1e6));
-  if (o.memory_frames != 0 && o.memory_frames < o.frames)
+  if (o.memory_frames == 0) o.memory_frames = o.frames;
+  if (o.memory_frames < o.frames)
     throw cli::UsageError("--memory-frames: " + std::to_string(o.memory_frames) + " is before --frames " +
                           std::to_string(o.frames));
   o.gt_poses = args.flag("gt-poses", "fuse at the ground-truth poses instead of tracking");
@@ -179,7 +180,7 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
   Json room{{"seed", seed},
             {"frames", o.frames},
             {"eval_every", o.eval_every},
-            {"memory_frames", std::max(o.frames, o.memory_frames)},
+            {"memory_frames", o.memory_frames},
             {"gt_poses", o.gt_poses},
             {"semantic_edge_confidence", o.edge_confidence},
             {"merge_veto_gamma", o.merge_veto_gamma}};
@@ -195,7 +196,7 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
     so.seed = seed;
     // The first pass may run on past the evaluated frames (--memory-frames): unevaluated, without
     // the ride-along stages, for the storage figure at its end.
-    so.frames = pass_index == 0 ? std::max(o.frames, o.memory_frames) : o.frames;
+    so.frames = pass_index == 0 ? o.memory_frames : o.frames;
     io::SyntheticSource source(so);
     pipeline::RunnerConfig config;
     config.pipeline.semantic.fusion.mode = pass.primary;
@@ -209,8 +210,8 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
     std::optional<pipeline::SemanticStage> surfel_stage;
     pipeline::SemanticEvaluation surfel_eval(o.eval_every, std::uint32_t(class_count), o.frames),
         frame_eval(o.eval_every, std::uint32_t(class_count), o.frames);
-    Json at_frames;  // the storage at the last evaluated frame
-    // The storage after every frame of a segment-wise pass (OUT/memory.csv, tools/plots/plot_memory.py).
+    // The storage after every frame of a segment-wise pass, rows of [frame, surfels, labels, segment-wise
+    // bytes, per-surfel bytes] (the storage table, OUT/memory.csv, tools/plots/plot_memory.py).
     Json memory = Json::array();
     std::exception_ptr failure;
     const auto dump_dir = o.out / "dump" / std::to_string(seed);
@@ -221,16 +222,12 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
       };
     runner.on_frame = [&](pipeline::Pipeline& pipe, const io::Frame& frame, const pipeline::FrameReport& report) {
       try {
-        const std::uint32_t surfels = pipe.slam().map().counts().surfels, labels = pipe.semantic().counts().labels;
-        const std::size_t segment_bytes = pipe.semantic().fusion().segment_prob_bytes(),
-                          surfel_bytes = semantic::per_surfel_prob_bytes(surfels, pipe.semantic().classes());
-        if (segment_wise(pass.primary)) memory.push_back({frame.index + 1, surfels, labels, segment_bytes, surfel_bytes});
-        if (frame.index + 1 == o.frames)
-          at_frames = {{"frame", o.frames},
-                       {"surfels", surfels},
-                       {"labels", labels},
-                       {"prob_bytes_segment", segment_bytes},
-                       {"prob_bytes_surfel", surfel_bytes}};
+        if (segment_wise(pass.primary)) {
+          const std::uint32_t surfels = pipe.slam().map().counts().surfels;
+          memory.push_back({frame.index + 1, surfels, pipe.semantic().counts().labels,
+                            pipe.semantic().fusion().segment_prob_bytes(),
+                            semantic::per_surfel_prob_bytes(surfels, pipe.semantic().classes())});
+        }
         if (frame.index >= o.frames) return;
         if (keep_network) network_outputs[frame.index] = pipe.network_output();
         const glm::mat4 w2c = glm::inverse(slam::to_glm(report.pose));
@@ -290,8 +287,6 @@ Json run_room(std::uint64_t seed, const Options& o, gpu::Context& ctx) {
                       {"merges_vetoed", runner.pipeline()->semantic().counts().merges_vetoed},
                       {"prob_bytes_segment", stats.prob_bytes_segment},
                       {"prob_bytes_surfel", stats.prob_bytes_surfel},
-                      {"frames", stats.frames},
-                      {"at_frames", at_frames},
                       {"memory", memory},
                       {"ate_rmse_m", stats.trajectory ? Json(stats.trajectory->ate_rmse_m) : Json(nullptr)},
                       {"stages_ms", stages}});
@@ -336,63 +331,63 @@ struct ModeRooms {
   std::vector<semantic::SemanticSummary> all, on_map;
 };
 
+// A pass's storage row after `frame` frames ([frame, surfels, labels, segment-wise bytes, per-surfel
+// bytes]; null for a pass without one).
+const Json* memory_row(const Json& pass, std::size_t frame) {
+  if (!pass.contains("memory")) return nullptr;
+  for (const Json& row : pass["memory"])
+    if (row[0].get<std::size_t>() == frame) return &row;
+  return nullptr;
+}
+
 // Class-probability storage of the segment-wise passes, room by room: labels × (N + 1) floats against
 // the surfels × N floats per-surfel fusion would hold, at the last evaluated frame and, where the
 // pass ran on (--memory-frames), at its end.
-std::string storage_table(const std::vector<Json>& rooms, Json& summary) {
+std::string storage_table(const Options& o, const std::vector<Json>& rooms, Json& summary) {
   std::ostringstream t;
-  const auto ratio = [](const Json& p) {
-    const double surfel = p["prob_bytes_surfel"].get<double>();
-    return surfel > 0 ? p["prob_bytes_segment"].get<double>() / surfel : NAN;
+  const bool ran_on = o.memory_frames > o.frames;
+  const auto ratio = [](const Json& row) {
+    const double surfel = row[4].get<double>();
+    return surfel > 0 ? row[3].get<double>() / surfel : NAN;
   };
   const auto percent3 = [](double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.3f %%", 100.0 * v);
     return std::string(b);
   };
+  const auto cell = [&](const Json* row, bool bytes, std::vector<double>& ratios) {
+    if (!row) return std::string("–");
+    ratios.push_back(ratio(*row));
+    std::string c = std::to_string((*row)[2].get<std::size_t>()) + " / " + std::to_string((*row)[1].get<std::size_t>());
+    if (bytes) c += " / " + std::to_string((*row)[3].get<std::size_t>()) + " B";
+    return c + " / " + percent3(ratios.back());
+  };
+  const auto mean_cell = [&](const std::vector<double>& v) {
+    if (v.empty()) return std::string("–");
+    const Spread sp = spread(v);
+    return percent3(sp.mean) + " (max " + percent3(sp.max) + ")";
+  };
   for (const std::string mode : {"segment", "geometric"}) {
     std::vector<double> at_eval, at_end;
     std::ostringstream rows;
-    std::size_t end_frame = 0, eval_frame = 0;
     for (const Json& room : rooms)
       for (const Json& p : room["passes"]) {
         if (p["primary"] != mode) continue;
-        const Json& mid = p.value("at_frames", Json());
-        const bool ran_on = mid.is_object() && p.value("frames", std::size_t(0)) > mid["frame"].get<std::size_t>();
-        rows << "| " << room["seed"].get<std::uint64_t>() << " | ";
-        if (mid.is_object()) {
-          eval_frame = mid["frame"].get<std::size_t>();
-          at_eval.push_back(ratio(mid));
-          rows << mid["labels"].get<std::size_t>() << " / " << mid["surfels"].get<std::size_t>() << " / "
-               << percent3(at_eval.back());
-        } else {
-          rows << "–";
-        }
-        rows << " | ";
-        if (ran_on) {
-          end_frame = p["frames"].get<std::size_t>();
-          at_end.push_back(ratio(p));
-          rows << p["labels"].get<std::size_t>() << " / " << p["surfels"].get<std::size_t>() << " / "
-               << p["prob_bytes_segment"].get<std::size_t>() << " B / " << percent3(at_end.back());
-        } else {
-          rows << "–";
-        }
-        rows << " |\n";
+        rows << "| " << room["seed"].get<std::uint64_t>() << " | " << cell(memory_row(p, o.frames), false, at_eval)
+             << " | " << (ran_on ? cell(memory_row(p, o.memory_frames), true, at_end) : std::string("–")) << " |\n";
       }
     if (at_eval.empty() && at_end.empty()) continue;
-    const auto eval_spread = spread(at_eval), end_spread = spread(at_end);
     t << "\nClass-probability storage, " << mode << " pass (labels × (N+1) floats against surfels × N floats):\n\n"
-      << "| room | frame " << eval_frame << ": labels / surfels / ratio | frame "
-      << (end_frame ? std::to_string(end_frame) : std::string("–")) << ": labels / surfels / bytes / ratio |\n"
+      << "| room | frame " << o.frames << ": labels / surfels / ratio | frame "
+      << (ran_on ? std::to_string(o.memory_frames) : std::string("–")) << ": labels / surfels / bytes / ratio |\n"
       << "|---|---|---|\n"
-      << rows.str() << "| mean | " << (at_eval.empty() ? "–" : percent3(eval_spread.mean)) << " (max "
-      << (at_eval.empty() ? "–" : percent3(eval_spread.max)) << ") | "
-      << (at_end.empty() ? "–" : percent3(end_spread.mean) + " (max " + percent3(end_spread.max) + ")") << " |\n";
-    summary["storage"][mode] = {{"eval_frame", eval_frame},
-                                {"ratio_at_eval_mean", at_eval.empty() ? Json(nullptr) : Json(eval_spread.mean)},
-                                {"end_frame", end_frame},
-                                {"ratio_at_end_mean", at_end.empty() ? Json(nullptr) : Json(end_spread.mean)},
-                                {"ratio_at_end_max", at_end.empty() ? Json(nullptr) : Json(end_spread.max)}};
+      << rows.str() << "| mean | " << mean_cell(at_eval) << " | " << mean_cell(at_end) << " |\n";
+    const auto mean_or_null = [](const std::vector<double>& v) { return v.empty() ? Json(nullptr) : Json(spread(v).mean); };
+    summary["storage"][mode] = {{"eval_frame", o.frames},
+                                {"ratio_at_eval_mean", mean_or_null(at_eval)},
+                                {"end_frame", ran_on ? o.memory_frames : 0},
+                                {"ratio_at_end_mean", mean_or_null(at_end)},
+                                {"ratio_at_end_max", at_end.empty() ? Json(nullptr) : Json(spread(at_end).max)}};
   }
   return t.str();
 }
@@ -527,7 +522,7 @@ std::string report(const Options& o, const std::vector<Json>& rooms, Json& summa
     }
     t << " class probabilities (largest room): " << seg << " B segment-wise vs " << surf << " B per-surfel\n";
   }
-  t << storage_table(rooms, summary);
+  t << storage_table(o, rooms, summary);
   return t.str();
 }
 
@@ -544,7 +539,7 @@ int main(int argc, char** argv) {
       if (!o.fresh && std::filesystem::exists(file)) {
         Json room = Json::parse(std::ifstream(file));
         if (room["frames"] == o.frames && room["eval_every"] == o.eval_every && room["gt_poses"] == o.gt_poses &&
-            room.value("memory_frames", o.frames) == std::max(o.frames, o.memory_frames) &&
+            room.value("memory_frames", o.frames) == o.memory_frames &&
             room.value("semantic_edge_confidence", -1.0f) == o.edge_confidence &&
             room.value("merge_veto_gamma", -1.0f) == o.merge_veto_gamma) {
           std::fprintf(stderr, "  room %llu: reusing %s\n", static_cast<unsigned long long>(seed), file.c_str());
