@@ -3,3 +3,7 @@
 # slam/surfel_resolve reading slam/surfel_splat64's packed (depth, id) words.
 semap_add_kernel(NAME slam/surfel_resolve_packed SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_resolve.comp DEFINES PACKED=1)
 
+
+# slam/surfel_splat64 that also marks the fusion's index-map occupancy (one pass instead of
+# slam/index_occupancy over the finished map).
+semap_add_kernel(NAME slam/surfel_splat64_occupancy SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_splat64.comp DEFINES OCCUPANCY=1)

@@ -48,6 +48,17 @@ shader::SurfelFuseParams fuse_params(const SurfelMapConfig& c, const glm::mat4& 
 }
 constexpr std::uint32_t kRefused = 2, kRemoved = 3;
 
+// The index map's settings, checked before any buffer is sized from them: the fusion's search
+// reads one occupancy word per index-map block (scale² bits) and at most 3×3 blocks per window.
+const SurfelMapConfig& checked_index_map(const SurfelMapConfig& c) {
+  if (c.index_scale == 0 || c.index_scale > 5)
+    throw std::invalid_argument("slam::SurfelMap: index scale " + std::to_string(c.index_scale) + " outside [1, 5]");
+  if (c.search_margin > c.index_scale)
+    throw std::invalid_argument("slam::SurfelMap: search margin " + std::to_string(c.search_margin) +
+                                " exceeds the index scale " + std::to_string(c.index_scale));
+  return c;
+}
+
 }  // namespace
 
 RenderTarget::RenderTarget(gpu::Context& ctx, ImageSize s, glm::vec4 k)
@@ -65,12 +76,14 @@ RenderTarget::RenderTarget(gpu::Context& ctx, ImageSize s, glm::vec4 k)
 
 SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsics, SurfelMapConfig config)
     : ctx_(ctx),
-      config_(config),
+      config_(checked_index_map(config)),
       frame_size_(frame_size),
       intrinsics_(intrinsics),
       splat_(ctx, kernels::slam_surfel_splat, gpu::linear_workgroup(ctx)),
       blend_(ctx, kernels::slam_surfel_blend, gpu::linear_workgroup(ctx)),
       resolve_(ctx, kernels::slam_surfel_resolve, gpu::image_workgroup(ctx)),
+      occupancy_(ctx, kernels::slam_index_occupancy, gpu::image_workgroup(ctx),
+                 gpu::SpecConstants().set(kernels::slam_index_occupancy.SCALE, config.index_scale)),
       fuse_(ctx, kernels::slam_surfel_fuse, gpu::image_workgroup(ctx),
             gpu::SpecConstants()
                 .set(kernels::slam_surfel_fuse.SEARCH_MARGIN, static_cast<int>(config.search_margin))
@@ -86,16 +99,21 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
       index_depth_(ctx, one_pass(ctx, config) ? 1 : frame_size.pixels() * config.index_scale * config.index_scale,
                    "index map depth"),
       index_map_(ctx, frame_size.pixels() * config.index_scale * config.index_scale * (one_pass(ctx, config) ? 2 : 1),
-                 "index map") {
+                 "index map"),
+      index_occupancy_(ctx, frame_size.pixels(), "index map occupancy") {
   if (one_pass(ctx, config)) {
     splat64_.emplace(ctx, kernels::slam_surfel_splat64, gpu::linear_workgroup(ctx));
     resolve_packed_.emplace(ctx, kernels::slam_surfel_resolve_packed, gpu::image_workgroup(ctx));
     // Per surfel: the surfel and one packed word per covered pixel (a lower bound for discs).
     splat64_->set_cost({.read_bytes = sizeof(Surfel) + 8.0, .written_bytes = 8, .flops = 40, .flops_known = true});
+    splat64_occupancy_.emplace(ctx, kernels::slam_surfel_splat64_occupancy, gpu::linear_workgroup(ctx),
+                               gpu::SpecConstants().set(kernels::slam_surfel_splat64_occupancy.OCCUPANCY_SCALE,
+                                                        config.index_scale));
+    // The fusion's index map: one pixel per surfel, its packed word and its occupancy word.
+    splat64_occupancy_->set_cost({.read_bytes = sizeof(Surfel) + 12.0, .written_bytes = 12, .flops = 44, .flops_known = true});
   }
   if (std::size_t{config.capacity} * sizeof(Surfel) > ctx.limits().maxStorageBufferRange)
     throw std::invalid_argument("slam::SurfelMap: capacity exceeds the device's storage buffer range");
-  if (config.index_scale == 0) throw std::invalid_argument("slam::SurfelMap: index scale 0");
   // Cost models per invocation for the dispatch profile: a splat reads its surfel and one
   // depth/index word per covered pixel (the fusion index map: one pixel; the model maps' discs
   // cover more, so there the figure is a lower bound); the cleanup copies a kept surfel.
@@ -235,33 +253,45 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
                                 .second_min_conf = 0.0f,
                                 .second_footprint = -1.0f};
   const auto groups = splat_.groups_for(std::max(1u, upper_bound_));
-  if (splat64_) {  // slam/surfel_fuse reads the ids of the packed words (INDEX_STRIDE 2)
+  shader::SurfelFuseParams fp = fuse_params(config_, camera_to_world, k, frame_size_, current_, frame);
+  if (splat64_) {
+    // slam/surfel_fuse reads the ids of the packed words (INDEX_STRIDE 2); the splat marks the
+    // occupancy as it draws.
     s.fill(index_map_, kNone);
-    s.dispatch(*splat64_,
-               {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(index_map_), gpu::reads_writes(index_map_)},
+    s.fill(index_occupancy_, 0u);
+    s.dispatch(*splat64_occupancy_,
+               {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(index_map_), gpu::reads_writes(index_map_),
+                gpu::reads_writes(index_occupancy_)},
                rp, groups);
   } else {
     record_splat_two_pass(s, index_depth_, index_map_, rp, groups);
+    // Per pixel: its block of the index map (index_scale² ids), one word out.
+    s.annotate({.read_bytes = double(pixels) * 4 * scale * scale, .written_bytes = double(pixels) * 4,
+                .flops = double(pixels) * scale * scale, .flops_known = true});
+    s.dispatch(occupancy_, {gpu::reads(index_map_), gpu::writes(index_occupancy_)}, fp,
+               occupancy_.groups_for(frame_size_.width, frame_size_.height));
   }
 
-  shader::SurfelFuseParams fp = fuse_params(config_, camera_to_world, k, frame_size_, current_, frame);
   const auto fgroups = fuse_.groups_for(frame_size_.width, frame_size_.height);
+  const double px = double(pixels);
   for (std::uint32_t mode = 0; mode < 2; ++mode) {
     fp.mode = mode;
-    // Per pixel, each byte once: mode 0 reads the vertex, normal, its share of the index map
-    // (index_scale² words) and about one candidate surfel, ~200 flops for the pixel and ~4
-    // candidates' tests; mode 1 reads colour, association and claim and rewrites the surfel.
-    const double px = double(pixels), index_words = double(scale) * scale * (splat64_ ? 2 : 1);
+    // Per pixel, each byte once: mode 0 reads the vertex, normal, 9 occupancy words, the ids of
+    // its window's occupied index pixels (about the window's area / index_scale², one surfel
+    // each) and those candidate surfels' position and normal, ~200 flops for the pixel and ~20
+    // per candidate; mode 1 reads colour, association and claim and rewrites the surfel.
+    const double margin = config_.search_margin, window = (scale + 2 * margin) * (scale + 2 * margin);
+    const double candidates = window / (double(scale) * scale);
     if (mode == 0)
-      s.annotate({.read_bytes = px * (32 + 4 * index_words + sizeof(Surfel)), .written_bytes = px * 8,
-                  .flops = px * 200, .flops_known = true});
+      s.annotate({.read_bytes = px * (32 + 9 * 4 + candidates * (4 + 32)), .written_bytes = px * 8,
+                  .flops = px * (200 + 20 * candidates), .flops_known = true});
     else
       s.annotate({.read_bytes = px * (32 + 4 + 8 + sizeof(Surfel)), .written_bytes = px * (sizeof(Surfel) + 4),
                   .flops = px * 80, .flops_known = true});
     s.dispatch(fuse_,
                {gpu::reads(vertices), gpu::reads(normals), gpu::reads(rgba), gpu::reads(index_map_),
                 gpu::reads_writes(current()), gpu::reads_writes(counters_), gpu::reads_writes(claims_),
-                gpu::reads_writes(association_)},
+                gpu::reads_writes(association_), gpu::reads(index_occupancy_)},
                fp, fgroups);
   }
   upper_bound_ = static_cast<std::uint32_t>(std::min<std::size_t>(config_.capacity, upper_bound_ + pixels));

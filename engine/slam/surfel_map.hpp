@@ -26,8 +26,8 @@ using Surfel = shader::Surfel;
 
 struct SurfelMapConfig {
   std::uint32_t capacity = 2'000'000;  // 64 bytes each: 2M = 128 MB, within lavapipe's 128 MiB binding limit
-  std::uint32_t index_scale = 4;       // index map resolution factor
-  std::uint32_t search_margin = 3;     // association: index pixels searched around a pixel's block
+  std::uint32_t index_scale = 4;       // index map resolution factor, 1..5 (its block fits a 32-bit word)
+  std::uint32_t search_margin = 3;     // association: index pixels searched around a pixel's block, <= index_scale
   float max_depth_diff_m = 0.01f;      // association: along-ray distance ≤ this + depth_diff_rel · depth
   float depth_diff_rel = 0.01f;
   // cos 37°: with Kinect-like depth noise at 320x240, cos 20° refused ~1 in 8 pixels of a frame
@@ -148,6 +148,8 @@ private:
   gpu::TypedKernel<shader::SurfelRenderParams> blend_;
   gpu::TypedKernel<shader::SurfelRenderParams> resolve_;
   std::optional<gpu::TypedKernel<shader::SurfelRenderParams>> splat64_, resolve_packed_;  // with int64 atomics
+  std::optional<gpu::TypedKernel<shader::SurfelRenderParams>> splat64_occupancy_;  // the fusion's index map
+  gpu::TypedKernel<shader::SurfelFuseParams> occupancy_;  // slam/index_occupancy, after the two-pass splat
   gpu::TypedKernel<shader::SurfelFuseParams> fuse_;
   gpu::TypedKernel<shader::SurfelCleanupParams> cleanup_;
   IntensityGradient gradient_;
@@ -161,6 +163,7 @@ private:
   gpu::TypedBuffer<std::uint32_t> association_;
   gpu::TypedBuffer<std::uint32_t> index_depth_;
   gpu::TypedBuffer<std::uint32_t> index_map_;
+  gpu::TypedBuffer<std::uint32_t> index_occupancy_;  // one word per frame pixel
   std::uint64_t version_ = 0;
   std::uint32_t upper_bound_ = 0;  // host bound on the live count while recorded work is pending
   SurfelCounts counts_;

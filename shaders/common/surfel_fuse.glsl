@@ -45,6 +45,27 @@ SEMAP_FN FuseWindow fuse_window(uvec2 xy, SurfelFuseParams p, int margin) {
   return w;
 }
 
+// The index-map occupancy slam/index_occupancy writes: one word per frame pixel, bit
+// ry·scale + rx set where index pixel (rx, ry) of the pixel's scale² block holds a surfel. A
+// window (margin ≤ scale) then spans at most 3×3 blocks, and its row iy, as bits (bit k: index
+// column w.lo.x + k), is taken from the three occupancy words m0..m2 of block row iy / scale,
+// block columns bx0 = w.lo.x / scale, bx0 + 1, bx0 + 2 (0 for a block past the frame). The
+// search then visits only the occupied index pixels, in the same row-major order as a walk over
+// the whole window, so it picks the same surfel.
+SEMAP_FN uint fuse_row_bits(FuseWindow w, int iy, int scale, uint m0, uint m1, uint m2) {
+  const int ry = iy - (iy / scale) * scale;
+  const uint row_mask = (1u << uint(scale)) - 1u;
+  const int first = (w.lo.x / scale) * scale - w.lo.x;  // window column of block bx0's first pixel (<= 0)
+  uint bits = 0u;
+  for (int c = 0; c < 3; ++c) {
+    const uint m = c == 0 ? m0 : (c == 1 ? m1 : m2);
+    const uint r = (m >> uint(ry * scale)) & row_mask;
+    const int shift = first + c * scale;
+    bits |= shift >= 0 ? (r << uint(shift)) : (r >> uint(-shift));
+  }
+  return bits & ((1u << uint(w.hi.x - w.lo.x)) - 1u);
+}
+
 // Whether a compatible candidate at squared ray distance d2 with confidence conf beats the best
 // so far. Nearest the viewing ray first, then the highest confidence: with the search margin a
 // pixel also sees its neighbours' surfels, and preferring confidence there would hand a

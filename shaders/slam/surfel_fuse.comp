@@ -1,6 +1,7 @@
 #version 450
 // Surfel fusion of one frame (DESIGN.md "Surfel fusion"), two passes over the frame's pixels.
-// Mode 0: search the pixel's index_scale² block of the index map (plus SEARCH_MARGIN) for the compatible surfel
+// Mode 0: search the pixel's index_scale² block of the index map (plus SEARCH_MARGIN; only the index
+// pixels slam/index_occupancy marks as holding a surfel) for the compatible surfel
 // nearest the ray (highest confidence on ties; common/surfel_fuse.glsl), record it and claim it (atomic min of
 // the pixel id, so each surfel takes exactly one measurement per frame). Mode 1: the claim's
 // winner merges (common/surfel.glsl surfel_merge) and releases the claim; a pixel without a
@@ -30,6 +31,7 @@ layout(std430, binding = 4) buffer Surfels { Surfel surfels[]; };
 layout(std430, binding = 5) buffer Counters { uint counters[]; };
 layout(std430, binding = 6) buffer Claims { uint claims[]; };
 layout(std430, binding = 7) buffer Association { uint association[]; };
+layout(std430, binding = 8) readonly buffer Occupancy { uint occupancy[]; };  // slam/index_occupancy
 layout(push_constant) uniform Push { SurfelFuseParams p; };
 
 void main() {
@@ -45,19 +47,41 @@ void main() {
       float best_conf = -1.0f;
       float best_d2 = 0.0f;
       const FuseWindow w = fuse_window(xy, p, SEARCH_MARGIN);
-      for (int iy = w.lo.y; iy < w.hi.y; ++iy)
-        for (int ix = w.lo.x; ix < w.hi.x; ++ix) {
-          const uint id = index_in[uint(iy * w.width + ix) * INDEX_STRIDE];
-          if (id == NONE) continue;
-          const Surfel s = surfels[id];
-          if (!surfel_compatible(s, f.p, f.n, f.cam, f.max_diff, p.min_normal_cos)) continue;
-          const float d2 = surfel_ray_distance2(s, f.p, f.cam);
-          if (fuse_prefers(best != NONE, d2, s.pos_conf.w, best_d2, best_conf)) {
-            best = id;
-            best_conf = s.pos_conf.w;
-            best_d2 = d2;
-          }
+      // The occupancy of the (up to) 3×3 blocks the window spans (the host keeps the margin
+      // within one block), then the occupied index pixels row by row: one loop whose trip count
+      // is this pixel's candidates plus its window rows, so the SIMD lanes run the longest
+      // lane's list instead of every window position that any lane has a surfel at.
+      const int scale = int(p.index_scale);
+      const int bx0 = w.lo.x / scale, by0 = w.lo.y / scale;
+      uint m[9];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+          const int bx = bx0 + c, by = by0 + r;
+          m[r * 3 + c] = bx < int(p.width) && by < int(p.height) ? occupancy[uint(by) * p.width + uint(bx)] : 0u;
         }
+      int iy = w.lo.y;  // in block row by0
+      uint bits = fuse_row_bits(w, iy, scale, m[0], m[1], m[2]);
+      while (true) {
+        if (bits == 0u) {
+          if (++iy >= w.hi.y) break;
+          const int r = iy / scale - by0;
+          bits = r == 0 ? fuse_row_bits(w, iy, scale, m[0], m[1], m[2])
+                        : (r == 1 ? fuse_row_bits(w, iy, scale, m[3], m[4], m[5])
+                                  : fuse_row_bits(w, iy, scale, m[6], m[7], m[8]));
+          continue;
+        }
+        const int k = findLSB(bits);
+        bits &= bits - 1u;
+        const uint id = index_in[uint(iy * w.width + w.lo.x + k) * INDEX_STRIDE];
+        const Surfel s = surfels[id];
+        if (!surfel_compatible(s, f.p, f.n, f.cam, f.max_diff, p.min_normal_cos)) continue;
+        const float d2 = surfel_ray_distance2(s, f.p, f.cam);
+        if (fuse_prefers(best != NONE, d2, s.pos_conf.w, best_d2, best_conf)) {
+          best = id;
+          best_conf = s.pos_conf.w;
+          best_d2 = d2;
+        }
+      }
       if (best != NONE) atomicMin(claims[best], i);
     }
     association[i] = best;

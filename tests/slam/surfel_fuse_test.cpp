@@ -10,6 +10,7 @@
 #include "synthetic_scene.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -18,12 +19,96 @@
 #include <random>
 #include <sstream>
 
+namespace semap::shader {
+#include "common/surfel_fuse.glsl"
+}
+
 namespace semap::slam {
 namespace {
 
 using test::GpuTest;
 
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+// slam/surfel_fuse visits a window's occupied index pixels through fuse_row_bits and the
+// occupancy words of slam/index_occupancy instead of walking the whole window. On random
+// occupancy (sparse to full), every index scale and margin the map accepts and frames whose
+// sides are no multiple of 3: the same pixels in the same row-major order as the walk (so the
+// same surfel wins ties), with the loop the kernel runs.
+TEST(FuseRowBits, VisitTheOccupiedWindowPixelsInWalkOrder) {
+  std::mt19937 rng(7);
+  std::size_t windows = 0, visited = 0;
+  for (std::uint32_t scale = 1; scale <= 5; ++scale)
+    for (std::uint32_t margin = 0; margin <= scale; ++margin)
+      for (const double density : {0.02, 0.07, 0.3, 1.0}) {
+        const ImageSize size{11, 7};
+        const std::uint32_t iw = size.width * scale, ih = size.height * scale;
+        std::bernoulli_distribution occupied(density);
+        std::vector<bool> index(std::size_t(iw) * ih);
+        for (std::size_t j = 0; j < index.size(); ++j) index[j] = occupied(rng);
+        // slam/index_occupancy's words.
+        std::vector<std::uint32_t> occupancy(size.pixels(), 0u);
+        for (std::uint32_t y = 0; y < size.height; ++y)
+          for (std::uint32_t x = 0; x < size.width; ++x)
+            for (std::uint32_t ry = 0; ry < scale; ++ry)
+              for (std::uint32_t rx = 0; rx < scale; ++rx)
+                if (index[std::size_t(y * scale + ry) * iw + x * scale + rx])
+                  occupancy[y * size.width + x] |= 1u << (ry * scale + rx);
+        shader::SurfelFuseParams p{};
+        p.width = size.width;
+        p.height = size.height;
+        p.index_scale = scale;
+        for (std::uint32_t y = 0; y < size.height; ++y)
+          for (std::uint32_t x = 0; x < size.width; ++x) {
+            const shader::FuseWindow w = shader::fuse_window(glm::uvec2(x, y), p, int(margin));
+            std::vector<std::pair<int, int>> walk, bits_order;
+            for (int iy = w.lo.y; iy < w.hi.y; ++iy)
+              for (int ix = w.lo.x; ix < w.hi.x; ++ix)
+                if (index[std::size_t(iy) * iw + std::size_t(ix)]) walk.emplace_back(ix, iy);
+            const int s = int(scale), bx0 = w.lo.x / s, by0 = w.lo.y / s;
+            std::uint32_t m[9];
+            for (int r = 0; r < 3; ++r)
+              for (int c = 0; c < 3; ++c) {
+                const int bx = bx0 + c, by = by0 + r;
+                m[r * 3 + c] = bx < int(size.width) && by < int(size.height) ? occupancy[std::size_t(by) * size.width + std::size_t(bx)] : 0u;
+              }
+            for (int iy = w.lo.y; iy < w.hi.y; ++iy) {
+              const int r = iy / s - by0;
+              ASSERT_LT(r, 3) << "window row beyond three blocks";
+              std::uint32_t bits = shader::fuse_row_bits(w, iy, s, m[r * 3], m[r * 3 + 1], m[r * 3 + 2]);
+              for (; bits != 0u; bits &= bits - 1u) bits_order.emplace_back(w.lo.x + std::countr_zero(bits), iy);
+            }
+            ASSERT_EQ(bits_order, walk) << "scale " << scale << " margin " << margin << " pixel " << x << "," << y;
+            ++windows;
+            visited += walk.size();
+          }
+      }
+  EXPECT_GT(visited, windows);  // not a test of empty windows only
+}
+
+// The fusion's search needs an index-map block in one occupancy word and a window within 3×3
+// blocks: other settings are refused by name, not searched wrongly.
+TEST_F(GpuTest, IndexScaleAndMarginOutsideTheSearchAreRefused) {
+  const ImageSize size{32, 24};
+  const glm::vec4 k{30.0f, 30.0f, 16.0f, 12.0f};
+  auto refused = [&](std::uint32_t scale, std::uint32_t margin) -> std::string {
+    SurfelMapConfig config;
+    config.capacity = 1000;
+    config.index_scale = scale;
+    config.search_margin = margin;
+    try {
+      SurfelMap map(ctx(), size, k, config);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(refused(6, 3).find("index scale 6"), std::string::npos);
+  EXPECT_NE(refused(0, 0).find("index scale 0"), std::string::npos);
+  EXPECT_NE(refused(2, 3).find("search margin 3"), std::string::npos);
+  EXPECT_EQ(refused(5, 5), "");
+  EXPECT_EQ(refused(1, 0), "");
+}
 
 struct Frame {
   std::vector<glm::vec4> vertices, normals;  // camera space, w = 0 invalid
@@ -197,6 +282,27 @@ TEST_P(SurfelFuseTest, MatchesReferenceOnRandomMapAndFrame) {
   const auto got = fuse_on_device(ctx(), map, initial, f, c2w, 12);
   EXPECT_EQ(map.counts().refused, 0u);
   expect_fused_like_reference(got, want, initial.size(), c2w, kK, kSize, true);
+}
+
+// The occupancy pass and the search at index scales other than 4 (per-id loads instead of the
+// vector rows) and margins up to the scale, the whole window of 3×3 blocks included.
+TEST_P(SurfelFuseTest, MatchesReferenceAtOtherIndexScalesAndMargins) {
+  const Frame f = random_frame(kSize, kK, 51);
+  const glm::mat4 c2w = to_glm(test::synthetic_pose(0.02, 0.03, -0.05, 1, 2));
+  const std::vector<Surfel> initial = random_map(f, c2w, 52);
+  for (const auto [scale, margin] : {std::pair{1u, 1u}, {2u, 2u}, {3u, 1u}, {4u, 4u}, {5u, 3u}}) {
+    SCOPED_TRACE("index scale " + std::to_string(scale) + ", margin " + std::to_string(margin));
+    SurfelMapConfig config;
+    config.int64_atomics = GetParam();
+    config.capacity = std::uint32_t(initial.size() + kSize.pixels());
+    config.index_scale = scale;
+    config.search_margin = margin;
+    const FuseReference want = surfel_fuse_cpu(initial, f.vertices, f.normals, f.rgba, kSize, kK, c2w, 9, config);
+    EXPECT_GT(want.merged, 1000u);
+    SurfelMap map(ctx(), kSize, kK, config);
+    const auto got = fuse_on_device(ctx(), map, initial, f, c2w, 9);
+    expect_fused_like_reference(got, want, initial.size(), c2w, kK, kSize, true);
+  }
 }
 
 TEST_P(SurfelFuseTest, RefusesAppendsPastCapacityLikeReference) {
