@@ -82,6 +82,14 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
                                          "least association distance with --gate-sigmas, metres", 0.0, 10.0));
   c.tracker.icp_scale_min_m = float(args.real("icp-scale-min-m", c.tracker.icp_scale_min_m,
                                               "lower bound of the estimated ICP scale, metres", 1e-5, 10.0));
+  c.tracker.degenerate_ratio = args.real("degenerate-ratio", c.tracker.degenerate_ratio,
+                                        "keep the prediction along eigen-directions of the tracking system whose eigenvalue is below this times the largest (0: off)",
+                                        0.0, 1.0);
+  c.tracker.motion_prior = args.real("motion-prior", c.tracker.motion_prior,
+                                     "damp the tracking step toward the prediction with this times the system's largest eigenvalue (0: off)",
+                                     0.0, 1e3);
+  c.recovery.degenerate_ratio = c.tracker.degenerate_ratio;
+  c.recovery.motion_prior = c.tracker.motion_prior;
   c.recovery.icp_t_nu = c.tracker.icp_t_nu;
   c.recovery.icp_scale_min_m = c.tracker.icp_scale_min_m;
   c.map.min_normal_cos = float(args.real("fuse-normal-cos", c.map.min_normal_cos,
@@ -126,6 +134,7 @@ SlamBenchOptions read_slam_bench_options(cli::Args& args) {
   o.gt_map_frames = std::size_t(args.integer("gt-map-frames", 0, "fuse the first N frames at their ground-truth poses", 0, kMany));
   o.gt_motion_guess = args.flag("gt-motion-guess", "a probe: start each frame's tracking from the ground truth's motion since the last frame");
   o.model_check = args.flag("model-check", "per frame: the model's depth against the input depth, on stderr");
+  o.room_seed = std::uint64_t(args.integer("room-seed", long(o.room_seed), "seed of the synthetic room slam/synth-room runs (e.g. a reserved room, 7001-7010)", 0, kMany));
   o.verbose = args.flag("verbose", "per frame: the tracking result and pose errors, on stderr");
   return o;
 }

@@ -8,6 +8,7 @@
 #include "slam/dense_slam.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -33,6 +34,7 @@ struct SlamBenchOptions {
   bool model_check = false;         // per frame: model depth against the input depth, on stderr
   bool gt_motion_guess = false;     // a probe: tracking starts from the ground truth's motion
   bool verbose = false;             // per frame: tracking result and pose errors, on stderr
+  std::uint64_t room_seed = 101;    // the synthetic room of slam/synth-room (the reserved rooms: 7001-7010)
   SequenceOptions sequence;
   slam::SlamConfig slam;
 };

@@ -155,7 +155,9 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
         std::cerr << seq.name << " " << i << (r.tracked ? " ok " : " FAIL ") << r.tracking.failure << " inl "
                   << r.tracking.inlier_ratio << " rms " << r.tracking.rms_m << " cond " << r.tracking.condition
                   << " it " << r.tracking.iterations << " scale " << r.tracking.icp_scale_m << " pscale "
-                  << r.tracking.photometric_scale << " gate " << r.tracking.gate_m << " surfels " << slam.map().counts().surfels << " err "
+                  << r.tracking.photometric_scale << " gate " << r.tracking.gate_m << " eig " << r.tracking.eigen_ratio << " weak "
+                  << r.tracking.weak_directions << "/" << r.tracking.weak_max << " weakest "
+                  << r.tracking.weakest.transpose().format(Eigen::IOFormat(2, Eigen::DontAlignCols, ",", ",")) << " surfels " << slam.map().counts().surfels << " err "
                   << (f.gt ? (f.gt->translation() - r.pose.translation()).norm() : -1.0) << " rot err "
                   << (f.gt ? Eigen::AngleAxisd((f.gt->inverse() * r.pose).linear()).angle() * 57.2958 : -1.0)
                   << " gt step deg " << gt_step << " step err deg " << step_r << " mm " << step_t * 1000 << "\n";
@@ -177,6 +179,7 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
     fig["rpe_rot_deg"] = e.rpe_rot_deg;
     fig["tracking_failures"] = slam.failures();
     fig["tracking_recoveries"] = slam.recoveries();
+    fig["degenerate_frames"] = slam.degenerate_frames();
     fig["depth_registered"] = seq.depth_registered ? 1.0 : 0.0;
     fig["rgb_weight"] = slam.config().tracker.rgb_weight;
     fig["ate_max_m"] = e.ate_max_m;
@@ -191,6 +194,7 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
     state.counters["rpe_mm"] = e.rpe_trans_m * 1000;
     state.counters["failures"] = slam.failures();
     state.counters["recovered"] = slam.recoveries();
+    state.counters["degenerate"] = slam.degenerate_frames();
     state.counters["rpe_max_deg"] = e.rpe_rot_max_deg;
     state.counters["fps"] = timed / wall_s;
     for (const auto& [stage, ms] : slam.stage_statistics().medians_ms()) state.counters[stage + "_ms"] = ms;
@@ -224,7 +228,7 @@ int main(int argc, char** argv) {
   static auto synthetic = synthetic_handheld(frame_limit(300), sequence);
   benchmark::RegisterBenchmark("slam/synthetic-handheld", [](benchmark::State& s) { run_sequence(s, *synthetic); })
       ->Iterations(1)->Unit(benchmark::kSecond);
-  static auto room = synthetic_room(frame_limit(300), 101);
+  static auto room = synthetic_room(frame_limit(300), options().room_seed);
   benchmark::RegisterBenchmark("slam/synth-room", [](benchmark::State& s) { run_sequence(s, *room); })
       ->Iterations(1)->Unit(benchmark::kSecond);
   // The real sequences: 7-Scenes (KinectFusion's poses as ground truth, a reported figure) and

@@ -104,6 +104,7 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
       recoveries_ += r.recovered;
     }
     r.tracked = r.tracking.ok;
+    degenerate_frames_ += r.tracked && r.tracking.weak_max > 0;
     if (r.tracked) {
       velocity_ = last_good_.inverse() * r.tracking.pose;
       r.pose = r.tracking.pose;

@@ -110,6 +110,9 @@ public:
   std::uint32_t frames() const { return frame_; }
   std::uint32_t failures() const { return failures_; }      // frames whose tracking was rejected
   std::uint32_t recoveries() const { return recoveries_; }  // frames tracked only by the second attempt
+  // Tracked frames whose solve left at least one direction at the prediction
+  // (TrackerConfig::degenerate_ratio: TrackResult::weak_max > 0).
+  std::uint32_t degenerate_frames() const { return degenerate_frames_; }
   const std::vector<Eigen::Isometry3d>& trajectory() const { return trajectory_; }
   const gpu::StageStatistics& stage_statistics() const { return stats_; }
   SurfelMap& map() { return map_; }
@@ -160,6 +163,7 @@ private:
   std::uint32_t frame_ = 0;
   std::uint32_t failures_ = 0;
   std::uint32_t recoveries_ = 0;
+  std::uint32_t degenerate_frames_ = 0;
   std::vector<Eigen::Isometry3d> trajectory_;
 };
 

@@ -18,6 +18,56 @@ Eigen::Isometry3d twist_exp(const Eigen::Matrix<double, 6, 1>& xi) {
   return t;
 }
 
+Eigen::Matrix<double, 6, 1> twist_between(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) {
+  const Eigen::Isometry3d d = to * from.inverse();
+  const Eigen::AngleAxisd aa(d.linear());
+  Eigen::Matrix<double, 6, 1> xi;
+  xi.head<3>() = d.translation();
+  xi.tail<3>() = aa.angle() * aa.axis();
+  return xi;
+}
+
+GaussNewtonStep solve_step(const Eigen::Matrix<double, 6, 6>& H_in, const Eigen::Matrix<double, 6, 1>& b_in,
+                           const Eigen::Matrix<double, 6, 1>& deviation, double degenerate_ratio, double motion_prior) {
+  GaussNewtonStep step;
+  Eigen::Matrix<double, 6, 6> H = H_in;
+  Eigen::Matrix<double, 6, 1> b = b_in;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> data(H, Eigen::EigenvaluesOnly);
+  const double top = data.eigenvalues()(5);
+  if (motion_prior > 0.0 && top > 0.0) {
+    const double k = motion_prior * top;
+    H.diagonal().array() += k;
+    b += k * deviation;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(H);
+  if (eig.info() != Eigen::Success) {
+    step.xi.setConstant(NAN);
+    return step;
+  }
+  const auto& l = eig.eigenvalues();  // ascending
+  step.eigen_ratio = l(5) > 0 ? std::max(l(0), 0.0) / l(5) : 0.0;
+  step.weakest = eig.eigenvectors().col(0);
+  if (degenerate_ratio <= 0.0) {
+    step.xi = H.ldlt().solve(-b);
+    return step;
+  }
+  // The step within the span of the well-determined eigen-directions (a truncated eigen solve):
+  // the estimate moves only where the data constrains it.
+  if (!(l(5) > 0.0)) {
+    step.xi.setConstant(NAN);
+    return step;
+  }
+  for (int i = 0; i < 6; ++i) {
+    if (l(i) < degenerate_ratio * l(5)) {
+      ++step.weak;
+      continue;
+    }
+    const auto v = eig.eigenvectors().col(i);
+    step.xi -= v * (v.dot(b) / l(i));
+  }
+  return step;
+}
+
 Eigen::Isometry3d orthonormalized(const Eigen::Isometry3d& pose) {
   Eigen::Isometry3d t = pose;
   t.linear() = Eigen::Quaterniond(pose.linear()).normalized().toRotationMatrix();
@@ -56,7 +106,11 @@ void Tracker::start(const Preprocess& frame, const RenderTarget& model, const Ei
   guess_ = guess;
   // The unknown: frame camera -> model camera, refined by left increments in the model camera.
   rel_ = model_pose.inverse() * guess;
+  rel_guess_ = rel_;
   last_ = {};
+  eigen_ratio_ = 0;
+  weakest_.setZero();
+  weak_ = weak_max_ = 0;
   level_ = static_cast<int>(std::min<std::size_t>(frame.levels(), config_.iterations.size())) - 1;
   iteration_ = 0;
   iterations_ = 0;
@@ -125,7 +179,15 @@ void Tracker::update() {
   const bool rotation_only = rotation_phase_;
   Eigen::Matrix<double, 6, 1> xi = Eigen::Matrix<double, 6, 1>::Zero();
   if (rotation_only) xi.tail<3>() = last_.H.bottomRightCorner<3, 3>().ldlt().solve(-last_.b.tail<3>());
-  else xi = last_.H.ldlt().solve(-last_.b);
+  else {
+    const GaussNewtonStep step = solve_step(last_.H, last_.b, twist_between(rel_guess_, rel_), config_.degenerate_ratio,
+                                            config_.motion_prior);
+    xi = step.xi;
+    eigen_ratio_ = step.eigen_ratio;
+    weakest_ = step.weakest;
+    weak_ = step.weak;
+    weak_max_ = std::max(weak_max_, step.weak);
+  }
   if (!xi.allFinite()) {
     level_done_ = true;
     return;
@@ -144,6 +206,10 @@ TrackResult Tracker::result(std::size_t valid) const {
   result.icp_scale_m = config_.icp_t_nu > 0.0f ? icp_scale_[0] : config_.huber_m;
   result.photometric_scale = config_.photometric_t_nu > 0.0f ? photometric_scale_[0] : config_.photometric_huber;
   result.gate_m = gate_m_;
+  result.eigen_ratio = eigen_ratio_;
+  result.weakest = weakest_;
+  result.weak_directions = weak_;
+  result.weak_max = weak_max_;
   // Re-orthonormalised: Isometry3d::inverse() transposes the rotation, so a rotation off by ε
   // comes back from P · (P⁻¹ · guess) off by about 3ε; chained over frames that grew from
   // rounding (1e-16) to centimetre pose errors in ~25 frames (benchmarks/RESULTS.md, SLAM).
@@ -161,7 +227,10 @@ TrackResult Tracker::result(std::size_t valid) const {
   if (!result.pose.matrix().allFinite()) result.failure = "non-finite pose";
   else if (result.inlier_ratio < config_.min_inlier_ratio) result.failure = "too few inliers";
   else if (result.rms_m > config_.max_rms_m) result.failure = "large residual";
-  else if (!(result.condition < config_.max_condition)) result.failure = "ill-conditioned";
+  // The degeneracy-aware solve does not step along the directions that make the system
+  // ill-conditioned (it keeps the prediction there), so the test applies to the plain solve only.
+  else if (config_.degenerate_ratio <= 0.0 && !(result.condition < config_.max_condition))
+    result.failure = "ill-conditioned";
   else if (jump_t > config_.max_translation_m || jump_r > config_.max_rotation_deg) result.failure = "implausible jump";
   result.ok = result.failure.empty();
   return result;

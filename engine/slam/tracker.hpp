@@ -73,6 +73,18 @@ struct TrackerConfig {
   // whose residual scales are smaller than TUM's although they want the wider gate.
   float gate_sigmas = 0.0f;
   float min_gate_m = 0.01f;
+  // Degeneracy-aware solve (issue 14, round five; after Zhang & Singh, ICRA 2016, "solution
+  // remapping"). Where the scene leaves a motion unconstrained (a bare wall and the ceiling:
+  // translation along their intersection), the normal equations' eigenvalue along it is small and
+  // the Gauss-Newton step there follows noise and model bias. Eigenvalues of the full 6x6 system
+  // (t in metres, ω in radians, so a radian weighs as a metre) below degenerate_ratio × the
+  // largest: the step leaves those eigen-directions alone, so the estimate keeps the prediction
+  // (constant-velocity guess) along them and still solves the others. 0: off.
+  double degenerate_ratio = 0.0;
+  // > 0: a prior on the motion instead, κ |δ + ξ|² with κ = motion_prior × the largest eigenvalue
+  // and δ the estimate's deviation from the guess (a damping toward the prediction that only
+  // matters where the data's information is of κ's order or below). 0: off.
+  double motion_prior = 0.0;
   // Failure tests on the final (finest) iteration.
   float min_inlier_ratio = 0.1f;            // inliers / valid frame pixels
   float max_rms_m = 0.03f;                  // √(Σ w r² / inliers)
@@ -97,6 +109,13 @@ struct TrackResult {
   double icp_scale_m = 0;       // the finest level's robust scale at the end (the Huber threshold when fixed)
   double photometric_scale = 0; // the same for the photometric term
   double gate_m = 0;            // the finest level's last association distance
+  // The finest level's last system: its eigenvalues' ratio (smallest / largest, 1 / condition of
+  // the system the solve used, the motion prior included) and the unit eigenvector of the
+  // smallest (t, ω), and how many directions the degeneracy-aware solve left at the prediction
+  // there (TrackerConfig::degenerate_ratio; the most over the frame's iterations in weak_max).
+  double eigen_ratio = 0;
+  Eigen::Matrix<double, 6, 1> weakest = Eigen::Matrix<double, 6, 1>::Zero();
+  int weak_directions = 0, weak_max = 0;
 };
 
 // Gauss-Newton over the pyramid, one iteration at a time: the tracker records each iteration's
@@ -130,6 +149,11 @@ private:
   const RenderTarget* model_ = nullptr;
   Eigen::Isometry3d model_pose_ = Eigen::Isometry3d::Identity(), guess_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d rel_ = Eigen::Isometry3d::Identity();  // frame camera -> model camera
+  Eigen::Isometry3d rel_guess_ = Eigen::Isometry3d::Identity();  // rel_ at the guess
+  // The last full solve's eigen analysis (TrackResult::eigen_ratio, weakest, weak_directions).
+  double eigen_ratio_ = 0;
+  Eigen::Matrix<double, 6, 1> weakest_ = Eigen::Matrix<double, 6, 1>::Zero();
+  int weak_ = 0, weak_max_ = 0;
   IcpSystem last_;
   int level_ = -1, iteration_ = 0, iterations_ = 0;
   bool rotation_phase_ = false;  // the recorded iteration solves for the rotation alone
@@ -148,6 +172,22 @@ private:
 TrackResult track_frame(Tracker& tracker, gpu::CommandStream& s, const Preprocess& frame, const RenderTarget& model,
                         const Eigen::Isometry3d& model_pose, const Eigen::Isometry3d& guess, std::size_t valid_pixels,
                         std::vector<gpu::StageTime>* times = nullptr);
+
+// The Gauss-Newton step of the system H ξ = -b (TrackerConfig::degenerate_ratio, motion_prior):
+// with degenerate_ratio > 0 the step has no component along the eigen-directions whose eigenvalue
+// is below degenerate_ratio × the largest; with motion_prior > 0, H + κI and b + κδ (κ =
+// motion_prior × the largest eigenvalue, δ the estimate's deviation from the prediction) pull it
+// toward the prediction. Non-finite when the system cannot be solved.
+struct GaussNewtonStep {
+  Eigen::Matrix<double, 6, 1> xi = Eigen::Matrix<double, 6, 1>::Zero();
+  int weak = 0;               // directions left out
+  double eigen_ratio = 0;     // smallest / largest eigenvalue of the system solved
+  Eigen::Matrix<double, 6, 1> weakest = Eigen::Matrix<double, 6, 1>::Zero();  // its eigenvector
+};
+GaussNewtonStep solve_step(const Eigen::Matrix<double, 6, 6>& H, const Eigen::Matrix<double, 6, 1>& b,
+                           const Eigen::Matrix<double, 6, 1>& deviation, double degenerate_ratio, double motion_prior);
+// δ of TrackerConfig::motion_prior: the twist (t, ω) with twist_exp(δ) · from = to.
+Eigen::Matrix<double, 6, 1> twist_between(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to);
 
 // Left-multiplied increment exp(ξ) for ξ = (t, ω) (rotation by the axis-angle ω).
 Eigen::Isometry3d twist_exp(const Eigen::Matrix<double, 6, 1>& xi);

@@ -13,10 +13,12 @@
 #include "support/gpu_fixture.hpp"
 #include "synthetic_scene.hpp"
 
+#include <Eigen/QR>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <fstream>
+#include <random>
 
 namespace semap::shader {
 #include "common/camera.glsl"
@@ -457,6 +459,113 @@ TEST_F(GpuTest, AFailedFrameIsRecoveredAndCounted) {
     } else {
       EXPECT_TRUE(r.pose.isApprox(a, 1e-12)) << "a failed frame keeps the last good pose";
     }
+  }
+}
+
+// The degeneracy-aware step (TrackerConfig::degenerate_ratio, motion_prior) on a system whose
+// eigen-directions are known: an independent reference built from them.
+TEST(SolveStep, KeepsThePredictionAlongWeakDirections) {
+  // An orthonormal basis (a fixed random rotation of the axes) and eigenvalues spanning 1e-6..1.
+  Eigen::Matrix<double, 6, 6> V = Eigen::Matrix<double, 6, 6>::Random();
+  V = Eigen::HouseholderQR<Eigen::Matrix<double, 6, 6>>(V).householderQ();
+  Eigen::Matrix<double, 6, 1> l;
+  l << 1e-6, 3e-4, 0.05, 0.2, 0.5, 1.0;
+  const Eigen::Matrix<double, 6, 6> H = V * l.asDiagonal() * V.transpose();
+  const Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Random();
+  const Eigen::Matrix<double, 6, 1> zero = Eigen::Matrix<double, 6, 1>::Zero();
+  const auto plain = solve_step(H, b, zero, 0.0, 0.0);
+  EXPECT_EQ(plain.weak, 0);
+  EXPECT_NEAR((H * plain.xi + b).norm(), 0.0, 1e-6);
+  EXPECT_NEAR(plain.eigen_ratio, 1e-6, 1e-9);
+  EXPECT_NEAR(std::abs(plain.weakest.dot(V.col(0))), 1.0, 1e-6);
+  for (const auto& [ratio, weak] : {std::pair{1e-3, 2}, {1e-5, 1}, {0.1, 3}}) {
+    const auto step = solve_step(H, b, zero, ratio, 0.0);
+    EXPECT_EQ(step.weak, weak) << ratio;
+    for (int i = 0; i < 6; ++i) {
+      // Along a weak direction the step is zero; along the others it is the full solve's.
+      const double expected = i < weak ? 0.0 : -V.col(i).dot(b) / l(i);
+      EXPECT_NEAR(V.col(i).dot(step.xi), expected, 1e-9 * std::max(1.0, std::abs(expected))) << ratio << " " << i;
+    }
+  }
+  // The motion prior: κ = 0.01 × the largest eigenvalue toward the prediction. A deviation δ
+  // along the weakest direction is taken back almost whole (the step is -δ there), along the
+  // strongest hardly at all (its full data step).
+  const Eigen::Matrix<double, 6, 1> dev = 0.01 * V.col(0) + 0.01 * V.col(5);
+  const auto prior = solve_step(H, zero, dev, 0.0, 0.01);
+  EXPECT_NEAR(V.col(0).dot(prior.xi), -0.01 * 0.01 / (0.01 + 1e-6), 1e-9);
+  EXPECT_NEAR(V.col(5).dot(prior.xi), -0.01 * 0.01 / 1.01, 1e-9);
+}
+
+// Two planes (a wall ahead and the floor below it) whose colour varies only across their
+// intersection line: neither the geometry nor the intensity says anything about a translation
+// along that line (x). A frame moved along it and in the other five directions, tracked from a
+// guess that has the true x motion but none of the rest (the prediction is right where the data
+// is blind): with the degeneracy-aware solve the estimate keeps the guess's x and recovers the
+// rest; without it the x component follows the noise of the depth.
+test::SyntheticFrame two_planes(ImageSize size, glm::vec4 k, const Eigen::Isometry3d& c2w, std::uint32_t noise_seed) {
+  test::SyntheticFrame f;
+  f.depth.assign(size.pixels(), 0.0f);
+  f.rgba.assign(size.pixels(), 0u);
+  std::mt19937 rng(noise_seed);
+  std::normal_distribution<float> noise(0.0f, 0.002f);
+  const double wall_z = 2.0, floor_y = 0.5;  // world: y down, z forward
+  for (std::uint32_t v = 0; v < size.height; ++v)
+    for (std::uint32_t u = 0; u < size.width; ++u) {
+      const Eigen::Vector3d dc((u - k.z) / k.x, (v - k.w) / k.y, 1.0);
+      const Eigen::Vector3d d = c2w.linear() * dc, o = c2w.translation();
+      double t = d.z() > 1e-9 ? (wall_z - o.z()) / d.z() : INFINITY;
+      bool floor = false;
+      if (d.y() > 1e-9 && (floor_y - o.y()) / d.y() < t) t = (floor_y - o.y()) / d.y(), floor = true;
+      if (!std::isfinite(t) || t <= 0) continue;
+      const Eigen::Vector3d p = o + t * d;
+      // Stripes across the intersection line: a function of y on the wall, of z on the floor.
+      const double s = floor ? p.z() : p.y();
+      const auto g = std::uint32_t(std::clamp(0.5 + 0.35 * std::sin(s * 25.0), 0.0, 1.0) * 255.0);
+      const std::size_t i = std::size_t(v) * size.width + u;
+      f.depth[i] = float(t) + (noise_seed ? noise(rng) : 0.0f);  // t is the camera depth (dc.z = 1)
+      f.rgba[i] = g | g << 8 | g << 16 | 0xff000000u;
+    }
+  return f;
+}
+
+TEST_F(GpuTest, DegenerateDirectionKeepsThePrediction) {
+  const ImageSize size{320, 240};
+  const glm::vec4 k{262.5f, 262.5f, 159.5f, 119.5f};
+  // Looking a little down at the floor so both planes fill the view.
+  Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
+  a.linear() = Eigen::AngleAxisd(12.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  motion.linear() = (Eigen::AngleAxisd(0.6 * M_PI / 180.0, Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(-0.5 * M_PI / 180.0, Eigen::Vector3d::UnitX()))
+                        .toRotationMatrix();
+  motion.translation() = Eigen::Vector3d(0.0, 0.012, -0.015);
+  Eigen::Isometry3d b = a * motion;
+  b.translation().x() += 0.02;  // the unobservable part: world x, along the intersection line
+  const auto fa = two_planes(size, k, a, 0), fb = two_planes(size, k, b, 7);
+  Eigen::Isometry3d guess = a;
+  guess.translation().x() = b.translation().x();  // the prediction is right along x only
+  PreprocessConfig pc;
+  TrackerConfig on;
+  on.degenerate_ratio = 1e-3;
+  const auto r = track_once(ctx(), size, k, fa, fb, pc, on, a, guess);
+  ASSERT_TRUE(r.ok) << r.failure;
+  EXPECT_GE(r.weak_directions, 1) << "eigen ratio " << r.eigen_ratio;
+  EXPECT_GT(std::abs(r.weakest(0)), 0.9) << "the weakest direction is not the translation along x: " << r.weakest.transpose();
+  EXPECT_NEAR(r.pose.translation().x(), b.translation().x(), 1e-3) << "moved off the prediction along the blind direction";
+  Eigen::Vector3d off = (r.pose.translation() - b.translation());
+  off.x() = 0;
+  EXPECT_LT(off.norm(), 2e-3) << "the constrained translation was not recovered";
+  EXPECT_LT(angle_deg(b.inverse() * r.pose), 0.1) << "the rotation was not recovered";
+  // Without it the blind direction follows the noise: the same frame, the same guess, the x
+  // estimate lands farther from the prediction than the degeneracy-aware one (or the frame fails
+  // as ill-conditioned).
+  const auto plain = track_once(ctx(), size, k, fa, fb, pc, TrackerConfig{}, a, guess);
+  EXPECT_EQ(plain.weak_directions, 0);
+  EXPECT_LT(plain.eigen_ratio, on.degenerate_ratio);
+  if (plain.ok) {
+    EXPECT_GT(std::abs(plain.pose.translation().x() - b.translation().x()),
+              std::abs(r.pose.translation().x() - b.translation().x()) + 1e-3)
+        << "the plain solve kept the prediction too: the scene is not degenerate enough for a test";
   }
 }
 
