@@ -85,6 +85,9 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
   c.tracker.degenerate_ratio = args.real("degenerate-ratio", c.tracker.degenerate_ratio,
                                         "keep the prediction along eigen-directions of the tracking system whose eigenvalue is below this times the largest (0: off)",
                                         0.0, 1.0);
+  c.tracker.degenerate_info = args.real("degenerate-info", c.tracker.degenerate_info,
+                                       "the same where the eigenvalue per associated pixel is below this (0: off)", 0.0, 1e6);
+  c.recovery.degenerate_info = c.tracker.degenerate_info;
   c.tracker.motion_prior = args.real("motion-prior", c.tracker.motion_prior,
                                      "damp the tracking step toward the prediction with this times the system's largest eigenvalue (0: off)",
                                      0.0, 1e3);

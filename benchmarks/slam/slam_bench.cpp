@@ -155,7 +155,7 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
         std::cerr << seq.name << " " << i << (r.tracked ? " ok " : " FAIL ") << r.tracking.failure << " inl "
                   << r.tracking.inlier_ratio << " rms " << r.tracking.rms_m << " cond " << r.tracking.condition
                   << " it " << r.tracking.iterations << " scale " << r.tracking.icp_scale_m << " pscale "
-                  << r.tracking.photometric_scale << " gate " << r.tracking.gate_m << " eig " << r.tracking.eigen_ratio << " weak "
+                  << r.tracking.photometric_scale << " gate " << r.tracking.gate_m << " eig " << r.tracking.eigen_ratio << " info " << r.tracking.weakest_info << " weak "
                   << r.tracking.weak_directions << "/" << r.tracking.weak_max << " weakest "
                   << r.tracking.weakest.transpose().format(Eigen::IOFormat(2, Eigen::DontAlignCols, ",", ",")) << " surfels " << slam.map().counts().surfels << " err "
                   << (f.gt ? (f.gt->translation() - r.pose.translation()).norm() : -1.0) << " rot err "

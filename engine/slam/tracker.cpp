@@ -28,7 +28,8 @@ Eigen::Matrix<double, 6, 1> twist_between(const Eigen::Isometry3d& from, const E
 }
 
 GaussNewtonStep solve_step(const Eigen::Matrix<double, 6, 6>& H_in, const Eigen::Matrix<double, 6, 1>& b_in,
-                           const Eigen::Matrix<double, 6, 1>& deviation, double degenerate_ratio, double motion_prior) {
+                           const Eigen::Matrix<double, 6, 1>& deviation, double degenerate_ratio, double motion_prior,
+                           double degenerate_info, double count) {
   GaussNewtonStep step;
   Eigen::Matrix<double, 6, 6> H = H_in;
   Eigen::Matrix<double, 6, 1> b = b_in;
@@ -47,7 +48,8 @@ GaussNewtonStep solve_step(const Eigen::Matrix<double, 6, 6>& H_in, const Eigen:
   const auto& l = eig.eigenvalues();  // ascending
   step.eigen_ratio = l(5) > 0 ? std::max(l(0), 0.0) / l(5) : 0.0;
   step.weakest = eig.eigenvectors().col(0);
-  if (degenerate_ratio <= 0.0) {
+  step.weakest_info = count > 0 ? l(0) / count : 0.0;
+  if (degenerate_ratio <= 0.0 && degenerate_info <= 0.0) {
     step.xi = H.ldlt().solve(-b);
     return step;
   }
@@ -58,7 +60,7 @@ GaussNewtonStep solve_step(const Eigen::Matrix<double, 6, 6>& H_in, const Eigen:
     return step;
   }
   for (int i = 0; i < 6; ++i) {
-    if (l(i) < degenerate_ratio * l(5)) {
+    if (l(i) < degenerate_ratio * l(5) || l(i) < degenerate_info * count) {
       ++step.weak;
       continue;
     }
@@ -181,9 +183,10 @@ void Tracker::update() {
   if (rotation_only) xi.tail<3>() = last_.H.bottomRightCorner<3, 3>().ldlt().solve(-last_.b.tail<3>());
   else {
     const GaussNewtonStep step = solve_step(last_.H, last_.b, twist_between(rel_guess_, rel_), config_.degenerate_ratio,
-                                            config_.motion_prior);
+                                            config_.motion_prior, config_.degenerate_info, last_.inliers);
     xi = step.xi;
     eigen_ratio_ = step.eigen_ratio;
+    weakest_info_ = step.weakest_info;
     weakest_ = step.weakest;
     weak_ = step.weak;
     weak_max_ = std::max(weak_max_, step.weak);
@@ -207,6 +210,7 @@ TrackResult Tracker::result(std::size_t valid) const {
   result.photometric_scale = config_.photometric_t_nu > 0.0f ? photometric_scale_[0] : config_.photometric_huber;
   result.gate_m = gate_m_;
   result.eigen_ratio = eigen_ratio_;
+  result.weakest_info = weakest_info_;
   result.weakest = weakest_;
   result.weak_directions = weak_;
   result.weak_max = weak_max_;
@@ -229,7 +233,7 @@ TrackResult Tracker::result(std::size_t valid) const {
   else if (result.rms_m > config_.max_rms_m) result.failure = "large residual";
   // The degeneracy-aware solve does not step along the directions that make the system
   // ill-conditioned (it keeps the prediction there), so the test applies to the plain solve only.
-  else if (config_.degenerate_ratio <= 0.0 && !(result.condition < config_.max_condition))
+  else if (config_.degenerate_ratio <= 0.0 && config_.degenerate_info <= 0.0 && !(result.condition < config_.max_condition))
     result.failure = "ill-conditioned";
   else if (jump_t > config_.max_translation_m || jump_r > config_.max_rotation_deg) result.failure = "implausible jump";
   result.ok = result.failure.empty();

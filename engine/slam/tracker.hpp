@@ -81,6 +81,10 @@ struct TrackerConfig {
   // largest: the step leaves those eigen-directions alone, so the estimate keeps the prediction
   // (constant-velocity guess) along them and still solves the others. 0: off.
   double degenerate_ratio = 0.0;
+  // The same test on the information per associated pixel instead: eigenvalue / inliers below
+  // this (1/m² along a translation; the eigenvalue ratio above depends on what else the frame
+  // constrains, e.g. TUM's texture makes its largest eigenvalue large). 0: off.
+  double degenerate_info = 0.0;
   // > 0: a prior on the motion instead, κ |δ + ξ|² with κ = motion_prior × the largest eigenvalue
   // and δ the estimate's deviation from the guess (a damping toward the prediction that only
   // matters where the data's information is of κ's order or below). 0: off.
@@ -114,6 +118,7 @@ struct TrackResult {
   // smallest (t, ω), and how many directions the degeneracy-aware solve left at the prediction
   // there (TrackerConfig::degenerate_ratio; the most over the frame's iterations in weak_max).
   double eigen_ratio = 0;
+  double weakest_info = 0;  // the smallest eigenvalue / inliers (TrackerConfig::degenerate_info)
   Eigen::Matrix<double, 6, 1> weakest = Eigen::Matrix<double, 6, 1>::Zero();
   int weak_directions = 0, weak_max = 0;
 };
@@ -151,7 +156,7 @@ private:
   Eigen::Isometry3d rel_ = Eigen::Isometry3d::Identity();  // frame camera -> model camera
   Eigen::Isometry3d rel_guess_ = Eigen::Isometry3d::Identity();  // rel_ at the guess
   // The last full solve's eigen analysis (TrackResult::eigen_ratio, weakest, weak_directions).
-  double eigen_ratio_ = 0;
+  double eigen_ratio_ = 0, weakest_info_ = 0;
   Eigen::Matrix<double, 6, 1> weakest_ = Eigen::Matrix<double, 6, 1>::Zero();
   int weak_ = 0, weak_max_ = 0;
   IcpSystem last_;
@@ -175,17 +180,20 @@ TrackResult track_frame(Tracker& tracker, gpu::CommandStream& s, const Preproces
 
 // The Gauss-Newton step of the system H ξ = -b (TrackerConfig::degenerate_ratio, motion_prior):
 // with degenerate_ratio > 0 the step has no component along the eigen-directions whose eigenvalue
-// is below degenerate_ratio × the largest; with motion_prior > 0, H + κI and b + κδ (κ =
+// is below degenerate_ratio × the largest (degenerate_info > 0: or below degenerate_info × count,
+// the system's associated pixels); with motion_prior > 0, H + κI and b + κδ (κ =
 // motion_prior × the largest eigenvalue, δ the estimate's deviation from the prediction) pull it
 // toward the prediction. Non-finite when the system cannot be solved.
 struct GaussNewtonStep {
   Eigen::Matrix<double, 6, 1> xi = Eigen::Matrix<double, 6, 1>::Zero();
   int weak = 0;               // directions left out
   double eigen_ratio = 0;     // smallest / largest eigenvalue of the system solved
+  double weakest_info = 0;    // smallest eigenvalue / count
   Eigen::Matrix<double, 6, 1> weakest = Eigen::Matrix<double, 6, 1>::Zero();  // its eigenvector
 };
 GaussNewtonStep solve_step(const Eigen::Matrix<double, 6, 6>& H, const Eigen::Matrix<double, 6, 1>& b,
-                           const Eigen::Matrix<double, 6, 1>& deviation, double degenerate_ratio, double motion_prior);
+                           const Eigen::Matrix<double, 6, 1>& deviation, double degenerate_ratio, double motion_prior,
+                           double degenerate_info = 0.0, double count = 0.0);
 // δ of TrackerConfig::motion_prior: the twist (t, ω) with twist_exp(δ) · from = to.
 Eigen::Matrix<double, 6, 1> twist_between(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to);
 

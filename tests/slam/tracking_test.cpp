@@ -487,6 +487,10 @@ TEST(SolveStep, KeepsThePredictionAlongWeakDirections) {
       EXPECT_NEAR(V.col(i).dot(step.xi), expected, 1e-9 * std::max(1.0, std::abs(expected))) << ratio << " " << i;
     }
   }
+  // The per-pixel information test: eigenvalue / count below degenerate_info.
+  EXPECT_EQ(solve_step(H, b, zero, 0.0, 0.0, 1e-6, 100.0).weak, 1);
+  EXPECT_EQ(solve_step(H, b, zero, 0.0, 0.0, 1e-3, 100.0).weak, 3);
+  EXPECT_NEAR(solve_step(H, b, zero, 0.0, 0.0, 1e-3, 100.0).weakest_info, 1e-8, 1e-12);
   // The motion prior: κ = 0.01 × the largest eigenvalue toward the prediction. A deviation δ
   // along the weakest direction is taken back almost whole (the step is -δ there), along the
   // strongest hardly at all (its full data step).
@@ -545,23 +549,28 @@ TEST_F(GpuTest, DegenerateDirectionKeepsThePrediction) {
   Eigen::Isometry3d guess = a;
   guess.translation().x() = b.translation().x();  // the prediction is right along x only
   PreprocessConfig pc;
-  TrackerConfig on;
-  on.degenerate_ratio = 1e-3;
-  const auto r = track_once(ctx(), size, k, fa, fb, pc, on, a, guess);
-  ASSERT_TRUE(r.ok) << r.failure;
-  EXPECT_GE(r.weak_directions, 1) << "eigen ratio " << r.eigen_ratio;
-  EXPECT_GT(std::abs(r.weakest(0)), 0.9) << "the weakest direction is not the translation along x: " << r.weakest.transpose();
-  EXPECT_NEAR(r.pose.translation().x(), b.translation().x(), 1e-3) << "moved off the prediction along the blind direction";
-  Eigen::Vector3d off = (r.pose.translation() - b.translation());
-  off.x() = 0;
-  EXPECT_LT(off.norm(), 2e-3) << "the constrained translation was not recovered";
-  EXPECT_LT(angle_deg(b.inverse() * r.pose), 0.1) << "the rotation was not recovered";
+  TrackerConfig by_ratio, by_info;
+  by_ratio.degenerate_ratio = 1e-3;
+  by_info.degenerate_info = 0.015;
+  TrackResult r;
+  for (const TrackerConfig& on : {by_ratio, by_info}) {
+    r = track_once(ctx(), size, k, fa, fb, pc, on, a, guess);
+    ASSERT_TRUE(r.ok) << r.failure;
+    EXPECT_GE(r.weak_directions, 1) << "eigen ratio " << r.eigen_ratio << ", information " << r.weakest_info;
+    EXPECT_GT(std::abs(r.weakest(0)), 0.9) << "the weakest direction is not the translation along x: " << r.weakest.transpose();
+    EXPECT_NEAR(r.pose.translation().x(), b.translation().x(), 1e-3) << "moved off the prediction along the blind direction";
+    Eigen::Vector3d off = (r.pose.translation() - b.translation());
+    off.x() = 0;
+    EXPECT_LT(off.norm(), 2e-3) << "the constrained translation was not recovered";
+    EXPECT_LT(angle_deg(b.inverse() * r.pose), 0.1) << "the rotation was not recovered";
+  }
   // Without it the blind direction follows the noise: the same frame, the same guess, the x
   // estimate lands farther from the prediction than the degeneracy-aware one (or the frame fails
   // as ill-conditioned).
   const auto plain = track_once(ctx(), size, k, fa, fb, pc, TrackerConfig{}, a, guess);
   EXPECT_EQ(plain.weak_directions, 0);
-  EXPECT_LT(plain.eigen_ratio, on.degenerate_ratio);
+  EXPECT_LT(plain.eigen_ratio, by_ratio.degenerate_ratio);
+  EXPECT_LT(plain.weakest_info, by_info.degenerate_info);
   if (plain.ok) {
     EXPECT_GT(std::abs(plain.pose.translation().x() - b.translation().x()),
               std::abs(r.pose.translation().x() - b.translation().x()) + 1e-3)
