@@ -232,8 +232,10 @@ TrackResult Tracker::result(std::size_t valid) const {
   else if (result.inlier_ratio < config_.min_inlier_ratio) result.failure = "too few inliers";
   else if (result.rms_m > config_.max_rms_m) result.failure = "large residual";
   // The degeneracy-aware solve does not step along the directions that make the system
-  // ill-conditioned (it keeps the prediction there), so the test applies to the plain solve only.
-  else if (config_.degenerate_ratio <= 0.0 && config_.degenerate_info <= 0.0 && !(result.condition < config_.max_condition))
+  // ill-conditioned (it keeps the prediction there): it fails a frame only when no direction is
+  // left to solve; the condition test applies to the plain solve.
+  else if (config_.degenerate_ratio > 0.0 || config_.degenerate_info > 0.0 ? weak_ >= 6
+                                                                             : !(result.condition < config_.max_condition))
     result.failure = "ill-conditioned";
   else if (jump_t > config_.max_translation_m || jump_r > config_.max_rotation_deg) result.failure = "implausible jump";
   result.ok = result.failure.empty();
