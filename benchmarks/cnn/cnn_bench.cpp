@@ -140,6 +140,60 @@ BENCHMARK(BM_Conv)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// One 3×3 stride-1 layer by Winograd F(m×m, 3×3) (cnn/winograd_*: input transform, the
+// products, output transform): args = channels, height, width, m, tiles per invocation, input
+// channels (0: as the output). GFLOP/s counts the direct convolution's multiply-adds (what the
+// layer computes), so it compares with BM_Conv of the same shape.
+void BM_Winograd(benchmark::State& state) {
+  auto& ctx = context();
+  const auto ch = static_cast<std::uint32_t>(state.range(0));
+  const auto in_c = state.range(5) ? static_cast<std::uint32_t>(state.range(5)) : ch;
+  const cnn::TensorShape in{in_c, static_cast<std::uint32_t>(state.range(1)), static_cast<std::uint32_t>(state.range(2))};
+  const cnn::TensorShape out{ch, in.h, in.w};
+  cnn::Layer l;
+  l.name = "bench";
+  l.kernel = 3, l.stride = 1, l.pad = 1, l.relu = true;
+  l.inputs = {0};
+  l.weights = random_floats(std::size_t{ch} * in_c * 9, 1);
+  l.bias = random_floats(ch, 2);
+  cnn::WinogradConv conv(ctx, l, in, out,
+                         {static_cast<std::uint32_t>(state.range(3)), static_cast<std::uint32_t>(state.range(4))});
+  gpu::TypedBuffer<float> x(ctx, in.count(), "x"), y(ctx, out.count(), "y");
+  gpu::Buffer scratch(ctx, conv.scratch_bytes(), "scratch");
+  x.upload(random_floats(in.count()));
+  gpu::CommandStream s(ctx);
+  warm_up(s, [&] { conv.record(s, cnn::whole(x), cnn::whole(y), {}, cnn::whole(scratch)); });
+  gpu::DispatchProfile profile;  // ms of each of the three kernels, printed per layer
+  ctx.set_dispatch_profile(&profile);
+  for (auto _ : state) {
+    s.begin();
+    conv.record(s, cnn::whole(x), cnn::whole(y), {}, cnn::whole(scratch));
+    s.submit();
+    s.wait();
+    profile.end_frame();
+  }
+  ctx.set_dispatch_profile(nullptr);
+  for (const auto& k : profile.kernels())
+    std::fprintf(stderr, "  %-22s %3.0f dispatches %7.2f ms %6.2f GFLOP/s\n", k.kernel.c_str(), k.dispatches, k.ms,
+                 k.flops / k.ms * 1e-6);
+  const double flops = 2.0 * double(out.count()) * in_c * 9;
+  state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["dispatches"] = conv.gemm_dispatches() + 2;
+}
+// The Low-Res Net's 3×3 stride-1 shapes (stage 1/4, 1/8, 1/16), both tile sizes.
+BENCHMARK(BM_Winograd)
+    ->ArgNames({"ch", "h", "w", "m", "tiles", "in"})
+    ->Args({32, 60, 80, 2, 8, 0})
+    ->Args({32, 60, 80, 4, 8, 0})
+    ->Args({64, 30, 40, 2, 8, 0})
+    ->Args({64, 30, 40, 4, 8, 0})
+    ->Args({64, 30, 40, 4, 4, 0})
+    ->Args({128, 15, 20, 2, 8, 0})
+    ->Args({128, 15, 20, 4, 8, 0})
+    ->Args({128, 15, 20, 4, 4, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // Matrix product C[M][N] = A[M][K]·B[K][N] as a 1×1 convolution of a K-channel 1×N image
 // to M channels. args = M, N, K, pixels, channel groups, broadcast kernel (as BM_Conv).
 void BM_Matmul(benchmark::State& state) {
@@ -190,7 +244,10 @@ BENCHMARK(BM_Matmul)
 void BM_LowResNetVulkan(benchmark::State& state) {
   auto& ctx = context();
   const cnn::Model model = state.range(2) ? large_model() : network_model();
-  cnn::Network net(ctx, model, {.timed_layers = state.range(0) != 0, .half_weights = state.range(1) != 0});
+  cnn::Network net(ctx, model,
+                   {.timed_layers = state.range(0) != 0,
+                    .half_weights = state.range(1) != 0,
+                    .winograd_tile = static_cast<std::uint32_t>(state.range(3))});
   std::vector<std::uint8_t> rgb(std::size_t{320} * 240 * 3);
   std::mt19937 rng(1);
   for (auto& v : rgb) v = static_cast<std::uint8_t>(rng());
@@ -207,7 +264,7 @@ void BM_LowResNetVulkan(benchmark::State& state) {
   }
   state.counters["GFLOP/s"] = benchmark::Counter(model.flops() * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["MFLOP"] = model.flops() * 1e-6;
-  state.counters["arena_MiB"] = double(net.arena_bytes()) / (1 << 20);
+  state.counters["arena_MiB"] = double(net.arena_bytes() + net.scratch_bytes()) / (1 << 20);
   if (state.range(0) != 0) {
     std::vector<std::pair<double, std::string>> top;
     for (const auto& [name, ms] : stage_ms) top.emplace_back(ms / double(state.iterations()), name);
@@ -217,11 +274,14 @@ void BM_LowResNetVulkan(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LowResNetVulkan)
-    ->ArgNames({"per_layer_timing", "fp16_weights", "large"})
-    ->Args({0, 0, 0})
-    ->Args({0, 1, 0})
-    ->Args({1, 0, 0})
-    ->Args({0, 0, 1})
+    ->ArgNames({"per_layer_timing", "fp16_weights", "large", "winograd"})
+    ->Args({0, 0, 0, 4})
+    ->Args({0, 0, 0, 2})
+    ->Args({0, 0, 0, 0})
+    ->Args({0, 1, 0, 4})
+    ->Args({1, 0, 0, 4})
+    ->Args({1, 0, 0, 0})
+    ->Args({0, 0, 1, 4})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -14,7 +14,8 @@ semap_layer(cnn DEPENDS gpu SOURCES
   network.cpp
   onnx_model.cpp
   preprocess.cpp
-  softmax.cpp)
+  softmax.cpp
+  winograd.cpp)
 target_link_libraries(semap_cnn PRIVATE onnx_proto protobuf::libprotobuf)
 
 # The shipped model is embedded byte for byte (assembler .incbin) when it exists; CMake

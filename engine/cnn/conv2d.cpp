@@ -1,4 +1,5 @@
 #include "cnn/conv2d.hpp"
+#include "cnn/winograd.hpp"
 #include "gpu/vk_struct.hpp"
 
 #include <glm/gtc/packing.hpp>
@@ -24,6 +25,8 @@ const ConvBlocking& checked(const gpu::Context& ctx, const ConvBlocking& b) {
       throw std::invalid_argument("cnn/conv2d_broadcast: channels must be 1..4 subgroups");
     if (b.workgroup % sub) throw std::invalid_argument("cnn/conv2d_broadcast: workgroup must be whole subgroups");
   }
+  if (b.kernel == ConvKernel::winograd)
+    throw std::invalid_argument("cnn/conv2d: the Winograd blocking runs in WinogradConv, not Conv2d");
   if (b.half_weights && (b.kernel != ConvKernel::uniform || b.channels != 8))
     throw std::invalid_argument("cnn/conv2d: fp16 weights need the uniform kernel with 8 channels per invocation");
   return b;
@@ -65,6 +68,7 @@ gpu::SpecConstants conv_constants(const gpu::Context& ctx, const Layer& l, const
           .set(k.WEIGHT_VECS, b.half_weights ? in_vecs / 2 : in_vecs)  // uvec4s of 8 halves with fp16 weights
           .set(k.HALF_WEIGHTS, b.half_weights ? 1u : 0u);
     }
+    case ConvKernel::winograd: break;
   }
   throw std::invalid_argument("cnn/conv2d: unknown kernel");
 }
@@ -88,6 +92,7 @@ gpu::KernelId conv_kernel_id(ConvKernel k) {
     case ConvKernel::direct: return kernels::cnn_conv2d;
     case ConvKernel::broadcast: return kernels::cnn_conv2d_broadcast;
     case ConvKernel::uniform: return kernels::cnn_conv2d_uniform;
+    case ConvKernel::winograd: break;
   }
   throw std::invalid_argument("cnn/conv2d: unknown kernel");
 }
@@ -119,7 +124,31 @@ ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std:
   if (kernel >= 7) b.channels = std::min(24u, (out.c + 3) / 4 * 4);
   const std::size_t block_bytes = std::size_t{in_c} * kernel * kernel * b.channels * 4;
   if (block_bytes <= ctx.limits().maxUniformBufferRange) b.kernel = ConvKernel::uniform;
+  // Small layers (the 1/16 stage: 75 invocations per output-channel block): workgroups small
+  // enough that each dispatch gives every CPU thread of lavapipe work (at least 4 groups),
+  // in whole subgroups. A workgroup runs on one thread there.
+  const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
+  const std::uint32_t invocations = div_up(out.w, b.pixels) * out.h;
+  b.workgroup = std::clamp(div_up(div_up(invocations, 4), sub) * sub, sub, b.workgroup);
   return b;
+}
+
+ConvBlocking choose_blocking(const gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out,
+                             std::uint32_t winograd_tile) {
+  // Winograd where it applies and its weights fit: on lavapipe its matrix products run at the
+  // rate of the uniform-weight kernel on 2.25× (F(2×2)) or 4× (F(4×4)) fewer multiply-adds,
+  // and the two transforms cost a few percent of that (benchmarks/RESULTS.md, "Third round").
+  if (winograd_tile != 0 && winograd_applies(layer) && std::size_t{in.c} * 32 <= ctx.limits().maxUniformBufferRange) {
+    ConvBlocking b;
+    b.kernel = ConvKernel::winograd;
+    b.tile = winograd_tile;
+    b.channels = 8;
+    const std::uint32_t tiles = div_up(out.w, winograd_tile) * div_up(out.h, winograd_tile);
+    b.pixels = tiles % 8 == 0 || tiles > 64 ? 8 : 4;  // 8 tiles per invocation unless that pads a small layer
+    b.workgroup = gpu::linear_workgroup(ctx).x;
+    return b;
+  }
+  return choose_blocking(ctx, layer.kernel, layer.stride, out, in.c);
 }
 
 Conv2d::Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking)

@@ -21,8 +21,11 @@ namespace semap::cnn {
 // loads one weight and subgroupBroadcast shares it (for devices where loads dominate, such as
 // lavapipe). uniform (cnn/conv2d_uniform): as direct, but each output-channel block's weights
 // come from a uniform buffer, one dispatch per block (lavapipe gathers uniform loads as
-// vectors). Chosen per device and layer shape by choose_blocking; measured in benchmarks/cnn.
-enum class ConvKernel { direct, broadcast, uniform };
+// vectors). winograd (cnn/winograd_*, winograd.hpp): 3×3 stride-1 layers by Winograd's
+// F(m×m, 3×3), m = `tile`, `pixels` tiles per invocation of its matrix products; run by
+// WinogradConv, not Conv2d. Chosen per device and layer shape by choose_blocking; measured in
+// benchmarks/cnn.
+enum class ConvKernel { direct, broadcast, uniform, winograd };
 struct ConvBlocking {
   ConvKernel kernel = ConvKernel::direct;
   std::uint32_t pixels = 4;
@@ -32,9 +35,16 @@ struct ConvBlocking {
   // Weights stored as fp16 (uniform kernel, 8 channels): half the weight loads and bytes, at
   // the accuracy cost measured in tests/cnn and benchmarks/cnn. Activations stay fp32.
   bool half_weights = false;
+  std::uint32_t tile = 0;  // winograd: outputs per tile side (2 or 4)
 };
+// The direct kernels' blocking for a k×k convolution with the given stride.
 ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out,
                              std::uint32_t in_c);
+// A layer's kernel: Winograd F(winograd_tile × winograd_tile, 3×3) where the layer is 3×3 stride 1
+// and a chunk of its transformed weights fits a uniform buffer (winograd_tile 0: never), else
+// the direct blocking above.
+ConvBlocking choose_blocking(const gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out,
+                             std::uint32_t winograd_tile);
 // Whether the device runs cnn/conv2d_broadcast (compute subgroups with ballot operations).
 bool supports_broadcast(const gpu::Context& ctx);
 

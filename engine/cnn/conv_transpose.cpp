@@ -48,8 +48,10 @@ ConvTranspose::ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape 
 void ConvTranspose::record(gpu::CommandStream& s, TensorView in, TensorView out) const {
   check_view(in, std::size_t{params_.in_c} * params_.in_h * params_.in_w, "conv_transpose input");
   check_view(out, std::size_t{params_.out_c} * params_.out_h * params_.out_w, "conv_transpose output");
+  // x: pixel blocks of the rows of one output phase; z: the stride² phases (see the shader).
   const std::size_t blocks = div_up(div_up(params_.out_w, stride_), kTransposePixels);
-  const std::uint32_t groups = div_up(blocks * stride_ * params_.out_h, kernel_.workgroup().x);
+  const std::uint32_t groups = div_up(blocks * div_up(params_.out_h, stride_), kernel_.workgroup().x);
+  const std::uint32_t phases = stride_ * stride_;
   // Compulsory traffic: the input, the weights, the output channels written; each output
   // gathers in_c · (k / stride)² taps (2 flops each).
   const double plane = double(params_.out_h) * params_.out_w;
@@ -64,7 +66,7 @@ void ConvTranspose::record(gpu::CommandStream& s, TensorView in, TensorView out)
   if (!block_bytes_) {
     annotate(params_.out_c);
     const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_), gpu::reads(bias_), out.write()};
-    s.dispatch(kernel_, uses, &params_, sizeof(params_), {groups, params_.oc_blocks, 1});
+    s.dispatch(kernel_, uses, &params_, sizeof(params_), {groups, params_.oc_blocks, phases});
     return;
   }
   for (std::uint32_t b = 0; b < params_.oc_blocks; ++b) {
@@ -72,7 +74,7 @@ void ConvTranspose::record(gpu::CommandStream& s, TensorView in, TensorView out)
     annotate(std::min<double>(8, double(params_.out_c) - double(b) * 8));
     const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_, b * block_bytes_, block_bytes_), gpu::reads(bias_),
                                    out.write()};
-    s.dispatch(kernel_, uses, &push, sizeof(push), {groups, 1, 1});
+    s.dispatch(kernel_, uses, &push, sizeof(push), {groups, 1, phases});
   }
 }
 

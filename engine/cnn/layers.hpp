@@ -12,3 +12,4 @@
 #include "cnn/max_pool.hpp"
 #include "cnn/preprocess.hpp"
 #include "cnn/softmax.hpp"
+#include "cnn/winograd.hpp"

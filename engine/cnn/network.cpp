@@ -28,12 +28,19 @@ Network::Network(gpu::Context& ctx, Model model, NetworkOptions options)
       rgb8_(ctx, align_up(std::size_t{model_.input_shape().w} * model_.input_shape().h * 3, 4), "cnn rgb8"),
       labels_(ctx, std::size_t{model_.output_shape().w} * model_.output_shape().h, "cnn labels") {
   plan();
+  std::size_t scratch = 16;
   for (const auto& l : model_.layers) {
     const auto& in = model_.shape(l.inputs.at(0));
     const auto& out = model_.shape(l.output);
     switch (l.op) {
       case LayerOp::conv: {
-        ConvBlocking b = options_.blocking.value_or(choose_blocking(ctx, l.kernel, l.stride, out, in.c));
+        ConvBlocking b = options_.blocking.value_or(choose_blocking(ctx, l, in, out, options_.winograd_tile));
+        if (b.kernel == ConvKernel::winograd) {
+          auto& w = std::get<WinogradConv>(*drivers_.emplace_back(std::make_unique<Driver>(
+              std::in_place_type<WinogradConv>, ctx, l, in, out, WinogradBlocking{b.tile, b.pixels})));
+          scratch = std::max(scratch, w.scratch_bytes());
+          break;
+        }
         if (options_.half_weights && b.kernel == ConvKernel::uniform && b.channels == 8) b.half_weights = true;
         drivers_.push_back(std::make_unique<Driver>(std::in_place_type<Conv2d>, ctx, l, in, out, b));
         break;
@@ -54,6 +61,7 @@ Network::Network(gpu::Context& ctx, Model model, NetworkOptions options)
         break;
     }
   }
+  scratch_ = gpu::Buffer(ctx, scratch, "cnn winograd scratch");
 }
 
 // Lifetime-based placement: tensor t lives from the layer that writes it to the last layer
@@ -121,6 +129,9 @@ void Network::record(gpu::CommandStream& s) {
     const TensorView out = tensor(l.output);
     std::visit(Overloaded{
                    [&](const Conv2d& k) { k.record(s, in, out, l.inputs.size() > 1 ? tensor(l.inputs[1]) : TensorView{}); },
+                   [&](const WinogradConv& k) {
+                     k.record(s, in, out, l.inputs.size() > 1 ? tensor(l.inputs[1]) : TensorView{}, whole(scratch_));
+                   },
                    [&](const ConvTranspose& k) { k.record(s, in, out); },
                    [&](const MaxPool& k) { k.record(s, in, out); },
                    [&](const Eltwise& k) { k.record(s, in, l.inputs.size() > 1 ? tensor(l.inputs[1]) : in, out); },

@@ -20,6 +20,9 @@ struct NetworkOptions {
   std::optional<ConvBlocking> blocking{};
   // fp16 weights in every convolution that runs the uniform kernel with 8-channel blocks.
   bool half_weights = false;
+  // 3×3 stride-1 convolutions by Winograd F(m×m, 3×3) with this m (2 or 4; 0: the direct
+  // kernels everywhere); ignored where `blocking` is given. Accuracy: tests/cnn, RESULTS.md.
+  std::uint32_t winograd_tile = 4;
 };
 
 class Network {
@@ -30,6 +33,7 @@ public:
 
   const Model& model() const { return model_; }
   std::size_t arena_bytes() const { return arena_.bytes(); }
+  std::size_t scratch_bytes() const { return scratch_.bytes(); }
   // Sum of every tensor's bytes: what the arena would need without reuse.
   std::size_t unplanned_bytes() const { return unplanned_bytes_; }
 
@@ -62,7 +66,7 @@ public:
                                              float rel_tol = 1e-3f, const Model* reference = nullptr);
 
 private:
-  using Driver = std::variant<Conv2d, ConvTranspose, MaxPool, Eltwise, Softmax>;
+  using Driver = std::variant<Conv2d, WinogradConv, ConvTranspose, MaxPool, Eltwise, Softmax>;
   void plan();
 
   gpu::Context& ctx_;
@@ -71,6 +75,7 @@ private:
   std::vector<std::size_t> offsets_;
   std::size_t unplanned_bytes_ = 0;
   gpu::Buffer arena_;
+  gpu::Buffer scratch_;  // the Winograd layers' transformed tiles and products, one layer at a time
   std::vector<std::unique_ptr<Driver>> drivers_;
   Preprocess preprocess_;
   Argmax argmax_;

@@ -5,14 +5,19 @@ const uint T = (K + STRIDE - 1u) / STRIDE;  // taps per axis within one phase
 const uint SPAN = PX + T - 1u;
 
 void main() {
-  // x: blocks of PX same-phase outputs, ordered by output row, then x phase, then block.
+  // z: the output phase (row phase ry, column phase rx), one per workgroup layer, so the taps
+  // each invocation uses, and so every weight index and branch below, are the same across the
+  // workgroup (on lavapipe: one scalar load per weight instead of a gather, no divergent
+  // branches). x: blocks of PX same-phase outputs, ordered by phase row, then block.
+  const uint phase = gl_WorkGroupID.z;
+  const uint ry = phase / STRIDE;
+  const uint rx = phase - ry * STRIDE;
   const uint phase_w = (p.out_w + STRIDE - 1u) / STRIDE;
   const uint blocks = (phase_w + PX - 1u) / PX;
   const uint id = gl_GlobalInvocationID.x;
-  const uint oy = id / (STRIDE * blocks);
-  const uint rest = id - oy * STRIDE * blocks;
-  const uint rx = rest / blocks;
-  const uint m0 = (rest - rx * blocks) * PX;  // first phase column
+  const uint r = id / blocks;
+  const uint oy = ry + STRIDE * r;
+  const uint m0 = (id - r * blocks) * PX;  // first phase column
   const uint ob = OUTPUT_BLOCK;
   if (oy >= p.out_h || ob >= p.oc_blocks) return;
 
@@ -24,7 +29,7 @@ void main() {
 
   // Rows: ky = ky0 + S·t reads iy = iy0 - t. Columns: output ox = rx + S·(m0 + x) with
   // kx = kx0 + S·t reads ix = ix0 + x - t.
-  const uint ky0 = (oy + p.pad) % STRIDE;
+  const uint ky0 = (ry + p.pad) % STRIDE;  // = (oy + pad) mod STRIDE, from uniform values
   const int iy0 = int((oy + p.pad - ky0) / STRIDE);
   const uint kx0 = (rx + p.pad) % STRIDE;
   const int ix0 = int((rx + STRIDE * m0 + p.pad - kx0) / STRIDE);

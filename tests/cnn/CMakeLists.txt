@@ -5,7 +5,8 @@ semap_add_test(test_cnn
   network_test.cpp
   onnx_builder.cpp
   onnx_limits_test.cpp
-  onnx_model_test.cpp)
+  onnx_model_test.cpp
+  winograd_test.cpp)
 target_link_libraries(test_cnn PRIVATE onnx_proto protobuf::libprotobuf)
 target_compile_definitions(test_cnn PRIVATE SEMAP_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

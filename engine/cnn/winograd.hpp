@@ -1,0 +1,71 @@
+// cnn/winograd_input, cnn/winograd_gemm, cnn/winograd_output: a 3×3 stride-1 convolution
+// (+bias) (+residual) (+ReLU) by Winograd's F(m×m, 3×3), m = 2 or 4 (shaders/common/winograd.glsl):
+// 2.25× (m = 2) or 4× (m = 4) fewer multiplies than the direct kernels, for two passes over
+// transformed tiles in a scratch buffer. The filters are transformed once, here, in double
+// precision. Chosen per layer by choose_blocking (conv2d.hpp); the CPU reference runs the same
+// algorithm in the same order, so a kernel is checked against it tightly and against the direct
+// reference (conv2d_cpu) within the transform's rounding error.
+#pragma once
+
+#include "cnn/layer_support.hpp"
+#include "cnn/model.hpp"
+#include "gpu/command_stream.hpp"
+#include "gpu/shader_math.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace semap::shader {
+#include "common/winograd.glsl"
+}  // namespace semap::shader
+SEMAP_STD430_SIZE(semap::shader::WinogradParams, 64);
+
+namespace semap::cnn {
+
+struct WinogradBlocking {
+  std::uint32_t m = 2;       // outputs per tile side: 2 or 4
+  std::uint32_t tiles = 8;   // tiles per invocation of the matrix products: 4 or 8
+};
+
+// Whether a layer is a convolution Winograd F(m×m, 3×3) computes: 3×3, stride 1, padding ≤ 2.
+bool winograd_applies(const Layer& layer);
+
+class WinogradConv {
+public:
+  WinogradConv(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, WinogradBlocking blocking);
+  // Bytes of the transformed tiles and products record() keeps in its scratch view (the network
+  // shares one scratch buffer between its layers).
+  std::size_t scratch_bytes() const { return plan_.products_offset + plan_.products_bytes; }
+  void record(gpu::CommandStream& s, TensorView in, TensorView out, TensorView residual, TensorView scratch) const;
+  const WinogradBlocking& blocking() const { return blocking_; }
+  std::uint32_t gemm_dispatches() const { return plan_.gemm_dispatches; }
+
+private:
+  struct Plan {
+    shader::WinogradParams params{};
+    std::uint32_t chunks_per_range = 1;  // chunks in one uniform-buffer range
+    std::uint32_t chunks_per_dispatch = 1, gemm_dispatches = 1;
+    std::size_t chunk_bytes = 0;  // one chunk's weights in the uniform buffer, aligned
+    std::size_t tiles_bytes = 0, products_offset = 0, products_bytes = 0;
+    std::uint32_t gemm_workgroup = 64;
+  };
+  static Plan plan(const gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, WinogradBlocking b);
+
+  WinogradBlocking blocking_;
+  bool residual_;
+  Plan plan_;
+  gpu::TypedKernel<shader::WinogradParams> input_, gemm_, output_;
+  gpu::TypedBuffer<float> weights_, bias_;
+};
+
+// U = G g Gᵀ for every (output channel, input channel), as [position][out_c][in_c] (T² positions,
+// T = m + 2), computed in double precision and rounded once.
+std::vector<float> winograd_filters(std::span<const float> weights, std::uint32_t out_c, std::uint32_t in_c,
+                                    std::uint32_t m);
+
+// CPU reference: the same transforms, products and sums, in float and in the kernels' order.
+std::vector<float> winograd_conv_cpu(std::span<const float> in, TensorShape in_shape, const Layer& layer,
+                                     TensorShape out_shape, std::uint32_t m, std::span<const float> residual = {});
+
+}  // namespace semap::cnn

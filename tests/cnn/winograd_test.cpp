@@ -1,0 +1,116 @@
+// Winograd F(2×2, 3×3) and F(4×4, 3×3): the CPU reference against the direct convolution
+// (conv2d_cpu), and the three kernels against both references on random odd shapes (paddings
+// 0–2, residual, ReLU, more input channels than one uniform range of weights holds), outputs
+// and scratch poisoned.
+#include "cnn/conv2d.hpp"
+#include "cnn/winograd.hpp"
+#include "support/compare.hpp"
+#include "support/gpu_fixture.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace semap::cnn {
+namespace {
+
+using gpu::TypedBuffer;
+using test::GpuTest;
+
+struct WinoCase {
+  std::uint32_t in_c, out_c, pad, h, w;
+  bool relu, residual;
+};
+
+Layer random_conv3(const WinoCase& c, std::uint32_t seed) {
+  Layer l;
+  l.name = "wino";
+  l.kernel = 3, l.stride = 1, l.pad = c.pad, l.relu = c.relu;
+  l.inputs = c.residual ? std::vector<int>{0, 1} : std::vector<int>{0};
+  l.weights = test::random_floats(std::size_t{c.out_c} * c.in_c * 9, -0.5f, 0.5f, seed);
+  l.bias = test::random_floats(c.out_c, -0.5f, 0.5f, seed + 1);
+  return l;
+}
+
+TensorShape out_shape(const WinoCase& c) {
+  return {c.out_c, conv_out_size(c.h, 3, 1, c.pad), conv_out_size(c.w, 3, 1, c.pad)};
+}
+
+// The error of the transforms in float, relative to values of order 1 after summing over the
+// input channels: F(4×4)'s entries (up to 8 in Aᵀ, 5 in Bᵀ) cost about 30× F(2×2)'s.
+float direct_tolerance(std::uint32_t m) { return m == 4 ? 2e-4f : 1e-5f; }
+
+class WinogradTest : public GpuTest, public ::testing::WithParamInterface<WinoCase> {};
+
+TEST_P(WinogradTest, CpuReferenceMatchesDirectConvolution) {
+  const WinoCase c = GetParam();
+  const TensorShape in{c.in_c, c.h, c.w}, out = out_shape(c);
+  const Layer l = random_conv3(c, 3);
+  const auto x = test::random_floats(in.count(), -1.0f, 1.0f, 4);
+  const auto r = test::random_floats(out.count(), -1.0f, 1.0f, 5);
+  const auto res = c.residual ? std::span<const float>(r) : std::span<const float>();
+  const auto direct = conv2d_cpu(x, in, l, out, res);
+  for (std::uint32_t m : {2u, 4u}) {
+    SCOPED_TRACE(::testing::Message() << "F(" << m << "x" << m << ", 3x3)");
+    const float tol = direct_tolerance(m) * std::sqrt(float(c.in_c));
+    EXPECT_TRUE(test::all_close(winograd_conv_cpu(x, in, l, out, m, res), direct, tol, tol));
+  }
+}
+
+TEST_P(WinogradTest, KernelsMatchWinogradAndDirectReferences) {
+  const WinoCase c = GetParam();
+  const TensorShape in{c.in_c, c.h, c.w}, out = out_shape(c);
+  const Layer l = random_conv3(c, 7);
+  const auto x = test::random_floats(in.count(), -1.0f, 1.0f, 8);
+  const auto r = test::random_floats(out.count(), -1.0f, 1.0f, 9);
+  const auto res = c.residual ? std::span<const float>(r) : std::span<const float>();
+  const auto direct = conv2d_cpu(x, in, l, out, res);
+  TypedBuffer<float> xb(ctx(), x.size(), "x"), rb(ctx(), r.size(), "r"), yb(ctx(), out.count(), "y");
+  xb.upload(x);
+  rb.upload(r);
+  for (std::uint32_t m : {2u, 4u})
+    for (std::uint32_t tiles : {4u, 8u}) {
+      SCOPED_TRACE(::testing::Message() << "F(" << m << "x" << m << ", 3x3), " << tiles << " tiles per invocation");
+      WinogradConv conv(ctx(), l, in, out, {m, tiles});
+      if (c.in_c == 130 && m == 4) EXPECT_EQ(conv.gemm_dispatches(), 2u);
+      gpu::Buffer scratch(ctx(), conv.scratch_bytes(), "scratch");
+      scratch.fill_bytes(0xFF);
+      yb.poison();
+      test::run_once(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb), whole(scratch)); });
+      const auto y = yb.download();
+      // Same algorithm, same order: only the device's contraction of multiply-adds differs, so
+      // a tenth of the bound against the direct convolution (and at least 2e-5).
+      const float tol = direct_tolerance(m) * std::sqrt(float(c.in_c));
+      const float tight = std::max(2e-5f, tol / 10);
+      EXPECT_TRUE(test::all_close(y, winograd_conv_cpu(x, in, l, out, m, res), tight, tight));
+      EXPECT_TRUE(test::all_close(y, direct, tol, tol));
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, WinogradTest,
+                         ::testing::Values(WinoCase{7, 9, 1, 23, 37, true, false},
+                                           WinoCase{5, 13, 0, 9, 11, false, true},
+                                           WinoCase{6, 17, 1, 13, 40, true, true},
+                                           WinoCase{4, 8, 2, 5, 6, false, false},
+                                           WinoCase{3, 4, 1, 1, 1, true, false},
+                                           // 130 input channels: 15 chunks of weights per
+                                           // uniform range, so F(4×4)'s 36 × 4 chunks take two
+                                           // dispatches of 8 ranges, the second partial
+                                           WinoCase{130, 30, 1, 7, 9, true, true}));
+
+TEST_F(GpuTest, WinogradRefusesOtherConvolutions) {
+  Layer l = random_conv3({4, 4, 1, 8, 8, false, false}, 1);
+  l.stride = 2;
+  l.name = "stage8.conv1";
+  try {
+    WinogradConv conv(ctx(), l, {4, 8, 8}, {4, 4, 4}, {2, 8});
+    FAIL() << "a stride-2 layer was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("stage8.conv1"), std::string::npos) << e.what();
+  }
+  l.stride = 1;
+  EXPECT_THROW(WinogradConv(ctx(), l, {4, 8, 8}, {4, 8, 8}, {3, 8}), std::invalid_argument);
+  EXPECT_THROW(WinogradConv(ctx(), l, {4, 8, 8}, {4, 8, 8}, {2, 6}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace semap::cnn
