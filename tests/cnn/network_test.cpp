@@ -6,9 +6,12 @@
 #include "cnn/onnx_model.hpp"
 #include "onnx_builder.hpp"
 #include "support/compare.hpp"
+#include "support/data.hpp"
 #include "support/gpu_fixture.hpp"
 
 #include <opencv2/dnn.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -251,6 +254,46 @@ TEST_F(GpuTest, ShippedModelMatchesOpenCvDnn) {
   std::printf("shipped model: fp32 max relative error %.3g, argmax agreement %.5f; fp16 weights %.3g, %.5f\n", err,
               agree, err16, agree16);
   EXPECT_GE(agree16, 0.98);
+}
+
+// The shipped model on a real frame (TUM fr1, 640×480 brought to the network's 320×240 the way a
+// frame source does it: area resampling), through the default kernels (Winograd F(4×4, 3×3) for
+// the 3×3 stride-1 layers), F(2×2, 3×3) and the direct kernels everywhere, each against OpenCV
+// dnn on the same bytes. Random noise (the test above) gives activations of another kind.
+TEST_F(GpuTest, ShippedModelOnARealFrameMatchesOpenCvDnnWithEveryKernelChoice) {
+  SEMAP_NEEDS_DATA("tum-pairs/pair1/img_prev.png");
+  const auto path = shipped_model_path();
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shipped model at " << path << " (tools/train exports it)";
+  std::ifstream f(path, std::ios::binary);
+  const std::string onnx((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));
+  const auto image = (test::data_dir() / "tum-pairs/pair1/img_prev.png").string();
+  cv::Mat bgr = cv::imread(image, cv::IMREAD_COLOR);
+  ASSERT_FALSE(bgr.empty()) << "cannot read " << image;
+  cv::Mat small, rgb;
+  cv::resize(bgr, small, cv::Size(int(model.input_shape().w), int(model.input_shape().h)), 0, 0, cv::INTER_AREA);
+  cv::cvtColor(small, rgb, cv::COLOR_BGR2RGB);
+  ASSERT_TRUE(rgb.isContinuous());
+  const auto x = preprocess_cpu(std::span<const std::uint8_t>(rgb.data, rgb.total() * 3), model.input_shape().w,
+                                model.input_shape().h);
+  const auto ref = opencv_forward(onnx, model.tensor_names[static_cast<std::size_t>(model.input)], x, model.input_shape());
+  const auto ref_labels = argmax_cpu(ref, model.output_shape());
+  std::vector<std::uint32_t> direct_labels;
+  for (std::uint32_t tile : {0u, 2u, 4u}) {
+    SCOPED_TRACE(::testing::Message() << "winograd_tile " << tile);
+    Network net(ctx(), model, {.winograd_tile = tile});
+    const auto prob = net.run(x);
+    ASSERT_EQ(ref.size(), prob.size());
+    const auto labels = net.labels().download();
+    const double err = max_relative_error(prob, ref);
+    const double agree = argmax_agreement(labels, ref_labels);
+    std::printf("real frame, winograd_tile %u: max relative error %.3g, argmax agreement %.5f\n", tile, err, agree);
+    RecordProperty("real_frame_error_winograd" + std::to_string(tile), std::to_string(err));
+    EXPECT_LE(err, 1e-4);
+    EXPECT_GE(agree, 0.999);
+    if (tile == 0) direct_labels = labels;
+    else std::printf("  argmax identical to the direct kernels on %.5f of cells\n", argmax_agreement(labels, direct_labels));
+  }
 }
 
 }  // namespace
