@@ -142,7 +142,7 @@ BENCHMARK(BM_Conv)
 
 // One 3×3 stride-1 layer by Winograd F(m×m, 3×3) (cnn/winograd_*: input transform, the
 // products, output transform): args = channels, height, width, m, tiles per invocation, input
-// channels (0: as the output). GFLOP/s counts the direct convolution's multiply-adds (what the
+// channels (0: as the output), tiles through uniform buffers (cnn/winograd_gemm_uniform) where they fit. GFLOP/s counts the direct convolution's multiply-adds (what the
 // layer computes), so it compares with BM_Conv of the same shape.
 void BM_Winograd(benchmark::State& state) {
   auto& ctx = context();
@@ -157,7 +157,8 @@ void BM_Winograd(benchmark::State& state) {
   l.weights = random_floats(std::size_t{ch} * in_c * 9, 1);
   l.bias = random_floats(ch, 2);
   cnn::WinogradConv conv(ctx, l, in, out,
-                         {static_cast<std::uint32_t>(state.range(3)), static_cast<std::uint32_t>(state.range(4))});
+                         {static_cast<std::uint32_t>(state.range(3)), static_cast<std::uint32_t>(state.range(4)),
+                          state.range(6) != 0});
   gpu::TypedBuffer<float> x(ctx, in.count(), "x"), y(ctx, out.count(), "y");
   gpu::Buffer scratch(ctx, conv.scratch_bytes(), "scratch");
   x.upload(random_floats(in.count()));
@@ -182,15 +183,17 @@ void BM_Winograd(benchmark::State& state) {
 }
 // The Low-Res Net's 3×3 stride-1 shapes (stage 1/4, 1/8, 1/16), both tile sizes.
 BENCHMARK(BM_Winograd)
-    ->ArgNames({"ch", "h", "w", "m", "tiles", "in"})
-    ->Args({32, 60, 80, 2, 8, 0})
-    ->Args({32, 60, 80, 4, 8, 0})
-    ->Args({64, 30, 40, 2, 8, 0})
-    ->Args({64, 30, 40, 4, 8, 0})
-    ->Args({64, 30, 40, 4, 4, 0})
-    ->Args({128, 15, 20, 2, 8, 0})
-    ->Args({128, 15, 20, 4, 8, 0})
-    ->Args({128, 15, 20, 4, 4, 0})
+    ->ArgNames({"ch", "h", "w", "m", "tiles", "in", "ut"})
+    ->Args({32, 60, 80, 2, 8, 0, 1})
+    ->Args({32, 60, 80, 4, 8, 0, 0})
+    ->Args({32, 60, 80, 4, 8, 0, 1})
+    ->Args({64, 30, 40, 2, 8, 0, 1})
+    ->Args({64, 30, 40, 4, 8, 0, 0})
+    ->Args({64, 30, 40, 4, 8, 0, 1})
+    ->Args({128, 15, 20, 2, 8, 0, 1})
+    ->Args({128, 15, 20, 4, 8, 0, 0})
+    ->Args({128, 15, 20, 4, 8, 0, 1})
+    ->Args({128, 15, 20, 4, 4, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -11,6 +11,7 @@ namespace {
 
 constexpr std::uint32_t kChannels = 8;  // output channels per chunk and per invocation of the products
 constexpr std::uint32_t kRanges = 8;    // weight ranges (uniform bindings) per dispatch (RANGES in the shader)
+constexpr std::uint32_t kSlots = 6;     // positions per dispatch of cnn/winograd_gemm_uniform (SLOTS there)
 
 std::uint32_t tile_side(std::uint32_t m) { return m + 2; }
 
@@ -156,6 +157,14 @@ WinogradConv::Plan WinogradConv::plan(const gpu::Context& ctx, const Layer& laye
   pl.chunks_per_range = std::min<std::uint32_t>(chunks, static_cast<std::uint32_t>(range / pl.chunk_bytes));
   pl.chunks_per_dispatch = std::min(chunks, pl.chunks_per_range * kRanges);
   pl.gemm_dispatches = div_up(chunks, pl.chunks_per_dispatch);
+  // The uniform-tiles variant: one position's tiles and its weights each fit a uniform range,
+  // chunks packed without padding and every range offset aligned (with an aligned scratch view).
+  const std::size_t ubo_align = std::max<std::size_t>(16, ctx.limits().minUniformBufferOffsetAlignment);
+  const std::size_t slice = std::size_t{in.c} * tiles_pad * 4;
+  pl.uniform_tiles = blocking.uniform_tiles && pl.chunk_bytes == std::size_t{in.c} * 32 &&
+                     std::size_t{oc_blocks} * pl.chunk_bytes <= range && slice <= range && slice % ubo_align == 0 &&
+                     ctx.limits().maxPerStageDescriptorUniformBuffers >= 2 * kSlots;
+  if (pl.uniform_tiles) pl.gemm_dispatches = div_up(tt, kSlots);
   // Workgroups of the products: one row of tile blocks of one chunk, in whole subgroups.
   const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
   pl.gemm_workgroup = std::min(gpu::linear_workgroup(ctx).x, div_up(tiles_pad / blocking.tiles, sub) * sub);
@@ -174,11 +183,17 @@ WinogradConv::WinogradConv(gpu::Context& ctx, const Layer& layer, TensorShape in
       plan_(plan(ctx, layer, in, out, blocking)),
       input_(ctx, kernels::cnn_winograd_input, gpu::linear_workgroup(ctx),
              gpu::SpecConstants().set(kernels::cnn_winograd_input.M, blocking.m)),
-      gemm_(ctx, kernels::cnn_winograd_gemm, {plan_.gemm_workgroup, 1, 1},
-            gpu::SpecConstants()
-                .set(kernels::cnn_winograd_gemm.PX, blocking.tiles)
-                .set(kernels::cnn_winograd_gemm.WEIGHT_VECS, plan_.chunks_per_range * plan_.params.chunk_vecs)
-                .set(kernels::cnn_winograd_gemm.CHUNKS_PER_RANGE, plan_.chunks_per_range)),
+      gemm_(ctx, plan_.uniform_tiles ? gpu::KernelId(kernels::cnn_winograd_gemm_uniform) : gpu::KernelId(kernels::cnn_winograd_gemm),
+            {plan_.gemm_workgroup, 1, 1},
+            plan_.uniform_tiles
+                ? gpu::SpecConstants()
+                      .set(kernels::cnn_winograd_gemm_uniform.PX, blocking.tiles)
+                      .set(kernels::cnn_winograd_gemm_uniform.WEIGHT_VECS, plan_.params.oc_blocks * plan_.params.chunk_vecs)
+                      .set(kernels::cnn_winograd_gemm_uniform.TILE_VECS, in.c * plan_.params.tiles_pad / 4)
+                : gpu::SpecConstants()
+                      .set(kernels::cnn_winograd_gemm.PX, blocking.tiles)
+                      .set(kernels::cnn_winograd_gemm.WEIGHT_VECS, plan_.chunks_per_range * plan_.params.chunk_vecs)
+                      .set(kernels::cnn_winograd_gemm.CHUNKS_PER_RANGE, plan_.chunks_per_range)),
       output_(ctx, kernels::cnn_winograd_output, gpu::linear_workgroup(ctx),
               gpu::SpecConstants()
                   .set(kernels::cnn_winograd_output.M, blocking.m)
@@ -225,29 +240,54 @@ void WinogradConv::record(gpu::CommandStream& s, TensorView in, TensorView out, 
               .flops_known = true});
   s.dispatch(input_, {in.read(), tiles_w}, p, input_.groups_for(p.tiles_pad, p.in_c));
 
-  // 2. The products: chunks_per_dispatch chunks per dispatch, in up to kRanges uniform ranges
-  // of weights (bindings past the last range repeat it; the shader does not read them).
+  // 2. The products.
   const std::uint32_t chunks = tt * p.oc_blocks;
-  const std::size_t range = std::size_t{plan_.chunks_per_range} * plan_.chunk_bytes;
-  const std::size_t last_range = div_up(chunks, plan_.chunks_per_range) - 1;
   const double row_bytes = double(p.in_c) * p.tiles_pad * 4;  // V of one position
-  for (std::uint32_t d = 0; d < plan_.gemm_dispatches; ++d) {
-    shader::WinogradParams q = p;
-    q.chunk_base = d * plan_.chunks_per_dispatch;
-    const std::uint32_t n = std::min(plan_.chunks_per_dispatch, chunks - q.chunk_base);
-    const std::uint32_t positions = (q.chunk_base + n - 1) / p.oc_blocks - q.chunk_base / p.oc_blocks + 1;
-    s.annotate({.read_bytes = positions * row_bytes + double(n) * p.in_c * kChannels * 4,
-                .written_bytes = double(n) * kChannels * p.tiles_pad * 4,
-                .flops = 2.0 * n * kChannels * p.in_c * p.tiles_pad,
-                .flops_known = true});
-    std::array<gpu::BufferUse, kRanges + 2> uses;
-    uses[0] = tiles_r;
-    for (std::uint32_t r = 0; r < kRanges; ++r) {
-      const std::size_t index = std::min<std::size_t>(std::size_t{q.chunk_base / plan_.chunks_per_range} + r, last_range);
-      uses[1 + r] = gpu::reads(weights_, index * range, range);
+  if (plan_.uniform_tiles) {
+    // kSlots positions per dispatch, each its weights and its tiles as two uniform ranges
+    // (slots past the last position repeat it; the shader does not read them).
+    const std::size_t slice = std::size_t{p.in_c} * p.tiles_pad * 4;
+    const std::size_t weights = std::size_t{p.oc_blocks} * plan_.chunk_bytes;
+    for (std::uint32_t d = 0; d < plan_.gemm_dispatches; ++d) {
+      shader::WinogradParams q = p;
+      q.chunk_base = d * kSlots;
+      const std::uint32_t n = std::min(kSlots, tt - q.chunk_base);
+      s.annotate({.read_bytes = n * (row_bytes + double(weights)),
+                  .written_bytes = double(n) * p.out_cp * p.tiles_pad * 4,
+                  .flops = 2.0 * n * p.out_cp * p.in_c * p.tiles_pad,
+                  .flops_known = true});
+      std::array<gpu::BufferUse, 2 * kSlots + 1> uses;
+      for (std::uint32_t r = 0; r < kSlots; ++r) {
+        const std::size_t pos = std::min(q.chunk_base + r, tt - 1);
+        uses[r] = gpu::reads(weights_, pos * weights, weights);
+        uses[kSlots + r] = gpu::reads(sb, scratch.offset + pos * slice, slice);
+      }
+      uses[2 * kSlots] = prods_w;
+      s.dispatch(gemm_, uses, &q, sizeof(q), {div_up(p.tiles_pad / blocking_.tiles, gemm_.workgroup().x), n * p.oc_blocks, 1});
     }
-    uses[kRanges + 1] = prods_w;
-    s.dispatch(gemm_, uses, &q, sizeof(q), {div_up(p.tiles_pad / blocking_.tiles, gemm_.workgroup().x), n, 1});
+  } else {
+    // chunks_per_dispatch chunks per dispatch, in up to kRanges uniform ranges of weights
+    // (bindings past the last range repeat it; the shader does not read them).
+    const std::size_t range = std::size_t{plan_.chunks_per_range} * plan_.chunk_bytes;
+    const std::size_t last_range = div_up(chunks, plan_.chunks_per_range) - 1;
+    for (std::uint32_t d = 0; d < plan_.gemm_dispatches; ++d) {
+      shader::WinogradParams q = p;
+      q.chunk_base = d * plan_.chunks_per_dispatch;
+      const std::uint32_t n = std::min(plan_.chunks_per_dispatch, chunks - q.chunk_base);
+      const std::uint32_t positions = (q.chunk_base + n - 1) / p.oc_blocks - q.chunk_base / p.oc_blocks + 1;
+      s.annotate({.read_bytes = positions * row_bytes + double(n) * p.in_c * kChannels * 4,
+                  .written_bytes = double(n) * kChannels * p.tiles_pad * 4,
+                  .flops = 2.0 * n * kChannels * p.in_c * p.tiles_pad,
+                  .flops_known = true});
+      std::array<gpu::BufferUse, kRanges + 2> uses;
+      uses[0] = tiles_r;
+      for (std::uint32_t r = 0; r < kRanges; ++r) {
+        const std::size_t index = std::min<std::size_t>(std::size_t{q.chunk_base / plan_.chunks_per_range} + r, last_range);
+        uses[1 + r] = gpu::reads(weights_, index * range, range);
+      }
+      uses[kRanges + 1] = prods_w;
+      s.dispatch(gemm_, uses, &q, sizeof(q), {div_up(p.tiles_pad / blocking_.tiles, gemm_.workgroup().x), n, 1});
+    }
   }
 
   // 3. Output transform with bias, residual and ReLU: M of the real tiles once, the output written.

@@ -26,6 +26,9 @@ namespace semap::cnn {
 struct WinogradBlocking {
   std::uint32_t m = 2;       // outputs per tile side: 2 or 4
   std::uint32_t tiles = 8;   // tiles per invocation of the matrix products: 4 or 8
+  // The products read the tiles through uniform buffers (cnn/winograd_gemm_uniform) where one
+  // position's tiles and weights each fit a uniform range; false: always cnn/winograd_gemm.
+  bool uniform_tiles = true;
 };
 
 // Whether a layer is a convolution Winograd F(m×m, 3×3) computes: 3×3, stride 1, padding ≤ 2.
@@ -40,6 +43,7 @@ public:
   void record(gpu::CommandStream& s, TensorView in, TensorView out, TensorView residual, TensorView scratch) const;
   const WinogradBlocking& blocking() const { return blocking_; }
   std::uint32_t gemm_dispatches() const { return plan_.gemm_dispatches; }
+  bool uniform_tiles() const { return plan_.uniform_tiles; }  // which products kernel runs
 
 private:
   struct Plan {
@@ -49,6 +53,7 @@ private:
     std::size_t chunk_bytes = 0;  // one chunk's weights in the uniform buffer, aligned
     std::size_t tiles_bytes = 0, products_offset = 0, products_bytes = 0;
     std::uint32_t gemm_workgroup = 64;
+    bool uniform_tiles = false;  // cnn/winograd_gemm_uniform: kSlots positions per dispatch
   };
   static Plan plan(const gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, WinogradBlocking b);
 

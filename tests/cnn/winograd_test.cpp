@@ -68,10 +68,13 @@ TEST_P(WinogradTest, KernelsMatchWinogradAndDirectReferences) {
   xb.upload(x);
   rb.upload(r);
   for (std::uint32_t m : {2u, 4u})
-    for (std::uint32_t tiles : {4u, 8u}) {
-      SCOPED_TRACE(::testing::Message() << "F(" << m << "x" << m << ", 3x3), " << tiles << " tiles per invocation");
-      WinogradConv conv(ctx(), l, in, out, {m, tiles});
-      if (c.in_c == 130 && m == 4) EXPECT_EQ(conv.gemm_dispatches(), 2u);
+    for (std::uint32_t tiles : {4u, 8u})
+    for (bool uniform_tiles : {false, true}) {
+      SCOPED_TRACE(::testing::Message() << "F(" << m << "x" << m << ", 3x3), " << tiles << " tiles per invocation"
+                                        << (uniform_tiles ? ", uniform tiles" : ""));
+      WinogradConv conv(ctx(), l, in, out, {m, tiles, uniform_tiles});
+      EXPECT_EQ(conv.uniform_tiles(), uniform_tiles);  // every case's slices fit a uniform range
+      if (c.in_c == 130 && m == 4 && !uniform_tiles) EXPECT_EQ(conv.gemm_dispatches(), 2u);
       gpu::Buffer scratch(ctx(), conv.scratch_bytes(), "scratch");
       scratch.fill_bytes(0xFF);
       yb.poison();

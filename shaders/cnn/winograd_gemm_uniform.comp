@@ -1,0 +1,86 @@
+#version 450
+// Winograd F(M×M, 3×3), step 2 of 3, with the transformed tiles V also read through uniform
+// buffers (see cnn/winograd_gemm for the products and the register block). On lavapipe a
+// storage-buffer load is a loop over the SIMD lanes with a branch per lane, while a uniform load
+// at a per-lane offset is one gather: V is what every invocation loads per input channel. A
+// uniform binding holds at most maxUniformBufferRange bytes, so a dispatch does SLOTS positions ξ,
+// each with two bindings: its weights U[ξ] (all 8-channel blocks) and its tiles V[ξ] (all input
+// channels); the host uses this kernel only where both fit (and their offsets are aligned), and
+// cnn/winograd_gemm elsewhere. Workgroup row gl_WorkGroupID.y = (slot, output block): uniform,
+// so the slot switch runs one copy of the loop and the weight loads are scalar.
+#include "common/winograd.glsl"
+
+layout(local_size_x_id = 0) in;
+layout(constant_id = 3) const uint PX = 8;              // tiles per invocation: 4 or 8
+layout(constant_id = 4) const uint WEIGHT_VECS = 4096;  // vec4s of one position's weights
+layout(constant_id = 5) const uint TILE_VECS = 4096;    // vec4s of one position's tiles
+const uint SLOTS = 6u;  // positions per dispatch: 12 uniform bindings, what Vulkan guarantees per stage
+
+layout(std140, binding = 0) uniform Weights0 { vec4 w[WEIGHT_VECS]; } u0;
+layout(std140, binding = 1) uniform Weights1 { vec4 w[WEIGHT_VECS]; } u1;
+layout(std140, binding = 2) uniform Weights2 { vec4 w[WEIGHT_VECS]; } u2;
+layout(std140, binding = 3) uniform Weights3 { vec4 w[WEIGHT_VECS]; } u3;
+layout(std140, binding = 4) uniform Weights4 { vec4 w[WEIGHT_VECS]; } u4;
+layout(std140, binding = 5) uniform Weights5 { vec4 w[WEIGHT_VECS]; } u5;
+layout(std140, binding = 6) uniform Tiles0 { vec4 v[TILE_VECS]; } v0;
+layout(std140, binding = 7) uniform Tiles1 { vec4 v[TILE_VECS]; } v1;
+layout(std140, binding = 8) uniform Tiles2 { vec4 v[TILE_VECS]; } v2;
+layout(std140, binding = 9) uniform Tiles3 { vec4 v[TILE_VECS]; } v3;
+layout(std140, binding = 10) uniform Tiles4 { vec4 v[TILE_VECS]; } v4;
+layout(std140, binding = 11) uniform Tiles5 { vec4 v[TILE_VECS]; } v5;
+layout(std430, binding = 12) writeonly buffer Products { vec4 products4[]; };
+layout(push_constant) uniform Push { WinogradParams p; };  // chunk_base: the first position
+
+void main() {
+  const uint t0 = gl_GlobalInvocationID.x * PX;
+  if (t0 >= p.tiles_pad) return;
+  const uint slot = gl_WorkGroupID.y / p.oc_blocks;
+  const uint block = gl_WorkGroupID.y - slot * p.oc_blocks;
+  const uint xi = p.chunk_base + slot;
+
+  vec4 acc[PX][2];
+  for (uint x = 0u; x < PX; ++x) {
+    acc[x][0] = vec4(0.0f);
+    acc[x][1] = vec4(0.0f);
+  }
+  const uint row_vecs = p.tiles_pad / 4u;
+  const uint vi0 = t0 / 4u;
+  const uint wi0 = block * p.chunk_vecs;
+#define SEMAP_WINOGRAD_PRODUCTS(U, V)                                \
+  {                                                                  \
+    uint vi = vi0;                                                   \
+    uint wi = wi0;                                                   \
+    for (uint c = 0u; c < p.in_c; ++c, vi += row_vecs, wi += 2u) {   \
+      float t[PX];                                                   \
+      for (uint q = 0u; q < PX / 4u; ++q) {                          \
+        const vec4 a = V.v[vi + q];                                  \
+        t[4u * q] = a.x;                                             \
+        t[4u * q + 1u] = a.y;                                        \
+        t[4u * q + 2u] = a.z;                                        \
+        t[4u * q + 3u] = a.w;                                        \
+      }                                                              \
+      const vec4 w0 = U.w[wi];                                       \
+      const vec4 w1 = U.w[wi + 1u];                                  \
+      for (uint x = 0u; x < PX; ++x) {                               \
+        acc[x][0] += t[x] * w0;                                      \
+        acc[x][1] += t[x] * w1;                                      \
+      }                                                              \
+    }                                                                \
+  }
+  switch (slot) {
+    case 0u: SEMAP_WINOGRAD_PRODUCTS(u0, v0) break;
+    case 1u: SEMAP_WINOGRAD_PRODUCTS(u1, v1) break;
+    case 2u: SEMAP_WINOGRAD_PRODUCTS(u2, v2) break;
+    case 3u: SEMAP_WINOGRAD_PRODUCTS(u3, v3) break;
+    case 4u: SEMAP_WINOGRAD_PRODUCTS(u4, v4) break;
+    default: SEMAP_WINOGRAD_PRODUCTS(u5, v5) break;
+  }
+  const uint first_row = xi * p.out_cp + block * 8u;
+  for (uint j = 0u; j < 2u; ++j)
+    for (uint cc = 0u; cc < 4u; ++cc) {
+      const uint out_vec = ((first_row + j * 4u + cc) * p.tiles_pad + t0) / 4u;
+      for (uint q = 0u; q < PX / 4u; ++q)
+        products4[out_vec + q] =
+            vec4(acc[4u * q][j][cc], acc[4u * q + 1u][j][cc], acc[4u * q + 2u][j][cc], acc[4u * q + 3u][j][cc]);
+    }
+}
