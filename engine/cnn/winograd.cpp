@@ -165,6 +165,7 @@ WinogradConv::Plan WinogradConv::plan(const gpu::Context& ctx, const Layer& laye
                      std::size_t{oc_blocks} * pl.chunk_bytes <= range && slice <= range && slice % ubo_align == 0 &&
                      ctx.limits().maxPerStageDescriptorUniformBuffers >= 2 * kSlots;
   if (pl.uniform_tiles) pl.gemm_dispatches = div_up(tt, kSlots);
+  pl.uniform_align = ubo_align;
   // Workgroups of the products: one row of tile blocks of one chunk, in whole subgroups.
   const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
   pl.gemm_workgroup = std::min(gpu::linear_workgroup(ctx).x, div_up(tiles_pad / blocking.tiles, sub) * sub);
@@ -226,6 +227,10 @@ void WinogradConv::record(gpu::CommandStream& s, TensorView in, TensorView out, 
   check_view(out, out_count, "winograd output");
   if (residual_) check_view(residual, out_count, "winograd residual");
   check_view(scratch, scratch_bytes() / 4, "winograd scratch");
+  if (plan_.uniform_tiles && scratch.offset % plan_.uniform_align)
+    throw std::invalid_argument("cnn/winograd: scratch view offset " + std::to_string(scratch.offset) +
+                                " is not a multiple of the uniform-buffer offset alignment " +
+                                std::to_string(plan_.uniform_align));
   const std::uint32_t m = blocking_.m, t = tile_side(m), tt = t * t;
   gpu::Buffer& sb = *scratch.buffer;
   const gpu::BufferUse tiles_w = gpu::writes(sb, scratch.offset, plan_.tiles_bytes);

@@ -38,7 +38,8 @@ class WinogradConv {
 public:
   WinogradConv(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, WinogradBlocking blocking);
   // Bytes of the transformed tiles and products record() keeps in its scratch view (the network
-  // shares one scratch buffer between its layers).
+  // shares one scratch buffer between its layers). The view's offset must be a multiple of the
+  // device's storage and uniform offset alignments (record() says so otherwise).
   std::size_t scratch_bytes() const { return plan_.products_offset + plan_.products_bytes; }
   void record(gpu::CommandStream& s, TensorView in, TensorView out, TensorView residual, TensorView scratch) const;
   const WinogradBlocking& blocking() const { return blocking_; }
@@ -54,6 +55,7 @@ private:
     std::size_t tiles_bytes = 0, products_offset = 0, products_bytes = 0;
     std::uint32_t gemm_workgroup = 64;
     bool uniform_tiles = false;  // cnn/winograd_gemm_uniform: kSlots positions per dispatch
+    std::size_t uniform_align = 16;  // the device's minUniformBufferOffsetAlignment (at least 16)
   };
   static Plan plan(const gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, WinogradBlocking b);
 

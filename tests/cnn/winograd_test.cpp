@@ -69,24 +69,24 @@ TEST_P(WinogradTest, KernelsMatchWinogradAndDirectReferences) {
   rb.upload(r);
   for (std::uint32_t m : {2u, 4u})
     for (std::uint32_t tiles : {4u, 8u})
-    for (bool uniform_tiles : {false, true}) {
-      SCOPED_TRACE(::testing::Message() << "F(" << m << "x" << m << ", 3x3), " << tiles << " tiles per invocation"
-                                        << (uniform_tiles ? ", uniform tiles" : ""));
-      WinogradConv conv(ctx(), l, in, out, {m, tiles, uniform_tiles});
-      EXPECT_EQ(conv.uniform_tiles(), uniform_tiles);  // every case's slices fit a uniform range
-      if (c.in_c == 130 && m == 4 && !uniform_tiles) EXPECT_EQ(conv.gemm_dispatches(), 2u);
-      gpu::Buffer scratch(ctx(), conv.scratch_bytes(), "scratch");
-      scratch.fill_bytes(0xFF);
-      yb.poison();
-      test::run_once(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb), whole(scratch)); });
-      const auto y = yb.download();
-      // Same algorithm, same order: only the device's contraction of multiply-adds differs, so
-      // a tenth of the bound against the direct convolution (and at least 2e-5).
-      const float tol = direct_tolerance(m) * std::sqrt(float(c.in_c));
-      const float tight = std::max(2e-5f, tol / 10);
-      EXPECT_TRUE(test::all_close(y, winograd_conv_cpu(x, in, l, out, m, res), tight, tight));
-      EXPECT_TRUE(test::all_close(y, direct, tol, tol));
-    }
+      for (bool uniform_tiles : {false, true}) {
+        SCOPED_TRACE(::testing::Message() << "F(" << m << "x" << m << ", 3x3), " << tiles << " tiles per invocation"
+                                          << (uniform_tiles ? ", uniform tiles" : ""));
+        WinogradConv conv(ctx(), l, in, out, {m, tiles, uniform_tiles});
+        EXPECT_EQ(conv.uniform_tiles(), uniform_tiles);  // every case's slices fit a uniform range
+        if (c.in_c == 130 && m == 4 && !uniform_tiles) EXPECT_EQ(conv.gemm_dispatches(), 2u);
+        gpu::Buffer scratch(ctx(), conv.scratch_bytes(), "scratch");
+        scratch.fill_bytes(0xFF);
+        yb.poison();
+        test::run_once(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb), whole(scratch)); });
+        const auto y = yb.download();
+        // Same algorithm, same order: only the device's contraction of multiply-adds differs, so
+        // a tenth of the bound against the direct convolution (and at least 2e-5).
+        const float tol = direct_tolerance(m) * std::sqrt(float(c.in_c));
+        const float tight = std::max(2e-5f, tol / 10);
+        EXPECT_TRUE(test::all_close(y, winograd_conv_cpu(x, in, l, out, m, res), tight, tight));
+        EXPECT_TRUE(test::all_close(y, direct, tol, tol));
+      }
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, WinogradTest,
