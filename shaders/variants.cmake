@@ -7,3 +7,6 @@ semap_add_kernel(NAME slam/surfel_resolve_packed SOURCE ${CMAKE_CURRENT_SOURCE_D
 # slam/surfel_splat64 that also marks the fusion's index-map occupancy (one pass instead of
 # slam/index_occupancy over the finished map).
 semap_add_kernel(NAME slam/surfel_splat64_occupancy SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_splat64.comp DEFINES OCCUPANCY=1)
+
+# gpu/copy reading its source through a uniform texel buffer (engine/gpu's texel bindings).
+semap_add_kernel(NAME gpu/copy_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/gpu/copy.comp DEFINES TEXELS=1)

@@ -97,21 +97,29 @@ struct CopyPush {
 
 constexpr std::size_t kCopyBytes = 64u << 20;
 
-// Bytes processed = bytes copied (each is read once and written once).
+// Bytes processed = bytes copied (each is read once and written once). Arg 1: the source read
+// through a uniform texel buffer (gpu/copy_texels) instead of a storage buffer.
 void BM_CopyCompute(benchmark::State& state) {
   auto& ctx = context();
+  const bool texels = state.range(0) != 0;
   gpu::Buffer a(ctx, kCopyBytes, "a"), b(ctx, kCopyBytes, "b");
   a.fill_bytes(1);
-  gpu::TypedKernel<CopyPush> copy(ctx, kernels::gpu_copy, gpu::linear_workgroup(ctx));
+  gpu::TypedKernel<CopyPush> copy(ctx, texels ? gpu::KernelId(kernels::gpu_copy_texels) : gpu::KernelId(kernels::gpu_copy),
+                                  gpu::linear_workgroup(ctx));
   const auto n = static_cast<std::uint32_t>(kCopyBytes / 16);
+  if (texels && n > ctx.limits().maxTexelBufferElements) {
+    state.SkipWithError("the device's texel buffers hold fewer than 4M texels");
+    return;
+  }
   // Rows of 4096 groups (gpu/copy's 2-D grid): the count exceeds maxComputeWorkGroupCount[0].
   const std::uint32_t per_row = 4096 * copy.workgroup().x;
   const gpu::Groups groups{4096, (n + per_row - 1) / per_row, 1};
+  const gpu::BufferUse source = texels ? gpu::reads_texels(a, VK_FORMAT_R32G32B32A32_UINT) : gpu::reads(a);
   gpu::CommandStream s(ctx);
-  run_timed(state, s, [&](auto& st) { st.dispatch(copy, {gpu::reads(a), gpu::writes(b)}, CopyPush{n}, groups); });
+  run_timed(state, s, [&](auto& st) { st.dispatch(copy, {source, gpu::writes(b)}, CopyPush{n}, groups); });
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * kCopyBytes));
 }
-BENCHMARK(BM_CopyCompute)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CopyCompute)->ArgName("texels")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_CopyTransfer(benchmark::State& state) {
   auto& ctx = context();

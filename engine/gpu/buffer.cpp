@@ -13,7 +13,8 @@ Buffer::Buffer(Context& ctx, std::size_t bytes, std::string name, MemoryUse use)
   if (bytes == 0) throw std::invalid_argument("buffer '" + name_ + "': size 0");
   auto info = vk_struct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
   info.size = bytes;
-  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT |
+               VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
                VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
   const auto& families = ctx.queue_families();
   if (families.size() > 1) {
@@ -78,6 +79,7 @@ Buffer& Buffer::operator=(Buffer&& other) noexcept {
     mapped_ = std::exchange(other.mapped_, nullptr);
     coherent_ = other.coherent_;
     name_ = std::move(other.name_);
+    views_ = std::exchange(other.views_, {});
   }
   return *this;
 }
@@ -86,6 +88,8 @@ Buffer::~Buffer() { release(); }
 
 void Buffer::release() {
   if (!ctx_) return;
+  for (const TexelView& v : views_) vkDestroyBufferView(ctx_->device(), v.view, nullptr);
+  views_.clear();
   if (buffer_) vkDestroyBuffer(ctx_->device(), buffer_, nullptr);
   if (memory_) {
     vkFreeMemory(ctx_->device(), memory_, nullptr);  // unmaps implicitly
@@ -95,6 +99,21 @@ void Buffer::release() {
   memory_ = VK_NULL_HANDLE;
   mapped_ = nullptr;
   ctx_ = nullptr;
+}
+
+VkBufferView Buffer::texel_view(VkFormat format, std::size_t offset, std::size_t bytes) const {
+  for (const TexelView& v : views_)
+    if (v.format == format && v.offset == offset && v.bytes == bytes) return v.view;
+  check_range(offset, bytes, "texel view");
+  auto info = vk_struct<VkBufferViewCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO);
+  info.buffer = buffer_;
+  info.format = format;
+  info.offset = offset;
+  info.range = bytes;
+  VkBufferView view = VK_NULL_HANDLE;
+  SEMAP_VK(vkCreateBufferView(ctx_->device(), &info, nullptr, &view));
+  views_.push_back({format, offset, bytes, view});
+  return view;
 }
 
 void Buffer::check_range(std::size_t offset, std::size_t bytes, const char* what) const {

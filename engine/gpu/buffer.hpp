@@ -45,7 +45,17 @@ public:
 
   void check_range(std::size_t offset, std::size_t bytes, const char* what) const;
 
+  // A view of bytes [offset, offset + bytes) as texels of `format`, for uniform texel buffer
+  // bindings; made on first use and kept until the buffer goes (views are cheap, but not free
+  // to make per dispatch). The caller checks the device's texel limits.
+  VkBufferView texel_view(VkFormat format, std::size_t offset, std::size_t bytes) const;
+
 private:
+  struct TexelView {
+    VkFormat format;
+    std::size_t offset, bytes;
+    VkBufferView view;
+  };
   void release();
   void staged_copy(std::size_t offset, std::size_t bytes, bool to_device, void* host) const;
 
@@ -57,6 +67,7 @@ private:
   void* mapped_ = nullptr;
   bool coherent_ = true;
   std::string name_;
+  mutable std::vector<TexelView> views_;
 };
 
 // A buffer of `count` elements of a trivially copyable T (laid out as the shader's std430 array).

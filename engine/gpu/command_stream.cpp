@@ -16,6 +16,25 @@ constexpr VkAccessFlags kAll = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRIT
                                VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT |
                                VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_UNIFORM_READ_BIT;
 
+
+// Bytes per texel of the formats texel buffer bindings use.
+std::size_t texel_bytes(VkFormat format, const std::string& kernel, std::size_t binding) {
+  switch (format) {
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+    case VK_FORMAT_R32G32B32A32_UINT:
+    case VK_FORMAT_R32G32B32A32_SINT: return 16;
+    case VK_FORMAT_R32G32_SFLOAT:
+    case VK_FORMAT_R32G32_UINT: return 8;
+    case VK_FORMAT_R32_SFLOAT:
+    case VK_FORMAT_R32_UINT:
+    case VK_FORMAT_R32_SINT:
+    case VK_FORMAT_R8G8B8A8_UNORM:
+    case VK_FORMAT_R8G8B8A8_UINT: return 4;
+    default:
+      throw std::invalid_argument("kernel '" + kernel + "': binding " + std::to_string(binding) +
+                                  ": texel format " + std::to_string(int(format)) + " is not one semap binds");
+  }
+}
 }  // namespace
 
 CommandStream::CommandStream(Context& ctx, std::size_t queue, std::uint32_t max_stages)
@@ -133,17 +152,31 @@ void CommandStream::record_dispatch(const Kernel& kernel, std::span<const Buffer
                                 std::to_string(push_bytes));
 
   std::vector<VkDescriptorBufferInfo> infos(buffers.size());
+  std::vector<VkBufferView> views(buffers.size(), VK_NULL_HANDLE);
   std::vector<VkWriteDescriptorSet> writes(buffers.size());
   for (std::size_t i = 0; i < buffers.size(); ++i) {
     const auto& u = buffers[i];
     if (!u.buffer || !*u.buffer)
       throw std::invalid_argument("kernel '" + kernel.name() + "': binding " + std::to_string(i) + " is empty");
     const bool uniform = kernel.uniform_binding(static_cast<std::uint32_t>(i));
-    const std::size_t max_range =
-        uniform ? ctx_.limits().maxUniformBufferRange : ctx_.limits().maxStorageBufferRange;
-    const std::size_t alignment =
-        uniform ? ctx_.limits().minUniformBufferOffsetAlignment : ctx_.limits().minStorageBufferOffsetAlignment;
+    const bool texel = kernel.texel_binding(static_cast<std::uint32_t>(i));
+    if (texel != (u.texel_format != VK_FORMAT_UNDEFINED))
+      throw std::invalid_argument("kernel '" + kernel.name() + "': binding " + std::to_string(i) + " ('" +
+                                  u.buffer->name() + "') " +
+                                  (texel ? "is a texel buffer: bind it with gpu::reads_texels and a format"
+                                         : "is not a texel buffer, but a texel format was given"));
+    const std::size_t texel_size = texel ? texel_bytes(u.texel_format, kernel.name(), i) : 0;
+    const std::size_t max_range = texel     ? std::size_t{ctx_.limits().maxTexelBufferElements} * texel_size
+                                  : uniform ? ctx_.limits().maxUniformBufferRange
+                                            : ctx_.limits().maxStorageBufferRange;
+    const std::size_t alignment = texel     ? ctx_.limits().minTexelBufferOffsetAlignment
+                                  : uniform ? ctx_.limits().minUniformBufferOffsetAlignment
+                                            : ctx_.limits().minStorageBufferOffsetAlignment;
     const std::size_t bytes = u.bytes ? u.bytes : u.buffer->bytes() - std::min(u.offset, u.buffer->bytes());
+    if (texel && bytes % texel_size != 0)
+      throw std::invalid_argument("kernel '" + kernel.name() + "': binding " + std::to_string(i) + " ('" +
+                                  u.buffer->name() + "') spans " + std::to_string(bytes) +
+                                  " bytes, not whole texels of " + std::to_string(texel_size));
     u.buffer->check_range(u.offset, bytes, ("binding " + std::to_string(i) + " of '" + kernel.name() + "'").c_str());
     if (bytes > max_range)
       throw std::invalid_argument("kernel '" + kernel.name() + "': binding " + std::to_string(i) + " ('" +
@@ -156,8 +189,14 @@ void CommandStream::record_dispatch(const Kernel& kernel, std::span<const Buffer
     writes[i] = vk_struct<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
     writes[i].dstBinding = static_cast<std::uint32_t>(i);
     writes[i].descriptorCount = 1;
-    writes[i].descriptorType = uniform ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    writes[i].pBufferInfo = &infos[i];
+    if (texel) {
+      views[i] = u.buffer->texel_view(u.texel_format, u.offset, bytes);
+      writes[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+      writes[i].pTexelBufferView = &views[i];
+    } else {
+      writes[i].descriptorType = uniform ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      writes[i].pBufferInfo = &infos[i];
+    }
   }
   if (indirect) {
     std::vector<BufferUse> all(buffers.begin(), buffers.end());

@@ -28,10 +28,16 @@ struct BufferUse {
   Access access = Access::read;
   std::size_t offset = 0;
   std::size_t bytes = 0;  // 0: from offset to the end
+  VkFormat texel_format = VK_FORMAT_UNDEFINED;  // for a texel buffer binding: the view's format
 };
 
 inline BufferUse reads(const Buffer& b, std::size_t offset = 0, std::size_t bytes = 0) {
   return {&b, Access::read, offset, bytes};
+}
+// Read through a uniform texel buffer binding (`samplerBuffer`), as texels of `format`
+// (VK_FORMAT_R32G32B32A32_SFLOAT for vec4 data, VK_FORMAT_R32_UINT for words, ...).
+inline BufferUse reads_texels(const Buffer& b, VkFormat format, std::size_t offset = 0, std::size_t bytes = 0) {
+  return {&b, Access::read, offset, bytes, format};
 }
 inline BufferUse writes(Buffer& b, std::size_t offset = 0, std::size_t bytes = 0) {
   return {&b, Access::write, offset, bytes};

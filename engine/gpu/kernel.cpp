@@ -21,6 +21,11 @@ constexpr std::uint32_t kDecorationBinding = 33;
 constexpr std::uint32_t kDecorationDescriptorSet = 34;
 constexpr std::uint32_t kStorageClassPushConstant = 9;
 constexpr std::uint32_t kStorageClassUniform = 2;  // a uniform block (storage buffers are class 12)
+constexpr std::uint32_t kStorageClassUniformConstant = 0;  // images, samplers, texel buffers
+constexpr std::uint32_t kOpTypeImage = 25;
+constexpr std::uint32_t kOpTypeSampledImage = 27;
+constexpr std::uint32_t kOpTypePointer = 32;
+constexpr std::uint32_t kDimBuffer = 5;
 
 }  // namespace
 
@@ -31,6 +36,8 @@ KernelInterface reflect(std::span<const std::uint32_t> spirv, std::string_view n
   std::map<std::uint32_t, std::uint32_t> binding_of;  // variable id -> binding
   std::set<std::uint32_t> bindings;
   std::set<std::uint32_t> uniform_vars;
+  // Texel buffers: variables of class UniformConstant whose pointee is a sampled buffer image.
+  std::set<std::uint32_t> buffer_images, sampled_buffer_images, texel_pointers, texel_vars, image_vars;
   for (std::size_t i = 5; i < spirv.size();) {
     const std::uint32_t count = spirv[i] >> 16, op = spirv[i] & 0xFFFF;
     if (count == 0 || i + count > spirv.size())
@@ -48,14 +55,32 @@ KernelInterface reflect(std::span<const std::uint32_t> spirv, std::string_view n
     if (op == kOpVariable && count >= 4 && spirv[i + 3] == kStorageClassPushConstant)
       out.has_push_constants = true;
     if (op == kOpVariable && count >= 4 && spirv[i + 3] == kStorageClassUniform) uniform_vars.insert(spirv[i + 2]);
+    // OpTypeImage: result, sampled type, Dim, Depth, Arrayed, MS, Sampled (1: used with a sampler).
+    if (op == kOpTypeImage && count >= 9 && spirv[i + 3] == kDimBuffer && spirv[i + 7] == 1)
+      buffer_images.insert(spirv[i + 1]);
+    if (op == kOpTypeSampledImage && count >= 3 && buffer_images.count(spirv[i + 2]))
+      sampled_buffer_images.insert(spirv[i + 1]);
+    if (op == kOpTypePointer && count >= 4 && spirv[i + 2] == kStorageClassUniformConstant &&
+        sampled_buffer_images.count(spirv[i + 3]))
+      texel_pointers.insert(spirv[i + 1]);
+    if (op == kOpVariable && count >= 4 && spirv[i + 3] == kStorageClassUniformConstant) {
+      if (texel_pointers.count(spirv[i + 1])) texel_vars.insert(spirv[i + 2]);
+      else image_vars.insert(spirv[i + 2]);
+    }
     i += count;
   }
   out.bindings = static_cast<std::uint32_t>(bindings.size());
   if (!bindings.empty() && *bindings.rbegin() != out.bindings - 1)
     throw std::runtime_error("kernel '" + std::string(name) + "': bindings must be 0..n-1");
   out.uniform.assign(out.bindings, false);
-  for (const auto& [var, binding] : binding_of)
+  out.texel.assign(out.bindings, false);
+  for (const auto& [var, binding] : binding_of) {
     if (uniform_vars.count(var)) out.uniform[binding] = true;
+    if (texel_vars.count(var)) out.texel[binding] = true;
+    if (image_vars.count(var))
+      throw std::runtime_error("kernel '" + std::string(name) + "': binding " + std::to_string(binding) +
+                               " is an image or sampler other than a sampled texel buffer");
+  }
   return out;
 }
 
@@ -102,8 +127,9 @@ Kernel::Kernel(Context& ctx, KernelId kernel, std::uint32_t push_bytes, Workgrou
   std::vector<VkDescriptorSetLayoutBinding> bindings(interface_.bindings);
   for (std::uint32_t b = 0; b < interface_.bindings; ++b) {
     bindings[b].binding = b;
-    bindings[b].descriptorType =
-        uniform_binding(b) ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    bindings[b].descriptorType = texel_binding(b)     ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
+                                 : uniform_binding(b) ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
+                                                      : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     bindings[b].descriptorCount = 1;
     bindings[b].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
   }

@@ -55,6 +55,7 @@ struct KernelInterface {
   bool has_push_constants = false;
   std::vector<std::uint32_t> spec_ids;
   std::vector<bool> uniform;  // per binding: a uniform buffer (else a storage buffer)
+  std::vector<bool> texel;    // per binding: a uniform texel buffer (`samplerBuffer` / `usamplerBuffer`)
 };
 KernelInterface reflect(std::span<const std::uint32_t> spirv, std::string_view name);
 
@@ -67,6 +68,10 @@ public:
   std::uint32_t bindings() const { return interface_.bindings; }
   // Binding b is a uniform buffer (`uniform` block in GLSL) rather than a storage buffer.
   bool uniform_binding(std::uint32_t b) const { return b < interface_.uniform.size() && interface_.uniform[b]; }
+  // Binding b is a uniform texel buffer (`samplerBuffer` in GLSL): bound through a buffer view
+  // whose format the dispatch names (gpu::reads_texels). On llvmpipe its fetches gather, where a
+  // storage-buffer load loops over the SIMD lanes (benchmarks/gpu/texel_gather_probe).
+  bool texel_binding(std::uint32_t b) const { return b < interface_.texel.size() && interface_.texel[b]; }
   std::uint32_t push_bytes() const { return push_bytes_; }
   const Workgroup& workgroup() const { return workgroup_; }
   VkPipeline pipeline() const { return pipeline_.get(); }

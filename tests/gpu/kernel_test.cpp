@@ -5,6 +5,8 @@
 
 #include <gmock/gmock.h>
 
+#include <random>
+
 namespace semap::gpu {
 namespace {
 
@@ -94,6 +96,62 @@ TEST_F(GpuTest, DispatchChecksBindingCountAndRange) {
   EXPECT_THROW(s.dispatch(copy, {reads(a)}, CopyPush{16}, {1, 1, 1}), std::invalid_argument);
   EXPECT_THROW(s.dispatch(copy, {reads(a), writes(b, 0, 1024)}, CopyPush{16}, {1, 1, 1}), std::out_of_range);
   s.dispatch(copy, {reads(a), writes(b)}, CopyPush{16}, {1, 1, 1});
+  s.submit();
+  s.wait();
+}
+
+// A uniform texel buffer binding: reflected as one, bound through a view of the named format
+// at an offset, read exactly (every word of a poisoned output written), and refused by name
+// when bound without a format or given a format where the kernel has a storage buffer.
+TEST_F(GpuTest, TexelBufferBindingReadsThroughAView) {
+  const auto iface = reflect(embedded::spirv("gpu/copy_texels"), "gpu/copy_texels");
+  ASSERT_EQ(iface.bindings, 2u);
+  EXPECT_TRUE(iface.texel[0]);
+  EXPECT_FALSE(iface.texel[1]);
+  EXPECT_FALSE(reflect(embedded::spirv("gpu/copy"), "gpu/copy").texel[0]);
+
+  TypedKernel<CopyPush> copy(ctx(), kernels::gpu_copy_texels, linear_workgroup(ctx()));
+  TypedKernel<CopyPush> plain(ctx(), kernels::gpu_copy, linear_workgroup(ctx()));
+  ASSERT_TRUE(copy.texel_binding(0));
+  const std::size_t align = std::max<std::size_t>(16, ctx().limits().minTexelBufferOffsetAlignment);
+  const std::size_t offset_words = align / 4, count = 1000;  // uvec4s copied
+  std::vector<std::uint32_t> data(offset_words + count * 4 + 8);
+  std::mt19937 rng(5);
+  for (auto& w : data) w = static_cast<std::uint32_t>(rng());
+  TypedBuffer<std::uint32_t> src(ctx(), data.size(), "texel source"), dst(ctx(), count * 4 + 4, "texel copy");
+  src.upload(data);
+  dst.raw().fill_bytes(0xA5);
+  const auto groups = copy.groups_for(count);
+  for (int round = 0; round < 2; ++round) {  // the second dispatch reuses the buffer's view
+    CommandStream s(ctx());
+    s.begin();
+    s.dispatch(copy, {reads_texels(src, VK_FORMAT_R32G32B32A32_UINT, offset_words * 4, count * 16), writes(dst)},
+               CopyPush{std::uint32_t(count)}, groups);
+    s.submit();
+    s.wait();
+  }
+  const auto got = dst.download();
+  for (std::size_t i = 0; i < count * 4; ++i) ASSERT_EQ(got[i], data[offset_words + i]) << "word " << i;
+  for (std::size_t i = count * 4; i < got.size(); ++i) EXPECT_EQ(got[i], 0xA5A5A5A5u) << "word " << i << " past the copy";
+
+  CommandStream s(ctx());
+  s.begin();
+  auto message = [](auto&& f) -> std::string {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(message([&] { s.dispatch(copy, {reads(src), writes(dst)}, CopyPush{16}, {1, 1, 1}); })
+                .find("is a texel buffer"), std::string::npos);
+  EXPECT_NE(message([&] {
+              s.dispatch(plain, {reads_texels(src, VK_FORMAT_R32G32B32A32_UINT), writes(dst)}, CopyPush{16}, {1, 1, 1});
+            }).find("not a texel buffer"), std::string::npos);
+  EXPECT_NE(message([&] {
+              s.dispatch(copy, {reads_texels(src, VK_FORMAT_R32G32B32A32_UINT, 0, 20), writes(dst)}, CopyPush{1}, {1, 1, 1});
+            }).find("not whole texels"), std::string::npos);
   s.submit();
   s.wait();
 }
