@@ -298,6 +298,26 @@ cv::Mat decode_checked(std::span<const std::uint8_t> bytes, const std::string& w
       throw IoError(what + ": " + kind + " image declares " + std::to_string(w) + "x" + std::to_string(h) +
                     " pixels; each side must be in [1, " + std::to_string(kMaxImageSide) + "]");
   }
+  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6') {
+    // A PNM header is text: width and height after the magic, between whitespace and # comments.
+    // OpenCV's own cap (2^30 pixels) lets a 22-byte file declare 3114x222222 16-bit pixels and
+    // allocate 4 GB (found by tests/fuzz/fuzz_image), so the sides are checked first.
+    std::size_t at = 2;
+    std::uint64_t side[2] = {0, 0};
+    for (std::uint64_t& v : side) {
+      while (at < bytes.size() && (bytes[at] == '#' || bytes[at] == ' ' || (bytes[at] >= '\t' && bytes[at] <= '\r'))) {
+        if (bytes[at] == '#')
+          while (at < bytes.size() && bytes[at] != '\n') ++at;
+        else
+          ++at;
+      }
+      for (; at < bytes.size() && bytes[at] >= '0' && bytes[at] <= '9'; ++at)
+        if (v < 100'000'000'000u) v = v * 10 + (bytes[at] - '0');  // exact up to 12 digits, no overflow
+    }
+    if (side[0] > std::uint64_t(kMaxImageSide) || side[1] > std::uint64_t(kMaxImageSide))
+      throw IoError(what + ": " + kind + " image declares " + std::to_string(side[0]) + "x" + std::to_string(side[1]) +
+                    " pixels; each side must be in [1, " + std::to_string(kMaxImageSide) + "]");
+  }
   cv::Mat img;
   if (!bytes.empty()) {
     try {

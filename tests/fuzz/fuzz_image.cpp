@@ -7,11 +7,8 @@
 #include <cstdlib>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  // OpenCV's own cap on decoded pixels, at 2048² here (semap's limit, 16384², is tested by
-  // tests/io/parsers_test.cpp): a header that declares a large image would otherwise make every
-  // run allocate hundreds of MB, and the fuzzer would try a few inputs a second.
-  static const int once = setenv("OPENCV_IO_MAX_IMAGE_PIXELS", "4194304", 0);
-  (void)once;
+  // OpenCV's own cap on decoded pixels is set to 2048² by tests/fuzz/run_fuzz.cmake (it is read
+  // when OpenCV loads, before this runs); semap's limit, 16384², is tested by tests/io.
   const std::span<const std::uint8_t> bytes(data, size);
   using semap::io::IoError;
   try {

@@ -9,7 +9,9 @@ file(MAKE_DIRECTORY ${WORK}/corpus ${WORK}/artifacts)
 file(GLOB seeds ${SEEDS}/*)
 list(FILTER seeds EXCLUDE REGEX "README\\.md$")
 file(COPY ${seeds} DESTINATION ${WORK}/corpus)
-execute_process(COMMAND ${TARGET} -max_total_time=${SECONDS} -print_final_stats=1 -timeout=10 -rss_limit_mb=2048
+# OpenCV reads OPENCV_IO_MAX_IMAGE_PIXELS once, when it is loaded: a target cannot set it for
+# itself (fuzz_image tried), so the driver does: 2048² decoded pixels at most while fuzzing.
+execute_process(COMMAND ${CMAKE_COMMAND} -E env OPENCV_IO_MAX_IMAGE_PIXELS=4194304 ${TARGET} -max_total_time=${SECONDS} -print_final_stats=1 -timeout=10 -rss_limit_mb=2048
                         -max_len=${MAX_LEN} -artifact_prefix=${WORK}/artifacts/ ${WORK}/corpus
                 RESULT_VARIABLE rc ERROR_VARIABLE log OUTPUT_VARIABLE out)
 string(REGEX MATCH "stat::number_of_executed_units: *[0-9]+" runs "${log}")

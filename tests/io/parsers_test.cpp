@@ -168,6 +168,14 @@ TEST(Images, DeclaredSizesBeyondTheLimitAreRefusedBeforeDecoding) {
   huge[16] = 0x7f, huge[17] = huge[18] = huge[19] = 0xff;
   EXPECT_THAT(error_of([&] { decode_rgb(huge, "a.png (frame 3)"); }),
               AllOf(HasSubstr("a.png (frame 3)"), HasSubstr("2147483647x4"), HasSubstr("[1, 16384]")));
+  // A PNM header declares its sides in text: 3114x222222 16-bit RGB would be 4 GB, under OpenCV's
+  // own pixel cap (found by fuzz_image); comments between the fields are skipped.
+  const std::string ppm = "P6\n# made by hand\n3114\n222222\n65535\n";
+  EXPECT_THAT(error_of([&] { decode_rgb(std::vector<std::uint8_t>(ppm.begin(), ppm.end()), "c.ppm"); }),
+              AllOf(HasSubstr("c.ppm"), HasSubstr("3114x222222"), HasSubstr("[1, 16384]")));
+  std::vector<std::uint8_t> small;
+  ASSERT_TRUE(cv::imencode(".ppm", cv::Mat(3, 5, CV_8UC3, cv::Scalar(9, 8, 7)), small));
+  EXPECT_EQ(decode_rgb(small, "s.ppm").size(), cv::Size(5, 3));
   EXPECT_THAT(error_of([&] { decode_labels(std::vector<std::uint8_t>(png.begin(), png.begin() + 20), "l.png"); }),
               HasSubstr("truncated PNG header"));
   EXPECT_THAT(error_of([&] { decode_depth_u16({}, "d.png"); }), HasSubstr("cannot decode depth image"));
