@@ -273,11 +273,13 @@ std::vector<std::uint8_t> read_image_bytes(const std::filesystem::path& file, co
 // re-encoded TUM colour), PNM (NYU dumps) and BMP. Anything else never reaches cv::imdecode: it
 // would try every decoder OpenCV was built with, and some (the DICOM reader) abort the process on
 // malformed input (found by tests/fuzz/fuzz_image).
+bool pnm_magic(std::span<const std::uint8_t> b) { return b.size() >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6'; }
+
 bool readable_format(std::span<const std::uint8_t> b) {
   static constexpr std::uint8_t png[4] = {0x89, 'P', 'N', 'G'};
   if (b.size() >= 4 && std::equal(png, png + 4, b.begin())) return true;
   if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return true;  // JPEG
-  if (b.size() >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6') return true;      // PBM / PGM / PPM
+  if (pnm_magic(b)) return true;                                                      // PBM / PGM / PPM
   return b.size() >= 2 && b[0] == 'B' && b[1] == 'M';                                 // BMP
 }
 
@@ -286,6 +288,14 @@ bool readable_format(std::span<const std::uint8_t> b) {
 cv::Mat decode_checked(std::span<const std::uint8_t> bytes, const std::string& what, const char* kind) {
   if (!bytes.empty() && !readable_format(bytes))
     throw IoError(what + ": cannot decode " + kind + " image (not a PNG, JPEG, PNM or BMP file)");
+  // A header's declared sides, refused before OpenCV allocates for them.
+  const auto refuse_declared = [&](std::uint64_t w, std::uint64_t h) {
+    throw IoError(what + ": " + kind + " image declares " + std::to_string(w) + "x" + std::to_string(h) +
+                  " pixels; each side must be in [1, " + std::to_string(kMaxImageSide) + "]");
+  };
+  const auto check_declared = [&](std::uint64_t w, std::uint64_t h) {
+    if (w > std::uint64_t(kMaxImageSide) || h > std::uint64_t(kMaxImageSide)) refuse_declared(w, h);
+  };
   static constexpr std::uint8_t png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (bytes.size() >= 8 && std::equal(png, png + 8, bytes.begin())) {
     if (bytes.size() < 24) throw IoError(what + ": cannot decode " + kind + " image (truncated PNG header)");
@@ -294,29 +304,26 @@ cv::Mat decode_checked(std::span<const std::uint8_t> bytes, const std::string& w
              std::uint32_t(bytes[at + 3]);
     };
     const std::uint32_t w = be32(16), h = be32(20);
-    if (w == 0 || h == 0 || w > std::uint32_t(kMaxImageSide) || h > std::uint32_t(kMaxImageSide))
-      throw IoError(what + ": " + kind + " image declares " + std::to_string(w) + "x" + std::to_string(h) +
-                    " pixels; each side must be in [1, " + std::to_string(kMaxImageSide) + "]");
+    if (w == 0 || h == 0) refuse_declared(w, h);
+    check_declared(w, h);
   }
-  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6') {
+  if (pnm_magic(bytes)) {
     // A PNM header is text: width and height after the magic, between whitespace and # comments.
     // OpenCV's own cap (2^30 pixels) lets a 22-byte file declare 3114x222222 16-bit pixels and
     // allocate 4 GB (found by tests/fuzz/fuzz_image), so the sides are checked first.
     std::size_t at = 2;
+    auto skip_blanks = [&] {
+      while (at < bytes.size() && (bytes[at] == '#' || bytes[at] == ' ' || (bytes[at] >= '\t' && bytes[at] <= '\r')))
+        if (bytes[at++] == '#')
+          while (at < bytes.size() && bytes[at] != '\n') ++at;
+    };
     std::uint64_t side[2] = {0, 0};
     for (std::uint64_t& v : side) {
-      while (at < bytes.size() && (bytes[at] == '#' || bytes[at] == ' ' || (bytes[at] >= '\t' && bytes[at] <= '\r'))) {
-        if (bytes[at] == '#')
-          while (at < bytes.size() && bytes[at] != '\n') ++at;
-        else
-          ++at;
-      }
+      skip_blanks();
       for (; at < bytes.size() && bytes[at] >= '0' && bytes[at] <= '9'; ++at)
         if (v < 100'000'000'000u) v = v * 10 + (bytes[at] - '0');  // exact up to 12 digits, no overflow
     }
-    if (side[0] > std::uint64_t(kMaxImageSide) || side[1] > std::uint64_t(kMaxImageSide))
-      throw IoError(what + ": " + kind + " image declares " + std::to_string(side[0]) + "x" + std::to_string(side[1]) +
-                    " pixels; each side must be in [1, " + std::to_string(kMaxImageSide) + "]");
+    check_declared(side[0], side[1]);
   }
   cv::Mat img;
   if (!bytes.empty()) {
