@@ -82,8 +82,6 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
       splat_(ctx, kernels::slam_surfel_splat, gpu::linear_workgroup(ctx)),
       blend_(ctx, kernels::slam_surfel_blend, gpu::linear_workgroup(ctx)),
       resolve_(ctx, kernels::slam_surfel_resolve, gpu::image_workgroup(ctx)),
-      occupancy_(ctx, kernels::slam_index_occupancy, gpu::image_workgroup(ctx),
-                 gpu::SpecConstants().set(kernels::slam_index_occupancy.SCALE, config.index_scale)),
       fuse_(ctx, kernels::slam_surfel_fuse, gpu::image_workgroup(ctx),
             gpu::SpecConstants()
                 .set(kernels::slam_surfel_fuse.SEARCH_MARGIN, static_cast<int>(config.search_margin))
@@ -111,6 +109,9 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
                                                         config.index_scale));
     // The fusion's index map: one pixel per surfel, its packed word and its occupancy word.
     splat64_occupancy_->set_cost({.read_bytes = sizeof(Surfel) + 12.0, .written_bytes = 12, .flops = 44, .flops_known = true});
+  } else {
+    occupancy_.emplace(ctx, kernels::slam_index_occupancy, gpu::image_workgroup(ctx),
+                       gpu::SpecConstants().set(kernels::slam_index_occupancy.SCALE, config.index_scale));
   }
   if (std::size_t{config.capacity} * sizeof(Surfel) > ctx.limits().maxStorageBufferRange)
     throw std::invalid_argument("slam::SurfelMap: capacity exceeds the device's storage buffer range");
@@ -268,20 +269,19 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
     // Per pixel: its block of the index map (index_scale² ids), one word out.
     s.annotate({.read_bytes = double(pixels) * 4 * scale * scale, .written_bytes = double(pixels) * 4,
                 .flops = double(pixels) * scale * scale, .flops_known = true});
-    s.dispatch(occupancy_, {gpu::reads(index_map_), gpu::writes(index_occupancy_)}, fp,
-               occupancy_.groups_for(frame_size_.width, frame_size_.height));
+    s.dispatch(*occupancy_, {gpu::reads(index_map_), gpu::writes(index_occupancy_)}, fp,
+               occupancy_->groups_for(frame_size_.width, frame_size_.height));
   }
 
   const auto fgroups = fuse_.groups_for(frame_size_.width, frame_size_.height);
-  const double px = double(pixels);
+  // Per pixel, each byte once: mode 0 reads the vertex, normal, 9 occupancy words, the ids of its
+  // window's occupied index pixels (about the window's area / index_scale², one surfel each) and
+  // those candidate surfels' position and normal, ~200 flops for the pixel and ~20 per candidate;
+  // mode 1 reads colour, association and claim and rewrites the surfel.
+  const double px = double(pixels), margin = config_.search_margin;
+  const double candidates = (scale + 2 * margin) * (scale + 2 * margin) / (double(scale) * scale);
   for (std::uint32_t mode = 0; mode < 2; ++mode) {
     fp.mode = mode;
-    // Per pixel, each byte once: mode 0 reads the vertex, normal, 9 occupancy words, the ids of
-    // its window's occupied index pixels (about the window's area / index_scale², one surfel
-    // each) and those candidate surfels' position and normal, ~200 flops for the pixel and ~20
-    // per candidate; mode 1 reads colour, association and claim and rewrites the surfel.
-    const double margin = config_.search_margin, window = (scale + 2 * margin) * (scale + 2 * margin);
-    const double candidates = window / (double(scale) * scale);
     if (mode == 0)
       s.annotate({.read_bytes = px * (32 + 9 * 4 + candidates * (4 + 32)), .written_bytes = px * 8,
                   .flops = px * (200 + 20 * candidates), .flops_known = true});

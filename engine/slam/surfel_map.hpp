@@ -149,7 +149,7 @@ private:
   gpu::TypedKernel<shader::SurfelRenderParams> resolve_;
   std::optional<gpu::TypedKernel<shader::SurfelRenderParams>> splat64_, resolve_packed_;  // with int64 atomics
   std::optional<gpu::TypedKernel<shader::SurfelRenderParams>> splat64_occupancy_;  // the fusion's index map
-  gpu::TypedKernel<shader::SurfelFuseParams> occupancy_;  // slam/index_occupancy, after the two-pass splat
+  std::optional<gpu::TypedKernel<shader::SurfelFuseParams>> occupancy_;  // slam/index_occupancy, after the two-pass splat
   gpu::TypedKernel<shader::SurfelFuseParams> fuse_;
   gpu::TypedKernel<shader::SurfelCleanupParams> cleanup_;
   IntensityGradient gradient_;
