@@ -41,14 +41,32 @@ float direct_tolerance(std::uint32_t m) { return m == 4 ? 2e-4f : 1e-5f; }
 
 class WinogradTest : public GpuTest, public ::testing::WithParamInterface<WinoCase> {};
 
+// One case's layer, input, residual (bound only where the case adds one) and direct result,
+// drawn as the tests always drew them: the layer from seed (its bias from seed + 1), the input
+// from seed + 1, the residual from seed + 2.
+struct WinoInputs {
+  WinoInputs(const WinoCase& c, std::uint32_t seed)
+      : in{c.in_c, c.h, c.w},
+        out(out_shape(c)),
+        l(random_conv3(c, seed)),
+        x(test::random_floats(in.count(), -1.0f, 1.0f, seed + 1)),
+        r(test::random_floats(out.count(), -1.0f, 1.0f, seed + 2)),
+        residual(c.residual),
+        direct(conv2d_cpu(x, in, l, out, res())) {}
+  std::span<const float> res() const { return residual ? std::span<const float>(r) : std::span<const float>(); }
+
+  TensorShape in, out;
+  Layer l;
+  std::vector<float> x, r;
+  bool residual;
+  std::vector<float> direct;
+};
+
 TEST_P(WinogradTest, CpuReferenceMatchesDirectConvolution) {
   const WinoCase c = GetParam();
-  const TensorShape in{c.in_c, c.h, c.w}, out = out_shape(c);
-  const Layer l = random_conv3(c, 3);
-  const auto x = test::random_floats(in.count(), -1.0f, 1.0f, 4);
-  const auto r = test::random_floats(out.count(), -1.0f, 1.0f, 5);
-  const auto res = c.residual ? std::span<const float>(r) : std::span<const float>();
-  const auto direct = conv2d_cpu(x, in, l, out, res);
+  const WinoInputs t(c, 3);
+  const auto& [in, out, l, x, r, residual, direct] = t;
+  const auto res = t.res();
   for (std::uint32_t m : {2u, 4u}) {
     SCOPED_TRACE(::testing::Message() << "F(" << m << "x" << m << ", 3x3)");
     const float tol = direct_tolerance(m) * std::sqrt(float(c.in_c));
@@ -58,12 +76,9 @@ TEST_P(WinogradTest, CpuReferenceMatchesDirectConvolution) {
 
 TEST_P(WinogradTest, KernelsMatchWinogradAndDirectReferences) {
   const WinoCase c = GetParam();
-  const TensorShape in{c.in_c, c.h, c.w}, out = out_shape(c);
-  const Layer l = random_conv3(c, 7);
-  const auto x = test::random_floats(in.count(), -1.0f, 1.0f, 8);
-  const auto r = test::random_floats(out.count(), -1.0f, 1.0f, 9);
-  const auto res = c.residual ? std::span<const float>(r) : std::span<const float>();
-  const auto direct = conv2d_cpu(x, in, l, out, res);
+  const WinoInputs t(c, 7);
+  const auto& [in, out, l, x, r, residual, direct] = t;
+  const auto res = t.res();
   TypedBuffer<float> xb(ctx(), x.size(), "x"), rb(ctx(), r.size(), "r"), yb(ctx(), out.count(), "y");
   xb.upload(x);
   rb.upload(r);
