@@ -10,3 +10,7 @@ semap_add_kernel(NAME slam/surfel_splat64_occupancy SOURCE ${CMAKE_CURRENT_SOURC
 
 # gpu/copy reading its source through a uniform texel buffer (engine/gpu's texel bindings).
 semap_add_kernel(NAME gpu/copy_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/gpu/copy.comp DEFINES TEXELS=1)
+
+# slam/surfel_fuse reading the frame, the index map, its occupancy and the candidate surfels
+# through uniform texel buffers (the storage form stays for devices with small texel views).
+semap_add_kernel(NAME slam/surfel_fuse_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_fuse.comp DEFINES TEXELS=1)

@@ -37,6 +37,10 @@ std::size_t texel_bytes(VkFormat format, const std::string& kernel, std::size_t 
 }
 }  // namespace
 
+bool texels_fit(const Context& ctx, VkFormat format, std::size_t bytes) {
+  return bytes / texel_bytes(format, "texels_fit", 0) <= ctx.limits().maxTexelBufferElements;
+}
+
 CommandStream::CommandStream(Context& ctx, std::size_t queue, std::uint32_t max_stages)
     : ctx_(ctx), queue_(queue), max_stages_(max_stages) {
   if (queue >= ctx.queues().size())
@@ -160,7 +164,7 @@ void CommandStream::record_dispatch(const Kernel& kernel, std::span<const Buffer
       throw std::invalid_argument("kernel '" + kernel.name() + "': binding " + std::to_string(i) + " is empty");
     const bool uniform = kernel.uniform_binding(static_cast<std::uint32_t>(i));
     const bool texel = kernel.texel_binding(static_cast<std::uint32_t>(i));
-    if (texel != (u.texel_format != VK_FORMAT_UNDEFINED))
+    if (texel != (u.texel_format != VK_FORMAT_UNDEFINED) && !(u.texels_optional && !texel))
       throw std::invalid_argument("kernel '" + kernel.name() + "': binding " + std::to_string(i) + " ('" +
                                   u.buffer->name() + "') " +
                                   (texel ? "is a texel buffer: bind it with gpu::reads_texels and a format"

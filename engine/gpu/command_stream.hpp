@@ -29,6 +29,7 @@ struct BufferUse {
   std::size_t offset = 0;
   std::size_t bytes = 0;  // 0: from offset to the end
   VkFormat texel_format = VK_FORMAT_UNDEFINED;  // for a texel buffer binding: the view's format
+  bool texels_optional = false;                 // gpu::reads_rows: a storage binding takes it as well
 };
 
 inline BufferUse reads(const Buffer& b, std::size_t offset = 0, std::size_t bytes = 0) {
@@ -39,6 +40,15 @@ inline BufferUse reads(const Buffer& b, std::size_t offset = 0, std::size_t byte
 inline BufferUse reads_texels(const Buffer& b, VkFormat format, std::size_t offset = 0, std::size_t bytes = 0) {
   return {&b, Access::read, offset, bytes, format};
 }
+// Read as texels of `format` where the kernel's binding is a texel buffer, as a storage buffer
+// where it is not: one call site for a kernel's texel variant and its storage variant (the one a
+// device gets whose maxTexelBufferElements is below the range; see gpu::texels_fit).
+inline BufferUse reads_rows(const Buffer& b, VkFormat format, std::size_t offset = 0, std::size_t bytes = 0) {
+  return {&b, Access::read, offset, bytes, format, true};
+}
+// Whether `bytes` of `format` texels fit one texel buffer view on this device (Vulkan guarantees
+// 65,536 texels; lavapipe and desktop GPUs have 2^27 or more).
+bool texels_fit(const Context& ctx, VkFormat format, std::size_t bytes);
 inline BufferUse writes(Buffer& b, std::size_t offset = 0, std::size_t bytes = 0) {
   return {&b, Access::write, offset, bytes};
 }

@@ -47,6 +47,23 @@ shader::SurfelFuseParams fuse_params(const SurfelMapConfig& c, const glm::mat4& 
           .coarsen_ratio = c.coarsen_ratio};
 }
 constexpr std::uint32_t kRefused = 2, kRemoved = 3;
+constexpr VkFormat kRows = VK_FORMAT_R32G32B32A32_SFLOAT, kWords = VK_FORMAT_R32_UINT;
+
+// Whether slam/surfel_fuse reads its inputs through texel views (slam/surfel_fuse_texels): asked
+// for, and each of its read-only ranges fits one view on this device.
+bool fuse_texels(const gpu::Context& ctx, const SurfelMapConfig& c, ImageSize frame) {
+  const std::size_t px = frame.pixels(), index_words = px * c.index_scale * c.index_scale * (one_pass(ctx, c) ? 2 : 1);
+  return c.texel_reads && gpu::texels_fit(ctx, kRows, px * 16) && gpu::texels_fit(ctx, kWords, index_words * 4) &&
+         gpu::texels_fit(ctx, kRows, std::size_t{std::max(1u, c.capacity)} * sizeof(Surfel));
+}
+
+// slam/surfel_fuse's constants, for whichever of its two variants K is.
+template <typename K>
+gpu::SpecConstants fuse_constants(const K& kernel, const gpu::Context& ctx, const SurfelMapConfig& c) {
+  return gpu::SpecConstants()
+      .set(kernel.SEARCH_MARGIN, static_cast<int>(c.search_margin))
+      .set(kernel.INDEX_STRIDE, one_pass(ctx, c) ? 2u : 1u);
+}
 
 // The index map's settings, checked before any buffer is sized from them: the fusion's search
 // reads one occupancy word per index-map block (scale² bits) and at most 3×3 blocks per window.
@@ -82,10 +99,11 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
       splat_(ctx, kernels::slam_surfel_splat, gpu::linear_workgroup(ctx)),
       blend_(ctx, kernels::slam_surfel_blend, gpu::linear_workgroup(ctx)),
       resolve_(ctx, kernels::slam_surfel_resolve, gpu::image_workgroup(ctx)),
-      fuse_(ctx, kernels::slam_surfel_fuse, gpu::image_workgroup(ctx),
-            gpu::SpecConstants()
-                .set(kernels::slam_surfel_fuse.SEARCH_MARGIN, static_cast<int>(config.search_margin))
-                .set(kernels::slam_surfel_fuse.INDEX_STRIDE, one_pass(ctx, config) ? 2u : 1u)),
+      fuse_texels_(fuse_texels(ctx, config_, frame_size)),
+      fuse_(ctx, fuse_texels_ ? gpu::KernelId(kernels::slam_surfel_fuse_texels) : gpu::KernelId(kernels::slam_surfel_fuse),
+            gpu::image_workgroup(ctx),
+            fuse_texels_ ? fuse_constants(kernels::slam_surfel_fuse_texels, ctx, config_)
+                         : fuse_constants(kernels::slam_surfel_fuse, ctx, config_)),
       cleanup_(ctx, kernels::slam_surfel_cleanup, gpu::linear_workgroup(ctx)),
       gradient_(ctx),
       surfels_{gpu::TypedBuffer<Surfel>(ctx, std::max(1u, config.capacity), "surfels A"),
@@ -289,9 +307,11 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
       s.annotate({.read_bytes = px * (32 + 4 + 8 + sizeof(Surfel)), .written_bytes = px * (sizeof(Surfel) + 4),
                   .flops = px * 80, .flops_known = true});
     s.dispatch(fuse_,
-               {gpu::reads(vertices), gpu::reads(normals), gpu::reads(rgba), gpu::reads(index_map_),
+               {gpu::reads_rows(vertices, kRows, 0, pixels * 16), gpu::reads_rows(normals, kRows, 0, pixels * 16),
+                gpu::reads_rows(rgba, kWords, 0, pixels * 4), gpu::reads_rows(index_map_, kWords),
                 gpu::reads_writes(current()), gpu::reads_writes(counters_), gpu::reads_writes(claims_),
-                gpu::reads_writes(association_), gpu::reads(index_occupancy_)},
+                gpu::reads_writes(association_), gpu::reads_rows(index_occupancy_, kWords),
+                gpu::reads_rows(current(), kRows)},
                fp, fgroups);
   }
   upper_bound_ = static_cast<std::uint32_t>(std::min<std::size_t>(config_.capacity, upper_bound_ + pixels));

@@ -46,6 +46,10 @@ struct SurfelMapConfig {
   // renderings and the fusion's index map; false: the two-pass slam/surfel_splat (the same
   // pictures and fusion; tests run both).
   bool int64_atomics = true;
+  // Read the fusion's large read-only inputs through uniform texel buffers where the device's
+  // texel views span them (on llvmpipe a texel fetch gathers, a storage-buffer load loops over
+  // the SIMD lanes); false, or a device whose views are too small: storage buffers, the same map.
+  bool texel_reads = true;
 };
 
 // Model maps rendered from the map at one pose (all in that camera's frame).
@@ -116,6 +120,8 @@ public:
   std::uint64_t version() const { return version_; }
   // Whether renderings and the fusion's index map splat in one pass (slam/surfel_splat64).
   bool one_pass_splat() const { return splat64_.has_value(); }
+  // The fusion reads its inputs through texel views (SurfelMapConfig::texel_reads, and they fit).
+  bool fuse_reads_texels() const { return fuse_texels_; }
 
   // After the stream that recorded the last fusion has been waited for: reads the counters.
   SurfelCounts sync();
@@ -144,6 +150,7 @@ private:
   SurfelMapConfig config_;
   ImageSize frame_size_;
   glm::vec4 intrinsics_;
+  bool fuse_texels_;  // slam/surfel_fuse_texels rather than slam/surfel_fuse
   gpu::TypedKernel<shader::SurfelRenderParams> splat_;
   gpu::TypedKernel<shader::SurfelRenderParams> blend_;
   gpu::TypedKernel<shader::SurfelRenderParams> resolve_;

@@ -18,6 +18,8 @@
 #include <map>
 #include <random>
 #include <sstream>
+#include <string>
+#include <tuple>
 
 namespace semap::shader {
 #include "common/surfel_fuse.glsl"
@@ -255,9 +257,18 @@ void expect_fused_like_reference(const std::vector<Surfel>& got, const FuseRefer
   }
 }
 
-// Every fusion test runs on the index maps of both splats: the packed words of the one-pass
-// splat (64-bit atomics, where the device has them) and the ids of the two-pass one.
-class SurfelFuseTest : public GpuTest, public ::testing::WithParamInterface<bool> {};
+// Every fusion test runs on the index maps of both splats (the packed words of the one-pass
+// splat, 64-bit atomics, where the device has them, and the ids of the two-pass one) and both
+// ways of reading the inputs (texel views, and the storage buffers of devices whose views are small).
+class SurfelFuseTest : public GpuTest, public ::testing::WithParamInterface<std::tuple<bool, bool>> {
+protected:
+  static SurfelMapConfig param_config() {
+    SurfelMapConfig c;
+    c.int64_atomics = std::get<0>(GetParam());
+    c.texel_reads = std::get<1>(GetParam());
+    return c;
+  }
+};
 
 const ImageSize kSize{127, 61};
 const glm::vec4 kK{90.0f, 90.0f, 63.0f, 30.0f};
@@ -266,8 +277,7 @@ TEST_P(SurfelFuseTest, MatchesReferenceOnRandomMapAndFrame) {
   const Frame f = random_frame(kSize, kK, 31);
   const glm::mat4 c2w = to_glm(test::synthetic_pose(0.05, -0.02, 0.1, 3, 2));
   const std::vector<Surfel> initial = random_map(f, c2w, 32);
-  SurfelMapConfig config;
-  config.int64_atomics = GetParam();
+  SurfelMapConfig config = param_config();
   config.capacity = std::uint32_t(initial.size() + kSize.pixels());
   const FuseReference want = surfel_fuse_cpu(initial, f.vertices, f.normals, f.rgba, kSize, kK, c2w, 12, config);
   // The input reaches every branch of the kernel, so a wrong branch cannot hide.
@@ -279,6 +289,7 @@ TEST_P(SurfelFuseTest, MatchesReferenceOnRandomMapAndFrame) {
   EXPECT_GT(want.appended.size(), 300u);
 
   SurfelMap map(ctx(), kSize, kK, config);
+  EXPECT_EQ(map.fuse_reads_texels(), config.texel_reads) << "this device's texel views span the test's ranges";
   const auto got = fuse_on_device(ctx(), map, initial, f, c2w, 12);
   EXPECT_EQ(map.counts().refused, 0u);
   expect_fused_like_reference(got, want, initial.size(), c2w, kK, kSize, true);
@@ -292,8 +303,7 @@ TEST_P(SurfelFuseTest, MatchesReferenceAtOtherIndexScalesAndMargins) {
   const std::vector<Surfel> initial = random_map(f, c2w, 52);
   for (const auto [scale, margin] : {std::pair{1u, 1u}, {2u, 2u}, {3u, 1u}, {4u, 4u}, {5u, 3u}}) {
     SCOPED_TRACE("index scale " + std::to_string(scale) + ", margin " + std::to_string(margin));
-    SurfelMapConfig config;
-    config.int64_atomics = GetParam();
+    SurfelMapConfig config = param_config();
     config.capacity = std::uint32_t(initial.size() + kSize.pixels());
     config.index_scale = scale;
     config.search_margin = margin;
@@ -309,8 +319,7 @@ TEST_P(SurfelFuseTest, RefusesAppendsPastCapacityLikeReference) {
   const Frame f = random_frame(kSize, kK, 41);
   const glm::mat4 c2w = to_glm(test::synthetic_pose(-0.03, 0.01, 0.0, -2, 1));
   const std::vector<Surfel> initial = random_map(f, c2w, 42);
-  SurfelMapConfig config;
-  config.int64_atomics = GetParam();
+  SurfelMapConfig config = param_config();
   config.capacity = std::uint32_t(initial.size() + kSize.pixels());
   const FuseReference want = surfel_fuse_cpu(initial, f.vertices, f.normals, f.rgba, kSize, kK, c2w, 5, config);
   const std::size_t room = want.appended.size() / 2 + 1;  // odd on purpose, not a workgroup multiple
@@ -332,8 +341,7 @@ TEST_P(SurfelFuseTest, MatchesReferenceOnSyntheticFrames) {
   const ImageSize size{161, 121};
   const glm::vec4 k{140.0f, 140.0f, 80.0f, 60.0f};
   Preprocess pre(ctx(), size, k, exact);
-  SurfelMapConfig config;
-  config.int64_atomics = GetParam();
+  SurfelMapConfig config = param_config();
   config.capacity = 80'000;
   SurfelMap map(ctx(), size, k, config);
   std::vector<Surfel> surfels;
@@ -364,8 +372,11 @@ TEST_P(SurfelFuseTest, MatchesReferenceOnSyntheticFrames) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(IndexMap, SurfelFuseTest, ::testing::Values(true, false),
-                         [](const auto& info) { return info.param ? "PackedWhereInt64Atomics" : "Ids"; });
+INSTANTIATE_TEST_SUITE_P(IndexMap, SurfelFuseTest, ::testing::Combine(::testing::Bool(), ::testing::Bool()),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param) ? "PackedWhereInt64Atomics" : "Ids") +
+                                  (std::get<1>(info.param) ? "Texels" : "Storage");
+                         });
 
 // Cleanup recorded after a fusion in the same submission, as DenseSlam does: the host then knows
 // only an upper bound of the count, and the remap entries past the live count must say "removed".
