@@ -14,3 +14,12 @@ semap_add_kernel(NAME gpu/copy_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/gpu/cop
 # slam/surfel_fuse reading the frame, the index map, its occupancy and the candidate surfels
 # through uniform texel buffers (the storage form stays for devices with small texel views).
 semap_add_kernel(NAME slam/surfel_fuse_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_fuse.comp DEFINES TEXELS=1)
+
+# segment/geometric_edges reading the vertex and normal maps through uniform texel buffers.
+semap_add_kernel(NAME segment/geometric_edges_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/segment/geometric_edges.comp DEFINES TEXELS=1)
+
+# The one-pass splats and their resolve reading the surfels (and the packed words) through
+# uniform texel buffers (slam::SurfelMap picks them where the device's views span the map).
+semap_add_kernel(NAME slam/surfel_splat64_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_splat64.comp DEFINES TEXELS=1)
+semap_add_kernel(NAME slam/surfel_splat64_occupancy_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_splat64.comp DEFINES OCCUPANCY=1 TEXELS=1)
+semap_add_kernel(NAME slam/surfel_resolve_packed_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_resolve.comp DEFINES PACKED=1 TEXELS=1)

@@ -6,8 +6,14 @@ namespace semap::shader {
 
 namespace semap::segment {
 
-GeometricEdges::GeometricEdges(gpu::Context& ctx)
-    : kernel_(ctx, kernels::segment_geometric_edges, gpu::image_workgroup(ctx)) {}
+GeometricEdges::GeometricEdges(gpu::Context& ctx, bool texel_reads)
+    : ctx_(ctx), storage_(ctx, kernels::segment_geometric_edges, gpu::image_workgroup(ctx)) {
+  if (texel_reads) texels_.emplace(ctx, kernels::segment_geometric_edges_texels, gpu::image_workgroup(ctx));
+}
+
+bool GeometricEdges::reads_texels(ImageSize size) const {
+  return texels_ && gpu::texels_fit(ctx_, VK_FORMAT_R32G32B32A32_SFLOAT, size.pixels() * 16);
+}
 
 void GeometricEdges::record(gpu::CommandStream& s, const gpu::Buffer& vertices, const gpu::Buffer& normals,
                             gpu::Buffer& edges, ImageSize size, const GeometricEdgeConfig& c) const {
@@ -26,8 +32,12 @@ void GeometricEdges::record(gpu::CommandStream& s, const gpu::Buffer& vertices, 
   const double px = double(size.pixels());
   s.annotate({.read_bytes = px * 32, .written_bytes = px * 4, .flops = px * 200, .flops_known = true});
   constexpr std::uint32_t kPixelsPerInvocation = 4;  // PX of segment/geometric_edges
-  s.dispatch(kernel_, {gpu::reads(vertices), gpu::reads(normals), gpu::writes(edges)}, p,
-             kernel_.groups_for((size.width + kPixelsPerInvocation - 1) / kPixelsPerInvocation, size.height));
+  const auto& kernel = reads_texels(size) ? *texels_ : storage_;
+  constexpr VkFormat kRows = VK_FORMAT_R32G32B32A32_SFLOAT;
+  s.dispatch(kernel,
+             {gpu::reads_rows(vertices, kRows, 0, size.pixels() * 16), gpu::reads_rows(normals, kRows, 0, size.pixels() * 16),
+              gpu::writes(edges)},
+             p, kernel.groups_for((size.width + kPixelsPerInvocation - 1) / kPixelsPerInvocation, size.height));
 }
 
 std::vector<std::uint32_t> geometric_edges_cpu(std::span<const glm::vec4> v, std::span<const glm::vec4> n,

@@ -6,6 +6,7 @@
 #include "segment/segment_params.hpp"
 #include "base/image_size.hpp"
 
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -19,12 +20,18 @@ struct GeometricEdgeConfig {
 
 class GeometricEdges {
 public:
-  explicit GeometricEdges(gpu::Context& ctx);
+  // texel_reads: read the maps through texel views (segment/geometric_edges_texels) wherever a
+  // frame's maps fit one on this device; false: always through storage buffers (the same map).
+  explicit GeometricEdges(gpu::Context& ctx, bool texel_reads = true);
   void record(gpu::CommandStream& s, const gpu::Buffer& vertices, const gpu::Buffer& normals, gpu::Buffer& edges,
               ImageSize size, const GeometricEdgeConfig& config) const;
+  // The variant record uses for a frame of this size.
+  bool reads_texels(ImageSize size) const;
 
 private:
-  gpu::TypedKernel<shader::GeometricEdgeParams> kernel_;
+  gpu::Context& ctx_;
+  gpu::TypedKernel<shader::GeometricEdgeParams> storage_;
+  std::optional<gpu::TypedKernel<shader::GeometricEdgeParams>> texels_;
 };
 
 std::vector<std::uint32_t> geometric_edges_cpu(std::span<const glm::vec4> vertices, std::span<const glm::vec4> normals,

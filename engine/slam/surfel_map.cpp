@@ -47,14 +47,19 @@ shader::SurfelFuseParams fuse_params(const SurfelMapConfig& c, const glm::mat4& 
           .coarsen_ratio = c.coarsen_ratio};
 }
 constexpr std::uint32_t kRefused = 2, kRemoved = 3;
-constexpr VkFormat kRows = VK_FORMAT_R32G32B32A32_SFLOAT, kWords = VK_FORMAT_R32_UINT;
+constexpr VkFormat kRows = VK_FORMAT_R32G32B32A32_SFLOAT, kWords = VK_FORMAT_R32_UINT, kPairs = VK_FORMAT_R32G32_UINT;
 
-// Whether slam/surfel_fuse reads its inputs through texel views (slam/surfel_fuse_texels): asked
-// for, and each of its read-only ranges fits one view on this device.
+// Whether the map's kernels read the surfels through texel views (the _texels variants): asked
+// for, and the whole map's rows fit one view on this device.
+bool surfel_texels(const gpu::Context& ctx, const SurfelMapConfig& c) {
+  return c.texel_reads && gpu::texels_fit(ctx, kRows, std::size_t{std::max(1u, c.capacity)} * sizeof(Surfel));
+}
+
+// Whether slam/surfel_fuse reads through texel views (slam/surfel_fuse_texels): the surfels,
+// and the frame's maps and the index map fit views as well.
 bool fuse_texels(const gpu::Context& ctx, const SurfelMapConfig& c, ImageSize frame) {
   const std::size_t px = frame.pixels(), index_words = px * c.index_scale * c.index_scale * (one_pass(ctx, c) ? 2 : 1);
-  return c.texel_reads && gpu::texels_fit(ctx, kRows, px * 16) && gpu::texels_fit(ctx, kWords, index_words * 4) &&
-         gpu::texels_fit(ctx, kRows, std::size_t{std::max(1u, c.capacity)} * sizeof(Surfel));
+  return surfel_texels(ctx, c) && gpu::texels_fit(ctx, kRows, px * 16) && gpu::texels_fit(ctx, kWords, index_words * 4);
 }
 
 // slam/surfel_fuse's constants, for whichever of its two variants K is.
@@ -63,6 +68,12 @@ gpu::SpecConstants fuse_constants(const K& kernel, const gpu::Context& ctx, cons
   return gpu::SpecConstants()
       .set(kernel.SEARCH_MARGIN, static_cast<int>(c.search_margin))
       .set(kernel.INDEX_STRIDE, one_pass(ctx, c) ? 2u : 1u);
+}
+
+// slam/surfel_splat64_occupancy's constant, for either of its variants.
+template <typename K>
+gpu::SpecConstants occupancy_constants(const K& kernel, const SurfelMapConfig& c) {
+  return gpu::SpecConstants().set(kernel.OCCUPANCY_SCALE, c.index_scale);
 }
 
 // The index map's settings, checked before any buffer is sized from them: the fusion's search
@@ -118,13 +129,20 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
                  "index map"),
       index_occupancy_(ctx, frame_size.pixels(), "index map occupancy") {
   if (one_pass(ctx, config)) {
-    splat64_.emplace(ctx, kernels::slam_surfel_splat64, gpu::linear_workgroup(ctx));
+    const bool texels = surfel_texels(ctx, config_);
+    splat64_.emplace(ctx, texels ? gpu::KernelId(kernels::slam_surfel_splat64_texels) : gpu::KernelId(kernels::slam_surfel_splat64),
+                     gpu::linear_workgroup(ctx));
     resolve_packed_.emplace(ctx, kernels::slam_surfel_resolve_packed, gpu::image_workgroup(ctx));
+    // A target too large for a view of its packed words is resolved through storage buffers.
+    if (texels) resolve_packed_texels_.emplace(ctx, kernels::slam_surfel_resolve_packed_texels, gpu::image_workgroup(ctx));
     // Per surfel: the surfel and one packed word per covered pixel (a lower bound for discs).
     splat64_->set_cost({.read_bytes = sizeof(Surfel) + 8.0, .written_bytes = 8, .flops = 40, .flops_known = true});
-    splat64_occupancy_.emplace(ctx, kernels::slam_surfel_splat64_occupancy, gpu::linear_workgroup(ctx),
-                               gpu::SpecConstants().set(kernels::slam_surfel_splat64_occupancy.OCCUPANCY_SCALE,
-                                                        config.index_scale));
+    if (texels)
+      splat64_occupancy_.emplace(ctx, kernels::slam_surfel_splat64_occupancy_texels, gpu::linear_workgroup(ctx),
+                                 occupancy_constants(kernels::slam_surfel_splat64_occupancy_texels, config_));
+    else
+      splat64_occupancy_.emplace(ctx, kernels::slam_surfel_splat64_occupancy, gpu::linear_workgroup(ctx),
+                                 occupancy_constants(kernels::slam_surfel_splat64_occupancy, config_));
     // The fusion's index map: one pixel per surfel, its packed word and its occupancy word.
     splat64_occupancy_->set_cost({.read_bytes = sizeof(Surfel) + 12.0, .written_bytes = 12, .flops = 44, .flops_known = true});
   } else {
@@ -142,6 +160,11 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
   const std::uint32_t zeros[4] = {0, 0, 0, 0};
   counters_.upload(zeros);
   claims_.raw().fill_bytes(0xFF);  // every claim released; winners release theirs after merging
+}
+
+const gpu::TypedKernel<shader::SurfelRenderParams>& SurfelMap::resolver(ImageSize target) const {
+  if (resolve_packed_texels_ && gpu::texels_fit(ctx_, kPairs, target.pixels() * 8)) return *resolve_packed_texels_;
+  return *resolve_packed_;
 }
 
 void SurfelMap::record_splat_two_pass(gpu::CommandStream& s, gpu::Buffer& depth, gpu::Buffer& index,
@@ -194,23 +217,28 @@ SurfelMap::Rendered SurfelMap::record_render(gpu::CommandStream& s, RenderTarget
       p.second_footprint = second->max_footprint_px;
     }
     gpu::Buffer& b = second ? second->target->packed.raw() : t.packed.raw();
-    s.dispatch(*splat64_, {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(t.packed), gpu::reads_writes(b)}, p,
+    s.dispatch(*splat64_,
+               {gpu::reads_rows(current(), kRows), gpu::reads(counters_), gpu::reads_writes(t.packed), gpu::reads_writes(b)}, p,
                groups);
     // Per pixel: the packed word, the drawn surfel; four model maps, index and depth.
     s.annotate({.read_bytes = px * (8 + sizeof(Surfel)), .written_bytes = px * (16 + 16 + 16 + 4 + 8), .flops = px * 30,
                 .flops_known = true});
-    s.dispatch(*resolve_packed_,
-               {gpu::reads(current()), gpu::reads(t.packed), gpu::writes(t.vertices), gpu::writes(t.normals),
-                gpu::writes(t.colors), gpu::writes(t.intensity), gpu::writes(t.index), gpu::writes(t.depth)},
-               p, resolve_packed_->groups_for(t.size.width, t.size.height));
+    const auto& resolve = resolver(t.size);
+    s.dispatch(resolve,
+               {gpu::reads_rows(current(), kRows), gpu::reads_rows(t.packed, kPairs), gpu::writes(t.vertices),
+                gpu::writes(t.normals), gpu::writes(t.colors), gpu::writes(t.intensity), gpu::writes(t.index),
+                gpu::writes(t.depth)},
+               p, resolve.groups_for(t.size.width, t.size.height));
     if (second) {
       RenderTarget& u = *second->target;
       p.mode = 1u;  // index and depth only
       s.annotate({.read_bytes = px * 8, .written_bytes = px * 8, .flops = 0, .flops_known = true});
-      s.dispatch(*resolve_packed_,
-                 {gpu::reads(current()), gpu::reads(u.packed), gpu::writes(u.vertices), gpu::writes(u.normals),
-                  gpu::writes(u.colors), gpu::writes(u.intensity), gpu::writes(u.index), gpu::writes(u.depth)},
-                 p, resolve_packed_->groups_for(u.size.width, u.size.height));
+      const auto& resolve_second = resolver(u.size);
+      s.dispatch(resolve_second,
+                 {gpu::reads_rows(current(), kRows), gpu::reads_rows(u.packed, kPairs), gpu::writes(u.vertices),
+                  gpu::writes(u.normals), gpu::writes(u.colors), gpu::writes(u.intensity), gpu::writes(u.index),
+                  gpu::writes(u.depth)},
+                 p, resolve_second.groups_for(u.size.width, u.size.height));
     }
   } else {
     record_splat_two_pass(s, t.depth, t.index, p, groups);
@@ -279,7 +307,7 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
     s.fill(index_map_, kNone);
     s.fill(index_occupancy_, 0u);
     s.dispatch(*splat64_occupancy_,
-               {gpu::reads(current()), gpu::reads(counters_), gpu::reads_writes(index_map_), gpu::reads_writes(index_map_),
+               {gpu::reads_rows(current(), kRows), gpu::reads(counters_), gpu::reads_writes(index_map_), gpu::reads_writes(index_map_),
                 gpu::reads_writes(index_occupancy_)},
                rp, groups);
   } else {

@@ -46,9 +46,11 @@ struct SurfelMapConfig {
   // renderings and the fusion's index map; false: the two-pass slam/surfel_splat (the same
   // pictures and fusion; tests run both).
   bool int64_atomics = true;
-  // Read the fusion's large read-only inputs through uniform texel buffers where the device's
-  // texel views span them (on llvmpipe a texel fetch gathers, a storage-buffer load loops over
-  // the SIMD lanes); false, or a device whose views are too small: storage buffers, the same map.
+  // Read the map's large read-only inputs (the surfels in the one-pass splats, their resolve and
+  // the fusion's search; the frame and the index map in the fusion) through uniform texel
+  // buffers where the device's texel views span them (on llvmpipe a texel fetch gathers, a
+  // storage-buffer load loops over the SIMD lanes); false, or views too small: storage buffers,
+  // the same results.
   bool texel_reads = true;
 };
 
@@ -142,6 +144,8 @@ public:
 
 private:
   gpu::TypedBuffer<Surfel>& current() { return surfels_[current_]; }
+  // slam/surfel_resolve_packed, through texel views where the target's packed words fit one.
+  const gpu::TypedKernel<shader::SurfelRenderParams>& resolver(ImageSize target) const;
   // The two passes of slam/surfel_splat into depth and index (filled here).
   void record_splat_two_pass(gpu::CommandStream& s, gpu::Buffer& depth, gpu::Buffer& index,
                              shader::SurfelRenderParams p, std::array<std::uint32_t, 3> groups);
@@ -155,6 +159,7 @@ private:
   gpu::TypedKernel<shader::SurfelRenderParams> blend_;
   gpu::TypedKernel<shader::SurfelRenderParams> resolve_;
   std::optional<gpu::TypedKernel<shader::SurfelRenderParams>> splat64_, resolve_packed_;  // with int64 atomics
+  std::optional<gpu::TypedKernel<shader::SurfelRenderParams>> resolve_packed_texels_;   // ... and texel views
   std::optional<gpu::TypedKernel<shader::SurfelRenderParams>> splat64_occupancy_;  // the fusion's index map
   std::optional<gpu::TypedKernel<shader::SurfelFuseParams>> occupancy_;  // slam/index_occupancy, after the two-pass splat
   gpu::TypedKernel<shader::SurfelFuseParams> fuse_;

@@ -12,6 +12,12 @@ struct Surfel {
   uvec4 label_created;  // segment label (0: none; reserved for segmentation), frame created, 2 spare
 };
 
+// A surfel from its first rows, as the splats and the fusion's search read it (position and
+// normal, and colour where it draws one); the label row left empty.
+SEMAP_FN Surfel surfel_rows(vec4 pos_conf, vec4 normal_radius, vec4 color_time) {
+  return Surfel(pos_conf, normal_radius, color_time, uvec4(0u));
+}
+
 // Confidence increment α = exp(-γ² / 2σ²), γ the pixel's distance from the image centre
 // normalised by the half diagonal (Keller et al. eq. 1; DESIGN.md σ = 0.6).
 SEMAP_FN float surfel_alpha(float x, float y, float width, float height, float sigma) {

@@ -4,12 +4,15 @@
 // consecutive pixels of a row, so the 3 × (PX + 2) neighbourhood is loaded once for all of them:
 // 36 vec4 loads for 4 pixels instead of 72 (on lavapipe a storage-buffer load is a loop over the
 // SIMD lanes, and loads are this kernel's cost). The host dispatches ceil(width / PX) columns.
+#include "common/texel_reads.glsl"
 #include "common/edges.glsl"
 #include "common/segment_params.glsl"
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
-layout(std430, binding = 0) readonly buffer VertexIn { vec4 vertex_in[]; };
-layout(std430, binding = 1) readonly buffer NormalIn { vec4 normal_in[]; };
+// The variant segment/geometric_edges_texels reads the maps through uniform texel buffers (on
+// llvmpipe a texel fetch gathers; the storage form stays for devices with small texel views).
+INPUT_VEC4(0, VertexIn, vertex_in);
+INPUT_VEC4(1, NormalIn, normal_in);
 layout(std430, binding = 2) writeonly buffer EdgeOut { uint edge_out[]; };
 layout(push_constant) uniform Push { GeometricEdgeParams p; };
 
@@ -27,8 +30,8 @@ void main() {
     const int row = clamp(y + r - 1, 0, h - 1) * w;
     for (int c = 0; c < int(PX) + 2; ++c) {
       const uint j = uint(row + clamp(x0 + c - 1, 0, w - 1));
-      v[r][c] = vertex_in[j];
-      n[r][c] = normal_in[j];
+      v[r][c] = LOAD4(vertex_in, j);
+      n[r][c] = LOAD4(normal_in, j);
     }
   }
   for (int k = 0; k < int(PX); ++k) {

@@ -6,6 +6,7 @@
 // the pixel id, so each surfel takes exactly one measurement per frame). Mode 1: the claim's
 // winner merges (common/surfel.glsl surfel_merge) and releases the claim; a pixel without a
 // surfel appends one through the atomic counter, refused and counted once the capacity is full.
+#include "common/texel_reads.glsl"
 #include "common/filter.glsl"
 #include "common/slam_params.glsl"
 #include "common/surfel.glsl"
@@ -26,25 +27,12 @@ layout(constant_id = 4) const uint INDEX_STRIDE = 1;
 // The read-only inputs: through uniform texel buffers in slam/surfel_fuse_texels (on llvmpipe a
 // texel fetch gathers, a storage-buffer load loops over the SIMD lanes), through storage buffers
 // here, the variant for devices whose texel views cannot span them (gpu::texels_fit).
-#ifdef TEXELS
-layout(binding = 0) uniform samplerBuffer frame_vertices;
-layout(binding = 1) uniform samplerBuffer frame_normals;
-layout(binding = 2) uniform usamplerBuffer frame_color;
-layout(binding = 3) uniform usamplerBuffer index_in;
-layout(binding = 8) uniform usamplerBuffer occupancy;  // slam/index_occupancy
-layout(binding = 9) uniform samplerBuffer surfel_rows;  // binding 4's surfels, four vec4 rows each
-#define FETCH(b, i) texelFetch(b, int(i))
-#define FETCH_WORD(b, i) texelFetch(b, int(i)).x
-#else
-layout(std430, binding = 0) readonly buffer FrameVertices { vec4 frame_vertices_s[]; };
-layout(std430, binding = 1) readonly buffer FrameNormals { vec4 frame_normals_s[]; };
-layout(std430, binding = 2) readonly buffer FrameColor { uint frame_color_s[]; };
-layout(std430, binding = 3) readonly buffer Index { uint index_in_s[]; };
-layout(std430, binding = 8) readonly buffer Occupancy { uint occupancy_s[]; };
-layout(std430, binding = 9) readonly buffer SurfelRows { vec4 surfel_rows_s[]; };
-#define FETCH(b, i) b##_s[i]
-#define FETCH_WORD(b, i) b##_s[i]
-#endif
+INPUT_VEC4(0, FrameVertices, frame_vertices);
+INPUT_VEC4(1, FrameNormals, frame_normals);
+INPUT_UINT(2, FrameColor, frame_color);
+INPUT_UINT(3, Index, index_in);
+INPUT_UINT(8, Occupancy, occupancy);        // slam/index_occupancy
+INPUT_VEC4(9, SurfelRows, surfel_rows_in);  // binding 4's surfels, four vec4 rows each
 layout(std430, binding = 4) buffer Surfels { Surfel surfels[]; };
 layout(std430, binding = 5) buffer Counters { uint counters[]; };
 layout(std430, binding = 6) buffer Claims { uint claims[]; };
@@ -55,8 +43,8 @@ void main() {
   const uvec2 xy = gl_GlobalInvocationID.xy;
   if (xy.x >= p.width || xy.y >= p.height) return;
   const uint i = xy.y * p.width + xy.x;
-  const vec4 v = FETCH(frame_vertices, i);
-  const vec4 n = FETCH(frame_normals, i);
+  const vec4 v = LOAD4(frame_vertices, i);
+  const vec4 n = LOAD4(frame_normals, i);
   const FusePixel f = fuse_pixel(v, n, p);
   if (p.mode == 0u) {
     uint best = NONE;
@@ -74,7 +62,7 @@ void main() {
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) {
           const int bx = bx0 + c, by = by0 + r;
-          m[r * 3 + c] = bx < int(p.width) && by < int(p.height) ? FETCH_WORD(occupancy, uint(by) * p.width + uint(bx)) : 0u;
+          m[r * 3 + c] = bx < int(p.width) && by < int(p.height) ? LOAD1(occupancy, uint(by) * p.width + uint(bx)) : 0u;
         }
       int iy = w.lo.y;  // in block row by0
       uint bits = fuse_row_bits(w, iy, scale, m[0], m[1], m[2]);
@@ -89,11 +77,9 @@ void main() {
         }
         const int k = findLSB(bits);
         bits &= bits - 1u;
-        const uint id = FETCH_WORD(index_in, uint(iy * w.width + w.lo.x + k) * INDEX_STRIDE);
+        const uint id = LOAD1(index_in, uint(iy * w.width + w.lo.x + k) * INDEX_STRIDE);
         // The search reads a candidate's position and normal rows only.
-        Surfel s;
-        s.pos_conf = FETCH(surfel_rows, id * 4u);
-        s.normal_radius = FETCH(surfel_rows, id * 4u + 1u);
+        const Surfel s = surfel_rows(LOAD4(surfel_rows_in, id * 4u), LOAD4(surfel_rows_in, id * 4u + 1u), vec4(0.0f));
         if (!surfel_compatible(s, f.p, f.n, f.cam, f.max_diff, p.min_normal_cos)) continue;
         const float d2 = surfel_ray_distance2(s, f.p, f.cam);
         if (fuse_prefers(best != NONE, d2, s.pos_conf.w, best_d2, best_conf)) {
@@ -109,7 +95,7 @@ void main() {
   }
   if (!f.valid) return;
   const uint best = association[i];
-  const vec3 rgb = fuse_rgb(FETCH_WORD(frame_color, i));
+  const vec3 rgb = fuse_rgb(LOAD1(frame_color, i));
   const float alpha = surfel_alpha(float(xy.x), float(xy.y), float(p.width), float(p.height), p.sigma);
   const float radius = surfel_radius(v.z, p.intrinsics.x, n.z);
   if (best != NONE) {

@@ -12,11 +12,14 @@
 #include "common/slam_params.glsl"
 #include "common/surfel.glsl"
 #include "common/surfel_blend.glsl"
+#include "common/texel_reads.glsl"
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
-layout(std430, binding = 0) readonly buffer Surfels { Surfel surfels[]; };
+// slam/surfel_resolve_packed_texels reads the surfels' rows and the packed words through
+// uniform texel buffers (common/texel_reads.glsl).
+INPUT_VEC4(0, Rows, rows);  // four vec4 rows per surfel
 #ifdef PACKED
-layout(std430, binding = 1) readonly buffer Packed { uvec2 packed_in[]; };  // (id, depth bits): little-endian 64-bit words
+INPUT_UVEC2(1, Packed, packed_in);  // (id, depth bits): little-endian 64-bit words
 #else
 layout(std430, binding = 1) readonly buffer Index { uint index_in[]; };
 #endif
@@ -38,7 +41,7 @@ void main() {
   if (xy.x >= p.width || xy.y >= p.height) return;
   const uint j = xy.y * p.width + xy.x;
 #ifdef PACKED
-  const uvec2 word = packed_in[j];
+  const uvec2 word = LOAD2(packed_in, j);
   const uint id = word.x;
   index_out[j] = id;
   depth_out[j] = word.y;
@@ -53,7 +56,7 @@ void main() {
     intensity_out[j] = -1.0f;
     return;
   }
-  const Surfel s = surfels[id];
+  const Surfel s = surfel_rows(LOAD4(rows, id * 4u), LOAD4(rows, id * 4u + 1u), LOAD4(rows, id * 4u + 2u));
 #ifndef PACKED
   if (p.blend_rel > 0.0f) {
     const uint b = j * blend_stride;

@@ -12,10 +12,13 @@
 // of confidence >= p.second_min_conf as discs capped at p.second_footprint pixels, in the same
 // pass: one read and one transform of each surfel serve the model maps for tracking and the
 // label view of the semantic stage (DenseSlam, SlamConfig::label_view_footprint_px).
+//
+// The _texels variants read the surfels' rows through a uniform texel buffer (common/texel_reads.glsl).
 #include "common/surfel_footprint.glsl"
+#include "common/texel_reads.glsl"
 
 layout(local_size_x_id = 0) in;
-layout(std430, binding = 0) readonly buffer Surfels { Surfel surfels[]; };
+INPUT_VEC4(0, Rows, rows);  // four vec4 rows per surfel
 layout(std430, binding = 1) readonly buffer Counters { uint counters[]; };
 layout(std430, binding = 2) buffer PackedA { uint64_t packed_a[]; };
 layout(std430, binding = 3) buffer PackedB { uint64_t packed_b[]; };
@@ -48,7 +51,7 @@ layout(std430, binding = 4) buffer Occupancy { uint occupancy[]; };
 void main() {
   const uint id = gl_GlobalInvocationID.x;
   if (id >= min(counters[p.count_slot], p.capacity)) return;
-  const Surfel s = surfels[id];
+  const Surfel s = surfel_rows(LOAD4(rows, id * 4u), LOAD4(rows, id * 4u + 1u), vec4(0.0f));  // position, normal
   const SplatFootprint f = splat_footprint(s, p);
   if (f.drawn) {
     const uint64_t key = (uint64_t(floatBitsToUint(f.pc.z)) << 32) | uint64_t(id);

@@ -102,7 +102,8 @@ TEST_F(GpuTest, DispatchChecksBindingCountAndRange) {
 
 // A uniform texel buffer binding: reflected as one, bound through a view of the named format
 // at an offset, read exactly (every word of a poisoned output written), and refused by name
-// when bound without a format or given a format where the kernel has a storage buffer.
+// when bound without a format or given a format where the kernel has a storage buffer; bound by
+// gpu::reads_rows to either variant.
 TEST_F(GpuTest, TexelBufferBindingReadsThroughAView) {
   const auto iface = reflect(embedded::spirv("gpu/copy_texels"), "gpu/copy_texels");
   ASSERT_EQ(iface.bindings, 2u);
@@ -133,6 +134,23 @@ TEST_F(GpuTest, TexelBufferBindingReadsThroughAView) {
   const auto got = dst.download();
   for (std::size_t i = 0; i < count * 4; ++i) ASSERT_EQ(got[i], data[offset_words + i]) << "word " << i;
   for (std::size_t i = count * 4; i < got.size(); ++i) EXPECT_EQ(got[i], 0xA5A5A5A5u) << "word " << i << " past the copy";
+
+  // gpu::reads_rows binds the same range either way: as texels to the texel variant, as a
+  // storage buffer to the plain one (the variant a device with small texel views gets).
+  EXPECT_TRUE(texels_fit(ctx(), VK_FORMAT_R32G32B32A32_UINT, count * 16));
+  EXPECT_FALSE(texels_fit(ctx(), VK_FORMAT_R32_UINT, (std::size_t{ctx().limits().maxTexelBufferElements} + 1) * 4));
+  for (TypedKernel<CopyPush>* k : {&copy, &plain}) {
+    dst.raw().fill_bytes(0xA5);
+    CommandStream s(ctx());
+    s.begin();
+    s.dispatch(*k, {reads_rows(src, VK_FORMAT_R32G32B32A32_UINT, offset_words * 4, count * 16), writes(dst)},
+               CopyPush{std::uint32_t(count)}, groups);
+    s.submit();
+    s.wait();
+    const auto rows = dst.download();
+    for (std::size_t i = 0; i < count * 4; ++i) ASSERT_EQ(rows[i], data[offset_words + i]) << k->name() << " word " << i;
+    EXPECT_EQ(rows[count * 4], 0xA5A5A5A5u) << k->name() << " past the copy";
+  }
 
   CommandStream s(ctx());
   s.begin();

@@ -61,12 +61,16 @@ TEST_F(GpuTest, GeometricEdgesMatchReferenceAndFindTheConcaveJunction) {
   vb.upload(v);
   nb.upload(n);
   edges.poison();
-  GeometricEdges k(ctx());
   const GeometricEdgeConfig config;
-  test::run_once(ctx(), [&](auto& s) { k.record(s, vb, nb, edges, scene.size, config); });
-  const auto gpu = edges.download();
   const auto cpu = geometric_edges_cpu(v, n, scene.size, config);
-  EXPECT_TRUE(test::all_equal<std::uint32_t>(gpu, cpu));
+  for (const bool texels : {true, false}) {  // both variants: texel views, storage buffers
+    SCOPED_TRACE(texels ? "texel reads" : "storage reads");
+    edges.poison();
+    GeometricEdges k(ctx(), texels);
+    EXPECT_EQ(k.reads_texels(scene.size), texels);
+    test::run_once(ctx(), [&](auto& s) { k.record(s, vb, nb, edges, scene.size, config); });
+    EXPECT_TRUE(test::all_equal<std::uint32_t>(edges.download(), cpu));
+  }
   const std::uint32_t cx = scene.size.width / 2;
   // Along the base, within a pixel of the projected junction, there is an edge.
   bool junction = false;
@@ -88,19 +92,23 @@ std::size_t expect_edges_match(gpu::Context& ctx, const std::vector<glm::vec4>& 
   TypedBuffer<std::uint32_t> edges(ctx, v.size(), "edges");
   vb.upload(v);
   nb.upload(n);
-  edges.poison();
-  GeometricEdges kernel(ctx);
-  test::run_once(ctx, [&](auto& s) { kernel.record(s, vb, nb, edges, size, {}); });
-  const auto gpu = edges.download();
   const auto cpu = geometric_edges_cpu(v, n, size, {});
-  std::size_t differ = 0, on = 0;
-  for (std::size_t i = 0; i < gpu.size(); ++i) {
-    differ += gpu[i] != cpu[i];
-    on += cpu[i];
-    EXPECT_LE(gpu[i], 1u) << "unwritten or invalid output at " << i;
-    if (gpu[i] > 1u) break;
+  std::size_t on = 0;
+  for (const std::uint32_t c : cpu) on += c;
+  for (const bool texels : {true, false}) {  // both variants: texel views, storage buffers
+    SCOPED_TRACE(texels ? "texel reads" : "storage reads");
+    edges.poison();
+    GeometricEdges kernel(ctx, texels);
+    test::run_once(ctx, [&](auto& s) { kernel.record(s, vb, nb, edges, size, {}); });
+    const auto gpu = edges.download();
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < gpu.size(); ++i) {
+      differ += gpu[i] != cpu[i];
+      EXPECT_LE(gpu[i], 1u) << "unwritten or invalid output at " << i;
+      if (gpu[i] > 1u) break;
+    }
+    EXPECT_LE(differ, gpu.size() / 1000) << differ << " pixels differ";
   }
-  EXPECT_LE(differ, gpu.size() / 1000) << differ << " pixels differ";
   return on;
 }
 

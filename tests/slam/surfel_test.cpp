@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <bit>
 #include <random>
+#include <string>
+#include <tuple>
 
 namespace semap::shader {
 #include "common/surfel.glsl"
@@ -71,7 +73,8 @@ std::vector<Surfel> random_surfels(std::size_t n, unsigned seed) {
   for (auto& s : surfels) {
     const glm::vec3 p(1.5f * u(rng), 1.0f * u(rng), 2.5f + 1.5f * u(rng));
     const glm::vec3 n = glm::normalize(glm::vec3(0.3f * u(rng), 0.3f * u(rng), -1.0f));
-    s = shader::surfel_new(p, u(rng) > 0.9f ? -n : n, glm::vec3(0.5f), 0.004f + 0.01f * (u(rng) + 1.0f), 5.0f + 5.0f * u(rng), 0.0f);
+    const glm::vec3 rgb(0.5f + 0.5f * u(rng), 0.5f + 0.5f * u(rng), 0.5f + 0.5f * u(rng));
+    s = shader::surfel_new(p, u(rng) > 0.9f ? -n : n, rgb, 0.004f + 0.01f * (u(rng) + 1.0f), 5.0f + 5.0f * u(rng), 0.0f);
   }
   return surfels;
 }
@@ -103,41 +106,58 @@ std::size_t depth_mismatches(const std::vector<std::uint32_t>& got, const std::v
   return bad;
 }
 
-// Both splats (one pass with 64-bit atomics where the device has them, two passes) against the
-// CPU reference: index exactly, depth of the winner, model vertices of the winner.
-class SurfelRenderTest : public GpuTest, public ::testing::WithParamInterface<bool> {};
+// Both splats (one pass with 64-bit atomics where the device has them, two passes), reading the
+// surfels through texel views or storage buffers, against the CPU reference: index exactly,
+// depth of the winner, the winner's model vertex, normal, colour and intensity.
+class SurfelRenderTest : public GpuTest, public ::testing::WithParamInterface<std::tuple<bool, bool>> {
+protected:
+  static SurfelMapConfig param_config() {
+    SurfelMapConfig c;
+    c.int64_atomics = std::get<0>(GetParam());
+    c.texel_reads = std::get<1>(GetParam());
+    return c;
+  }
+};
 
 TEST_P(SurfelRenderTest, MatchesReference) {
   const std::vector<Surfel> surfels = random_surfels(3001, 21);
   const ImageSize size{127, 61};
   const glm::vec4 k{90.0f, 90.0f, 63.0f, 30.0f};
-  SurfelMapConfig config;
+  SurfelMapConfig config = param_config();
   config.capacity = 4000;
-  config.int64_atomics = GetParam();
   SurfelMap map(ctx(), size, k, config);
   map.upload(surfels);
-  EXPECT_EQ(map.one_pass_splat(), GetParam() && ctx().info().int64_atomics);
+  EXPECT_EQ(map.one_pass_splat(), config.int64_atomics && ctx().info().int64_atomics);
   const glm::mat4 w2c = to_glm(test::synthetic_pose(0.05, -0.02, 0.1, 3, 2).inverse());
   for (const float footprint : {0.0f, 1.5f, 2.0f}) {
     RenderTarget target(ctx(), size, k);
     target.index.poison();
     target.depth.poison();
     target.vertices.poison();
+    target.normals.poison();
+    target.colors.poison();
+    target.intensity.poison();
     render(ctx(), map, target, w2c, 3.0f, footprint);
     const auto expected = surfel_splat_cpu(surfels, size, k, w2c, 3.0f, footprint, config.near_m, config.far_m);
     const auto got = target.index.download();
     EXPECT_TRUE(test::all_equal<std::uint32_t>(got, expected)) << "footprint " << footprint;
     EXPECT_EQ(depth_mismatches(target.depth.download(), depth_of(expected, surfels, w2c)), 0u) << "footprint " << footprint;
-    const auto v = target.vertices.download();
+    const auto v = target.vertices.download(), n = target.normals.download(), c = target.colors.download();
+    const auto intensity = target.intensity.download();
     std::size_t drawn = 0;
     for (std::size_t i = 0; i < got.size(); ++i) {
       if (got[i] == 0xFFFFFFFFu) {
         ASSERT_EQ(v[i].w, 0.0f);
+        ASSERT_EQ(intensity[i], -1.0f);
         continue;
       }
       ++drawn;
-      const glm::vec3 pc = glm::vec3(w2c * glm::vec4(glm::vec3(surfels[got[i]].pos_conf), 1.0f));
+      const Surfel& w = surfels[got[i]];
+      const glm::vec3 pc = glm::vec3(w2c * glm::vec4(glm::vec3(w.pos_conf), 1.0f));
       ASSERT_NEAR(glm::distance(glm::vec3(v[i]), pc), 0.0f, 1e-5f);
+      ASSERT_NEAR(glm::distance(glm::vec3(n[i]), glm::mat3(w2c) * glm::vec3(w.normal_radius)), 0.0f, 1e-5f) << i;
+      ASSERT_EQ(c[i], glm::vec4(glm::vec3(w.color_time), w.pos_conf.w)) << i;
+      ASSERT_NEAR(intensity[i], 0.299f * w.color_time.r + 0.587f * w.color_time.g + 0.114f * w.color_time.b, 1e-6f) << i;
     }
     EXPECT_GT(drawn, 500u);
   }
@@ -150,9 +170,8 @@ TEST_P(SurfelRenderTest, SecondTargetMatchesItsOwnRendering) {
   const std::vector<Surfel> surfels = random_surfels(4001, 27);
   const ImageSize size{127, 61};
   const glm::vec4 k{90.0f, 90.0f, 63.0f, 30.0f};
-  SurfelMapConfig config;
+  SurfelMapConfig config = param_config();
   config.capacity = 5000;
-  config.int64_atomics = GetParam();
   SurfelMap map(ctx(), size, k, config);
   map.upload(surfels);
   const glm::mat4 w2c = to_glm(test::synthetic_pose(-0.04, 0.03, 0.05, -2, 3).inverse());
@@ -185,8 +204,11 @@ TEST_P(SurfelRenderTest, SecondTargetMatchesItsOwnRendering) {
   EXPECT_THROW(map.record_render(s, first, w2c, 0.0f, 0.0f, 0.0f, &bad), std::invalid_argument);
 }
 
-INSTANTIATE_TEST_SUITE_P(Splat, SurfelRenderTest, ::testing::Values(true, false),
-                         [](const auto& info) { return info.param ? "OnePassWhereInt64Atomics" : "TwoPass"; });
+INSTANTIATE_TEST_SUITE_P(Splat, SurfelRenderTest, ::testing::Combine(::testing::Bool(), ::testing::Bool()),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param) ? "OnePassWhereInt64Atomics" : "TwoPass") +
+                                  (std::get<1>(info.param) ? "Texels" : "Storage");
+                         });
 
 // Blended model maps: random surfels (several per pixel, on tilted planes, some back-facing or
 // outside the window) against the CPU reference: vertices within 0.05 mm, normals within 1e-4
