@@ -23,3 +23,9 @@ semap_add_kernel(NAME segment/geometric_edges_texels SOURCE ${CMAKE_CURRENT_SOUR
 semap_add_kernel(NAME slam/surfel_splat64_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_splat64.comp DEFINES TEXELS=1)
 semap_add_kernel(NAME slam/surfel_splat64_occupancy_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_splat64.comp DEFINES OCCUPANCY=1 TEXELS=1)
 semap_add_kernel(NAME slam/surfel_resolve_packed_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_resolve.comp DEFINES PACKED=1 TEXELS=1)
+
+# The map's compaction and the labels' write and rendering, reading the surfels (and the frame's
+# maps) through uniform texel buffers.
+semap_add_kernel(NAME slam/surfel_cleanup_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_cleanup.comp DEFINES TEXELS=1)
+semap_add_kernel(NAME segment/label_write_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/segment/label_write.comp DEFINES TEXELS=1)
+semap_add_kernel(NAME semantic/label_map_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/semantic/label_map.comp DEFINES TEXELS=1)

@@ -11,15 +11,19 @@ namespace semap::shader {
 
 namespace semap::segment {
 
-LabelWrite::LabelWrite(gpu::Context& ctx, std::uint32_t max_confidence, slam::DepthTolerance visibility)
+LabelWrite::LabelWrite(gpu::Context& ctx, std::uint32_t max_confidence, slam::DepthTolerance visibility,
+                       bool texel_reads)
     : max_confidence_(max_confidence),
       visibility_(visibility),
+      ctx_(ctx),
       write_(ctx, kernels::segment_label_write, gpu::linear_workgroup(ctx)),
       histogram_(ctx, kernels::segment_label_histogram, gpu::linear_workgroup(ctx)) {
+  if (texel_reads) write_texels_.emplace(ctx, kernels::segment_label_write_texels, gpu::linear_workgroup(ctx));
   // Per surfel, for the dispatch profile: the write reads the surfel, the depth and frame label
   // at its projection and rewrites its label word; the histogram reads the label word and adds
   // to one counter.
-  write_.set_cost({.read_bytes = sizeof(shader::Surfel) + 8.0, .written_bytes = 16, .flops = 40, .flops_known = true});
+  for (auto* k : {&write_, write_texels_ ? &*write_texels_ : nullptr})
+    if (k) k->set_cost({.read_bytes = sizeof(shader::Surfel) + 8.0, .written_bytes = 16, .flops = 40, .flops_known = true});
   histogram_.set_cost({.read_bytes = 16, .written_bytes = 4, .flops = 0, .flops_known = true});
 }
 
@@ -41,8 +45,14 @@ void LabelWrite::record_write(gpu::CommandStream& s, gpu::Buffer& surfels, std::
                                    .depth_tol_abs = visibility_.abs,
                                    .depth_tol_rel = visibility_.rel,
                                    .pad0 = 0u};
-  s.dispatch(write_, {gpu::reads_writes(surfels), gpu::reads(depth), gpu::reads(frame_labels)}, p,
-             write_.groups_for(surfel_count));
+  constexpr VkFormat kRows = VK_FORMAT_R32G32B32A32_UINT, kWords = VK_FORMAT_R32_UINT;
+  const bool texels = write_texels_ && gpu::texels_fit(ctx_, kRows, surfels.bytes()) &&
+                      gpu::texels_fit(ctx_, kWords, size.pixels() * 4);
+  const auto& k = texels ? *write_texels_ : write_;
+  s.dispatch(k,
+             {gpu::reads_writes(surfels), gpu::reads_rows(depth, kWords, 0, size.pixels() * 4),
+              gpu::reads_rows(frame_labels, kWords, 0, size.pixels() * 4), gpu::reads_rows(surfels, kRows)},
+             p, k.groups_for(surfel_count));
 }
 
 void LabelWrite::record_histogram(gpu::CommandStream& s, gpu::Buffer& surfels, std::uint32_t surfel_count,

@@ -10,6 +10,7 @@
 #include "slam/depth_tolerance.hpp"
 #include "slam/slam_params.hpp"
 
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -17,7 +18,10 @@ namespace semap::segment {
 
 class LabelWrite {
 public:
-  explicit LabelWrite(gpu::Context& ctx, std::uint32_t max_confidence = 10, slam::DepthTolerance visibility = {});
+  // texel_reads: read the surfels, depth and labels through texel views (segment/label_write_texels)
+  // wherever they fit one on this device; false: storage buffers always (the same labels).
+  explicit LabelWrite(gpu::Context& ctx, std::uint32_t max_confidence = 10, slam::DepthTolerance visibility = {},
+                      bool texel_reads = true);
   // surfels: the map's live surfels; depth: the closest depth per pixel (float bits, 0xFFFFFFFF
   // empty) of a rendering at world_to_camera with `intrinsics`; frame_labels: per-pixel labels
   // from propagate_labels.
@@ -32,7 +36,9 @@ public:
 private:
   std::uint32_t max_confidence_;
   slam::DepthTolerance visibility_;
+  gpu::Context& ctx_;
   gpu::TypedKernel<shader::LabelWriteParams> write_;
+  std::optional<gpu::TypedKernel<shader::LabelWriteParams>> write_texels_;
   gpu::TypedKernel<shader::LabelHistogramParams> histogram_;
 };
 

@@ -1,14 +1,19 @@
 #include "semantic/semantic_render.hpp"
 
+#include <algorithm>
+
 namespace semap::shader {
 #include "common/label.glsl"
 }
 
 namespace semap::semantic {
 
-SemanticRender::SemanticRender(gpu::Context& ctx)
-    : label_map_(ctx, kernels::semantic_label_map, gpu::image_workgroup(ctx)),
-      class_map_(ctx, kernels::semantic_class_map, gpu::image_workgroup(ctx)) {}
+SemanticRender::SemanticRender(gpu::Context& ctx, bool texel_reads)
+    : ctx_(ctx),
+      label_map_(ctx, kernels::semantic_label_map, gpu::image_workgroup(ctx)),
+      class_map_(ctx, kernels::semantic_class_map, gpu::image_workgroup(ctx)) {
+  if (texel_reads) label_map_texels_.emplace(ctx, kernels::semantic_label_map_texels, gpu::image_workgroup(ctx));
+}
 
 void SemanticRender::record_label_map(gpu::CommandStream& s, const gpu::Buffer& index, const gpu::Buffer& surfels,
                                       const gpu::Buffer& resolve, gpu::Buffer& label_map, ImageSize size,
@@ -24,8 +29,14 @@ void SemanticRender::record_label_map(gpu::CommandStream& s, const gpu::Buffer& 
   // (The surfels and the resolve table are bound whole: their ranges are not what a frame reads.)
   const double px = double(size.pixels());
   s.annotate({.read_bytes = px * 12, .written_bytes = px * 4, .flops = 0, .flops_known = true});
-  s.dispatch(label_map_, {gpu::reads(index), gpu::reads(surfels), gpu::reads(resolve), gpu::writes(label_map)}, p,
-             label_map_.groups_for(size.width, size.height));
+  constexpr VkFormat kRows = VK_FORMAT_R32G32B32A32_UINT, kWords = VK_FORMAT_R32_UINT;
+  const bool texels = label_map_texels_ && gpu::texels_fit(ctx_, kRows, surfels.bytes()) &&
+                      gpu::texels_fit(ctx_, kWords, std::max(size.pixels(), std::size_t{label_capacity}) * 4);
+  const auto& k = texels ? *label_map_texels_ : label_map_;
+  s.dispatch(k,
+             {gpu::reads_rows(index, kWords, 0, size.pixels() * 4), gpu::reads_rows(surfels, kRows),
+              gpu::reads_rows(resolve, kWords, 0, std::size_t{label_capacity} * 4), gpu::writes(label_map)},
+             p, k.groups_for(size.width, size.height));
 }
 
 void SemanticRender::record_class_map(gpu::CommandStream& s, const gpu::Buffer& label_map, LabelProbabilities& t,

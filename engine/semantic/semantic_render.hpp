@@ -9,6 +9,7 @@
 #include "base/image_size.hpp"
 #include "slam/slam_params.hpp"
 
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -16,7 +17,9 @@ namespace semap::semantic {
 
 class SemanticRender {
 public:
-  explicit SemanticRender(gpu::Context& ctx);
+  // texel_reads: semantic/label_map reads through texel views (its _texels variant) wherever the
+  // inputs fit one on this device; false: storage buffers always (the same map).
+  explicit SemanticRender(gpu::Context& ctx, bool texel_reads = true);
   // index: surfel id per pixel (0xFFFFFFFF empty); resolve: label_capacity entries mapping
   // each label to the label it now stands for (merges); out: L per pixel.
   void record_label_map(gpu::CommandStream& s, const gpu::Buffer& index, const gpu::Buffer& surfels,
@@ -26,7 +29,9 @@ public:
                         gpu::Buffer& classes, gpu::Buffer& class_prob, ImageSize size) const;
 
 private:
+  gpu::Context& ctx_;
   gpu::TypedKernel<shader::LabelRenderParams> label_map_, class_map_;
+  std::optional<gpu::TypedKernel<shader::LabelRenderParams>> label_map_texels_;
 };
 
 std::vector<std::uint32_t> label_map_cpu(std::span<const std::uint32_t> index, std::span<const shader::Surfel> surfels,

@@ -115,7 +115,10 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
             gpu::image_workgroup(ctx),
             fuse_texels_ ? fuse_constants(kernels::slam_surfel_fuse_texels, ctx, config_)
                          : fuse_constants(kernels::slam_surfel_fuse, ctx, config_)),
-      cleanup_(ctx, kernels::slam_surfel_cleanup, gpu::linear_workgroup(ctx)),
+      cleanup_(ctx,
+               surfel_texels(ctx, config_) ? gpu::KernelId(kernels::slam_surfel_cleanup_texels)
+                                           : gpu::KernelId(kernels::slam_surfel_cleanup),
+               gpu::linear_workgroup(ctx)),
       gradient_(ctx),
       surfels_{gpu::TypedBuffer<Surfel>(ctx, std::max(1u, config.capacity), "surfels A"),
                gpu::TypedBuffer<Surfel>(ctx, std::max(1u, config.capacity), "surfels B")},
@@ -359,7 +362,9 @@ void SurfelMap::record_cleanup(gpu::CommandStream& s, std::uint32_t frame) {
                                       .dispatched = dispatched,
                                       .pad1 = 0u};
   s.dispatch(cleanup_,
-             {gpu::reads(surfels_[src]), gpu::writes(surfels_[dst]), gpu::reads_writes(counters_), gpu::writes(remap_)}, p,
+             {gpu::reads_rows(surfels_[src], VK_FORMAT_R32G32B32A32_UINT), gpu::writes(surfels_[dst]),
+              gpu::reads_writes(counters_), gpu::writes(remap_)},
+             p,
              cleanup_.groups_for(dispatched));
   current_ = dst;
   remap_count_ = std::min(dispatched, config_.capacity);

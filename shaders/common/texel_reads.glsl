@@ -8,6 +8,8 @@
 //   INPUT_FLOAT(binding, Block, name)  float maps (R32F views)
 //   INPUT_UINT(binding, Block, name)   uint words (R32UI views)
 //   INPUT_UVEC2(binding, Block, name)  uint pairs (R32G32UI views)
+//   INPUT_UVEC4(binding, Block, name)  uvec4 words (R32G32B32A32UI views: rows copied bit for bit,
+//                                      or holding integers, which a float view may flush as denormals)
 //   LOAD4(name, i), LOAD1(name, i)     element i of a vec4 map, of a float or uint map
 //   LOAD2(name, i)                     element i of a uint-pair map
 #ifndef SEMAP_COMMON_TEXEL_READS_GLSL
@@ -18,6 +20,7 @@
 #define INPUT_FLOAT(b, Block, name) layout(binding = b) uniform samplerBuffer name
 #define INPUT_UINT(b, Block, name) layout(binding = b) uniform usamplerBuffer name
 #define INPUT_UVEC2(b, Block, name) layout(binding = b) uniform usamplerBuffer name
+#define INPUT_UVEC4(b, Block, name) layout(binding = b) uniform usamplerBuffer name
 #define LOAD4(name, i) texelFetch(name, int(i))
 #define LOAD1(name, i) texelFetch(name, int(i)).x
 #define LOAD2(name, i) texelFetch(name, int(i)).xy
@@ -26,6 +29,7 @@
 #define INPUT_FLOAT(b, Block, name) layout(std430, binding = b) readonly buffer Block { float name[]; }
 #define INPUT_UINT(b, Block, name) layout(std430, binding = b) readonly buffer Block { uint name[]; }
 #define INPUT_UVEC2(b, Block, name) layout(std430, binding = b) readonly buffer Block { uvec2 name[]; }
+#define INPUT_UVEC4(b, Block, name) layout(std430, binding = b) readonly buffer Block { uvec4 name[]; }
 #define LOAD4(name, i) name[i]
 #define LOAD1(name, i) name[i]
 #define LOAD2(name, i) name[i]

@@ -10,28 +10,33 @@
 #include "common/label.glsl"
 #include "common/segment_params.glsl"
 #include "common/surfel.glsl"
+#include "common/texel_reads.glsl"
 
 layout(local_size_x_id = 0) in;
-layout(std430, binding = 0) buffer Surfels { Surfel surfels[]; };
-layout(std430, binding = 1) readonly buffer DepthIn { uint depth_in[]; };  // rendered depth (float bits)
-layout(std430, binding = 2) readonly buffer FrameLabels { uint frame_labels[]; };
+layout(std430, binding = 0) buffer Surfels { Surfel surfels[]; };  // written: the label words
+// Read through texel views in segment/label_write_texels (common/texel_reads.glsl): the depth,
+// the labels, and binding 0's surfels as rows of words (position, label).
+INPUT_UINT(1, DepthIn, depth_in);  // rendered depth (float bits)
+INPUT_UINT(2, FrameLabels, frame_labels);
+INPUT_UVEC4(3, SurfelRows, surfel_rows_in);
 layout(push_constant) uniform Push { LabelWriteParams p; };
 
 void main() {
   const uint s = gl_GlobalInvocationID.x;
   if (s >= p.surfel_count) return;
-  const Surfel surfel = surfels[s];
-  const vec3 q = vec3(p.world_to_camera * vec4(vec3(surfel.pos_conf), 1.0f));
+  const vec3 pos = uintBitsToFloat(LOAD4(surfel_rows_in, s * 4u).xyz);
+  const uvec4 label_row = LOAD4(surfel_rows_in, s * 4u + 3u);  // label_created
+  const vec3 q = vec3(p.world_to_camera * vec4(pos, 1.0f));
   if (q.z <= 0.0f) return;
   const vec2 uv = project(p.intrinsics, q);
   const int x = int(floor(uv.x + 0.5f)), y = int(floor(uv.y + 0.5f));
   if (x < 0 || y < 0 || x >= int(p.width) || y >= int(p.height)) return;
   const uint i = uint(y) * p.width + uint(x);
-  if (!visible_at(q.z, depth_in[i], p.depth_tol_abs, p.depth_tol_rel)) return;
-  uint seen = frame_labels[i];
+  if (!visible_at(q.z, LOAD1(depth_in, i), p.depth_tol_abs, p.depth_tol_rel)) return;
+  uint seen = LOAD1(frame_labels, i);
   if (seen >= p.label_capacity) seen = SEMAP_NO_LABEL;
-  const uint held = surfel_label_decode(surfel.label_created.x);
-  if (seen == SEMAP_NO_LABEL && label_may_borrow(held, surfel.label_created.z)) {
+  const uint held = surfel_label_decode(label_row.x);
+  if (seen == SEMAP_NO_LABEL && label_may_borrow(held, label_row.z)) {
     // The nearest labelled pixel on the same surface (first in scan order among equals).
     int best = 1 << 30;
     for (int dy = -SEMAP_LABEL_FILL_RADIUS; dy <= SEMAP_LABEL_FILL_RADIUS; ++dy)
@@ -39,13 +44,13 @@ void main() {
         const int nx = x + dx, ny = y + dy;
         if (nx < 0 || ny < 0 || nx >= int(p.width) || ny >= int(p.height) || dx * dx + dy * dy >= best) continue;
         const uint j = uint(ny) * p.width + uint(nx);
-        const uint l = frame_labels[j];
-        if (l >= p.label_capacity || !on_rendered_surface(q.z, depth_in[j], p.depth_tol_abs, p.depth_tol_rel)) continue;
+        const uint l = LOAD1(frame_labels, j);
+        if (l >= p.label_capacity || !on_rendered_surface(q.z, LOAD1(depth_in, j), p.depth_tol_abs, p.depth_tol_rel)) continue;
         best = dx * dx + dy * dy;
         seen = l;
       }
   }
-  const uvec2 next = label_observe(held, surfel.label_created.z, seen, p.max_confidence);
+  const uvec2 next = label_observe(held, label_row.z, seen, p.max_confidence);
   surfels[s].label_created.x = surfel_label_encode(next.x);
   surfels[s].label_created.z = next.y;
 }

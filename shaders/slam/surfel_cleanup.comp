@@ -6,13 +6,16 @@
 // kept per surfel elsewhere (the per-surfel semantic baseline) can follow the compaction.
 #include "common/slam_params.glsl"
 #include "common/surfel.glsl"
+#include "common/texel_reads.glsl"
 
 #define REMOVED 3u
 #define NONE 0xFFFFFFFFu
 
 layout(local_size_x_id = 0) in;
-layout(std430, binding = 0) readonly buffer Source { Surfel src[]; };
-layout(std430, binding = 1) writeonly buffer Destination { Surfel dst[]; };
+// The surfels as four rows of words each (slam/surfel_cleanup_texels: through a texel view), so
+// a kept surfel is copied bit for bit.
+INPUT_UVEC4(0, Source, src);
+layout(std430, binding = 1) writeonly buffer Destination { uvec4 dst[]; };
 layout(std430, binding = 2) buffer Counters { uint counters[]; };
 layout(std430, binding = 3) writeonly buffer Remap { uint remap[]; };
 layout(push_constant) uniform Push { SurfelCleanupParams p; };
@@ -24,10 +27,15 @@ void main() {
     remap[id] = NONE;
     return;
   }
-  const Surfel s = src[id];
+  const uvec4 r0 = LOAD4(src, id * 4u), r1 = LOAD4(src, id * 4u + 1u), r2 = LOAD4(src, id * 4u + 2u),
+              r3 = LOAD4(src, id * 4u + 3u);
+  const Surfel s = Surfel(uintBitsToFloat(r0), uintBitsToFloat(r1), uintBitsToFloat(r2), r3);
   if (surfel_keep(s, float(p.frame), p.stable_conf, float(p.max_unseen))) {
     const uint slot = atomicAdd(counters[p.dst_slot], 1u);
-    dst[slot] = s;
+    dst[slot * 4u] = r0;
+    dst[slot * 4u + 1u] = r1;
+    dst[slot * 4u + 2u] = r2;
+    dst[slot * 4u + 3u] = r3;
     remap[id] = slot;
   } else {
     atomicAdd(counters[REMOVED], 1u);

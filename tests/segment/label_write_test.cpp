@@ -16,12 +16,15 @@ namespace {
 using gpu::TypedBuffer;
 using test::GpuTest;
 
+// Each test runs both ways of reading the surfels, depth and labels: texel views and storage buffers.
+class LabelWriteTest : public GpuTest, public ::testing::WithParamInterface<bool> {};
+
 // Surfels in front of a camera at random pixels, some hidden behind others (beyond the depth
 // tolerance of the rendered depth), with random
 // labels and confidences; frame labels random with holes. Three frames of label writes must
 // match the CPU reference exactly, and the histogram must count every labelled surfel, the
 // surfels of merged-away labels moved to the labels they merged into.
-TEST_F(GpuTest, LabelWriteAndHistogramMatchReference) {
+TEST_P(LabelWriteTest, LabelWriteAndHistogramMatchReference) {
   const ImageSize size{61, 37};
   const glm::vec4 k{50.0f, 50.0f, 30.0f, 18.0f};
   const std::uint32_t capacity = 20;
@@ -48,7 +51,7 @@ TEST_F(GpuTest, LabelWriteAndHistogramMatchReference) {
   sb.upload(surfels);
   db.upload(depth);
   holders.poison();
-  LabelWrite k_write(ctx(), 5);
+  LabelWrite k_write(ctx(), 5, {}, GetParam());
   const glm::mat4 identity(1.0f);
   // Labels 5, 6 and 7 were merged into 2 (7 through 6), 9 into 0; 15 is not in use.
   std::vector<std::uint32_t> resolve(capacity);
@@ -86,7 +89,7 @@ TEST_F(GpuTest, LabelWriteAndHistogramMatchReference) {
 
 // A surfel on an unlabelled (edge) pixel borrows the nearest labelled pixel of its own surface:
 // only when it holds no label, never from a pixel of another surface, never beyond the radius.
-TEST_F(GpuTest, UnlabelledSurfelsOnEdgePixelsBorrowTheNearestLabelOfTheirSurface) {
+TEST_P(LabelWriteTest, UnlabelledSurfelsOnEdgePixelsBorrowTheNearestLabelOfTheirSurface) {
   const ImageSize size{16, 8};
   const glm::vec4 k{20.0f, 20.0f, 7.5f, 3.5f};
   const std::uint32_t capacity = 10, none = 0xFFFFFFFFu;
@@ -123,7 +126,7 @@ TEST_F(GpuTest, UnlabelledSurfelsOnEdgePixelsBorrowTheNearestLabelOfTheirSurface
   sb.upload(surfels);
   db.upload(depth);
   fl.upload(labels);
-  LabelWrite k_write(ctx(), 5);
+  LabelWrite k_write(ctx(), 5, {}, GetParam());
   test::run_once(ctx(), [&](auto& s) {
     k_write.record_write(s, sb, std::uint32_t(surfels.size()), db, fl, glm::mat4(1.0f), k, size, capacity);
   });
@@ -133,6 +136,9 @@ TEST_F(GpuTest, UnlabelledSurfelsOnEdgePixelsBorrowTheNearestLabelOfTheirSurface
     EXPECT_EQ(gpu[i].label_created.z, expected[i].label_created.z) << i;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Reads, LabelWriteTest, ::testing::Bool(),
+                         [](const auto& info) { return info.param ? "Texels" : "Storage"; });
 
 }  // namespace
 }  // namespace semap::segment

@@ -48,21 +48,24 @@ TEST_F(GpuTest, LabelAndClassMapsMatchReference) {
   rb.upload(resolve);
   table.probabilities().upload(P);
   table.confidence().upload(gamma);
-  lb.poison();
-  cb.poison();
-  pb.poison();
-  SemanticRender render(ctx());
-  gpu::CommandStream s(ctx());
-  s.begin();
-  render.record_label_map(s, ib, sb, rb, lb, size, capacity);
-  render.record_class_map(s, lb, table, cb, pb, size);
-  s.submit();
-  s.wait();
   const auto L = label_map_cpu(index, surfels, resolve);
-  EXPECT_TRUE(test::all_equal<std::uint32_t>(lb.download(), L));
   const auto [cls, prob] = class_map_cpu(L, P, gamma, kClasses);
-  EXPECT_TRUE(test::all_equal<std::uint32_t>(cb.download(), cls));
-  EXPECT_TRUE(test::all_close(pb.download(), prob, 0.0f));
+  for (const bool texels : {true, false}) {  // label_map's two variants: texel views, storage buffers
+    SCOPED_TRACE(texels ? "texel reads" : "storage reads");
+    lb.poison();
+    cb.poison();
+    pb.poison();
+    SemanticRender render(ctx(), texels);
+    gpu::CommandStream s(ctx());
+    s.begin();
+    render.record_label_map(s, ib, sb, rb, lb, size, capacity);
+    render.record_class_map(s, lb, table, cb, pb, size);
+    s.submit();
+    s.wait();
+    EXPECT_TRUE(test::all_equal<std::uint32_t>(lb.download(), L));
+    EXPECT_TRUE(test::all_equal<std::uint32_t>(cb.download(), cls));
+    EXPECT_TRUE(test::all_close(pb.download(), prob, 0.0f));
+  }
   std::size_t labelled = 0;
   for (auto l : L) labelled += l != kNoLabel;
   EXPECT_GT(labelled, L.size() / 3);

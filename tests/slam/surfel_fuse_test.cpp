@@ -380,7 +380,11 @@ INSTANTIATE_TEST_SUITE_P(IndexMap, SurfelFuseTest, ::testing::Combine(::testing:
 
 // Cleanup recorded after a fusion in the same submission, as DenseSlam does: the host then knows
 // only an upper bound of the count, and the remap entries past the live count must say "removed".
-TEST_F(GpuTest, SurfelCleanupMatchesReference) {
+// Both ways of reading the source (texel views, storage buffers): copied bit for bit, the small
+// integers of the label row included (a float view could flush them as denormals).
+class SurfelCleanupTest : public GpuTest, public ::testing::WithParamInterface<bool> {};
+
+TEST_P(SurfelCleanupTest, MatchesReference) {
   std::mt19937 rng(51);
   std::vector<Surfel> initial(1237);
   const std::uint32_t frame = 100;
@@ -394,6 +398,7 @@ TEST_F(GpuTest, SurfelCleanupMatchesReference) {
   }
   SurfelMapConfig config;
   config.capacity = 4000;
+  config.texel_reads = GetParam();
   const std::vector<std::uint32_t> kept = surfel_cleanup_cpu(initial, frame, config);
   ASSERT_GT(kept.size(), initial.size() / 4);
   ASSERT_LT(kept.size(), initial.size() * 3 / 4);
@@ -442,6 +447,9 @@ TEST_F(GpuTest, SurfelCleanupMatchesReference) {
   EXPECT_EQ(bad, 0u);
   EXPECT_EQ(std::count(slot_taken.begin(), slot_taken.end(), true), std::ptrdiff_t(got.size()));
 }
+
+INSTANTIATE_TEST_SUITE_P(Reads, SurfelCleanupTest, ::testing::Bool(),
+                         [](const auto& info) { return info.param ? "Texels" : "Storage"; });
 
 }  // namespace
 }  // namespace semap::slam
