@@ -10,3 +10,13 @@ semap_add_kernel(NAME slam/surfel_splat64_occupancy SOURCE ${CMAKE_CURRENT_SOURC
 
 # gpu/copy reading its source through a uniform texel buffer (engine/gpu's texel bindings).
 semap_add_kernel(NAME gpu/copy_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/gpu/copy.comp DEFINES TEXELS=1)
+
+# slam/icp_reduce reading the frame and model maps through uniform texel buffers (chosen by
+# engine/slam/icp_reduce.cpp while the maps fit the device's maxTexelBufferElements).
+semap_add_kernel(NAME slam/icp_reduce_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/icp_reduce.comp DEFINES TEXELS=1)
+
+# The preprocessing kernels reading their input map through a uniform texel buffer (the same
+# choice, engine/slam/texel_reads.hpp).
+foreach(k IN ITEMS depth_metric bilateral vertex_map vertex_pyramid normal_map intensity intensity_gradient)
+  semap_add_kernel(NAME slam/${k}_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/${k}.comp DEFINES TEXELS=1)
+endforeach()

@@ -17,8 +17,8 @@ shader::BilateralParams bilateral_params(const BilateralConfig& c, ImageSize siz
           .pad1 = 0u};
 }
 
-Bilateral::Bilateral(gpu::Context& ctx, BilateralConfig config)
-    : kernel_(ctx, kernels::slam_bilateral, gpu::image_workgroup(ctx)), config_(config) {}
+Bilateral::Bilateral(gpu::Context& ctx, BilateralConfig config, MapReads reads)
+    : kernels_(ctx, kernels::slam_bilateral_texels, kernels::slam_bilateral, gpu::image_workgroup(ctx), reads), config_(config) {}
 
 void Bilateral::record(gpu::CommandStream& s, const gpu::Buffer& depth_in, gpu::Buffer& depth_out,
                        ImageSize size) const {
@@ -28,8 +28,9 @@ void Bilateral::record(gpu::CommandStream& s, const gpu::Buffer& depth_in, gpu::
   const double px = double(size.pixels()), taps = double(2 * config_.radius + 1) * (2 * config_.radius + 1);
   s.annotate({.read_bytes = px * 4, .written_bytes = px * 4, .flops = px * taps * 12, .flops_known = true});
   constexpr std::uint32_t kPixelsPerInvocation = 4;  // PX of slam/bilateral
-  s.dispatch(kernel_, {gpu::reads(depth_in), gpu::writes(depth_out)}, bilateral_params(config_, size),
-             kernel_.groups_for((size.width + kPixelsPerInvocation - 1) / kPixelsPerInvocation, size.height));
+  kernels_.dispatch_map(s, depth_in, MapElement::f32, size.pixels(), gpu::writes(depth_out),
+                        bilateral_params(config_, size),
+                        (size.width + kPixelsPerInvocation - 1) / kPixelsPerInvocation, size.height);
 }
 
 std::vector<float> bilateral_cpu(std::span<const float> depth, ImageSize size, BilateralConfig config) {

@@ -4,6 +4,7 @@
 #include "gpu/command_stream.hpp"
 #include "base/image_size.hpp"
 #include "slam/slam_params.hpp"
+#include "slam/texel_reads.hpp"
 
 #include <span>
 #include <vector>
@@ -18,12 +19,16 @@ struct BilateralConfig {
 
 class Bilateral {
 public:
-  explicit Bilateral(gpu::Context& ctx, BilateralConfig config = {});
+  explicit Bilateral(gpu::Context& ctx, BilateralConfig config = {}, MapReads reads = MapReads::automatic);
   void record(gpu::CommandStream& s, const gpu::Buffer& depth_in, gpu::Buffer& depth_out, ImageSize size) const;
   const BilateralConfig& config() const { return config_; }
 
+  // The variant of the last dispatch: "slam/bilateral_texels" (its input through a texel buffer, where
+  // it fits the device's texel limit) or "slam/bilateral" (storage buffers; slam/texel_reads.hpp).
+  std::string last_kernel() const { return kernels_.last_kernel(); }
+
 private:
-  gpu::TypedKernel<shader::BilateralParams> kernel_;
+  TexelVariants<shader::BilateralParams> kernels_;
   BilateralConfig config_;
 };
 

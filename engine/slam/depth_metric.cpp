@@ -8,7 +8,8 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-DepthMetric::DepthMetric(gpu::Context& ctx) : kernel_(ctx, kernels::slam_depth_metric, gpu::image_workgroup(ctx)) {}
+DepthMetric::DepthMetric(gpu::Context& ctx, MapReads reads)
+    : kernels_(ctx, kernels::slam_depth_metric_texels, kernels::slam_depth_metric, gpu::image_workgroup(ctx), reads) {}
 
 void DepthMetric::record_raw(gpu::CommandStream& s, const gpu::Buffer& depth_raw, gpu::Buffer& depth_m,
                              ImageSize size, RawDepthFormat format, DepthRange range) const {
@@ -22,7 +23,8 @@ void DepthMetric::record_raw(gpu::CommandStream& s, const gpu::Buffer& depth_raw
                                     .pad0 = 0u};
   depth_raw.check_range(0, (size.pixels() + 1) / 2 * 4, "slam/depth_metric raw input");
   depth_m.check_range(0, size.pixels() * 4, "slam/depth_metric output");
-  s.dispatch(kernel_, {gpu::reads(depth_raw), gpu::writes(depth_m)}, p, kernel_.groups_for(size.width, size.height));
+  kernels_.dispatch_map(s, depth_raw, MapElement::u32, (size.pixels() + 1) / 2, gpu::writes(depth_m), p, size.width,
+                        size.height);
 }
 
 void DepthMetric::record_float(gpu::CommandStream& s, const gpu::Buffer& depth_in, gpu::Buffer& depth_m,
@@ -37,7 +39,8 @@ void DepthMetric::record_float(gpu::CommandStream& s, const gpu::Buffer& depth_i
                                     .pad0 = 0u};
   depth_in.check_range(0, size.pixels() * 4, "slam/depth_metric input");
   depth_m.check_range(0, size.pixels() * 4, "slam/depth_metric output");
-  s.dispatch(kernel_, {gpu::reads(depth_in), gpu::writes(depth_m)}, p, kernel_.groups_for(size.width, size.height));
+  kernels_.dispatch_map(s, depth_in, MapElement::u32, size.pixels(), gpu::writes(depth_m), p, size.width,
+                        size.height);
 }
 
 std::vector<float> depth_metric_cpu(std::span<const std::uint16_t> raw, RawDepthFormat format, DepthRange range) {

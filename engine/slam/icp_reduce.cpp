@@ -52,14 +52,18 @@ IcpSystem unpack_icp_system(std::span<const float> sums) { return unpack(sums); 
 IcpSystem unpack_icp_system(std::span<const double> sums) { return unpack(sums); }
 
 IcpReduce::IcpReduce(gpu::Context& ctx, float photometric_huber, float conf_full, float dist_ref_depth,
-                     std::uint32_t max_groups)
-    : kernel_(ctx, kernels::slam_icp_reduce, gpu::linear_workgroup(ctx),
-              gpu::SpecConstants()
-                  .set(kernels::slam_icp_reduce.PHOTO_HUBER, photometric_huber)
-                  .set(kernels::slam_icp_reduce.CONF_FULL, conf_full)
-                  .set(kernels::slam_icp_reduce.DIST_REF_DEPTH, dist_ref_depth)),
+                     std::uint32_t max_groups, MapReads reads)
+    : kernels_(ctx, kernels::slam_icp_reduce_texels, kernels::slam_icp_reduce, gpu::linear_workgroup(ctx), reads,
+               gpu::SpecConstants()
+                   .set(kernels::slam_icp_reduce_texels.PHOTO_HUBER, photometric_huber)
+                   .set(kernels::slam_icp_reduce_texels.CONF_FULL, conf_full)
+                   .set(kernels::slam_icp_reduce_texels.DIST_REF_DEPTH, dist_ref_depth),
+               gpu::SpecConstants()
+                   .set(kernels::slam_icp_reduce.PHOTO_HUBER, photometric_huber)
+                   .set(kernels::slam_icp_reduce.CONF_FULL, conf_full)
+                   .set(kernels::slam_icp_reduce.DIST_REF_DEPTH, dist_ref_depth)),
       // One row per subgroup; sized for subgroups of one lane, whatever the device reports.
-      partials_(ctx, std::size_t{max_groups} * gpu::linear_workgroup(ctx).x * kIcpRowFloats * sizeof(float),
+      partials_(ctx, std::size_t{max_groups} * kernels_.workgroup().x * kIcpRowFloats * sizeof(float),
                 "icp partials"),
       groups_done_(ctx, 4, "icp finished subgroups"),
       max_groups_(max_groups),
@@ -68,6 +72,11 @@ IcpReduce::IcpReduce(gpu::Context& ctx, float photometric_huber, float conf_full
       conf_full_(conf_full),
       dist_ref_depth_(dist_ref_depth) {
   groups_done_.fill_bytes(0);
+}
+
+// The largest view is one texel per pixel of the larger map (RGBA32F; the intensity is R32F).
+bool IcpReduce::reads_texels(ImageSize frame, ImageSize model) const {
+  return kernels_.reads_texels(std::max(frame.pixels(), model.pixels()));
 }
 
 void IcpReduce::record(gpu::CommandStream& s, const IcpFrame& frame, const IcpModel& model,
@@ -79,12 +88,15 @@ void IcpReduce::record(gpu::CommandStream& s, const IcpFrame& frame, const IcpMo
   model.normals.check_range(0, model.size.pixels() * 16, "slam/icp_reduce model normals");
   model.gradient.check_range(0, model.size.pixels() * 16, "slam/icp_reduce model gradient");
   model.colors.check_range(0, model.size.pixels() * 16, "slam/icp_reduce model colours");
-  const std::uint32_t wg = kernel_.workgroup().x;
+  const bool texels = reads_texels(frame.size, model.size);
+  gpu::TypedKernel<shader::IcpParams>& k = kernels_.kernel(texels);
+  const std::uint32_t wg = k.workgroup().x;
   const auto pixels = static_cast<std::uint32_t>(frame.size.pixels());
   const std::uint32_t groups = std::max(1u, std::min(max_groups_, (pixels + wg - 1) / wg));
   // Every pixel counted as associated: frame vertex, normal (and intensity) once, the model's
   // vertex and normal (and gradient) at its projection; ~170 flops for the ICP row and its
-  // 27 weighted products, ~150 more for the photometric row (common/tracking.glsl).
+  // 27 weighted products, ~150 more for the photometric row (common/tracking.glsl). The same
+  // bytes through either variant.
   const bool rgb = params.rgb_weight > 0.0f;
   const double rows = double(groups) * wg / std::max(1u, subgroup_size_);
   s.annotate({.read_bytes = double(pixels) * (32 + 32 + (rgb ? 4 + 16 : 0) + (conf_full_ > 0.0f ? 16 : 0)) +
@@ -92,12 +104,15 @@ void IcpReduce::record(gpu::CommandStream& s, const IcpFrame& frame, const IcpMo
               .written_bytes = (rows + 1) * kIcpRowFloats * 4,
               .flops = double(pixels) * (170 + (rgb ? 150 : 0)),
               .flops_known = true});
-  s.dispatch(kernel_,
-             {gpu::reads(frame.vertices), gpu::reads(frame.normals), gpu::reads(frame.intensity),
-              gpu::reads(model.vertices), gpu::reads(model.normals), gpu::reads(model.gradient),
+  // Each map bound as exactly its pixels (a texel view, or a storage range of the same bytes).
+  const std::size_t fp = frame.size.pixels(), mp = model.size.pixels();
+  const auto vec4s = [&](const gpu::Buffer& b, std::size_t n) { return map_input(b, MapElement::vec4, n, texels); };
+  s.dispatch(k,
+             {vec4s(frame.vertices, fp), vec4s(frame.normals, fp), map_input(frame.intensity, MapElement::f32, fp, texels),
+              vec4s(model.vertices, mp), vec4s(model.normals, mp), vec4s(model.gradient, mp),
               gpu::reads_writes(partials_, 0, std::size_t{groups} * wg * kIcpRowFloats * 4),
               gpu::writes(out, out_offset_floats * 4, kIcpRowFloats * 4), gpu::reads_writes(groups_done_),
-              gpu::reads(model.colors)},
+              vec4s(model.colors, mp)},
              params, {groups, 1, 1});
 }
 

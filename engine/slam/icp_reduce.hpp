@@ -6,10 +6,12 @@
 #include "gpu/reduce.hpp"
 #include "base/image_size.hpp"
 #include "slam/slam_params.hpp"
+#include "slam/texel_reads.hpp"
 
 #include <Eigen/Core>
 
 #include <array>
+#include <string>
 #include <span>
 
 namespace semap::slam {
@@ -49,17 +51,25 @@ class IcpReduce {
 public:
   // conf_full > 0: each correspondence weighted by min(1, model confidence / conf_full).
   // dist_ref_depth > 0: the association distance grows with (z / dist_ref_depth)² beyond it.
+  // reads: the frame and model maps through texel buffers where they fit the device's texel
+  // limit (slam/icp_reduce_texels), else through storage buffers (slam/icp_reduce); or storage
+  // buffers always (slam/texel_reads.hpp).
   explicit IcpReduce(gpu::Context& ctx, float photometric_huber = 0.1f, float conf_full = 0.0f,
-                     float dist_ref_depth = 0.0f, std::uint32_t max_groups = 64);
+                     float dist_ref_depth = 0.0f, std::uint32_t max_groups = 64,
+                     MapReads reads = MapReads::automatic);
   // Records the reduction (one dispatch); the 31 sums land in out[out_offset_floats ...].
   void record(gpu::CommandStream& s, const IcpFrame& frame, const IcpModel& model, const shader::IcpParams& params,
               gpu::Buffer& out, std::size_t out_offset_floats = 0);
   float photometric_huber() const { return photometric_huber_; }
   float conf_full() const { return conf_full_; }
   float dist_ref_depth() const { return dist_ref_depth_; }
+  // Whether a dispatch over these sizes reads through texel buffers (the texel variant).
+  bool reads_texels(ImageSize frame, ImageSize model) const;
+  // The variant the last record() dispatched: "slam/icp_reduce_texels" or "slam/icp_reduce" ("" before any).
+  std::string last_kernel() const { return kernels_.last_kernel(); }
 
 private:
-  gpu::TypedKernel<shader::IcpParams> kernel_;
+  TexelVariants<shader::IcpParams> kernels_;
   gpu::Buffer partials_;
   gpu::Buffer groups_done_;  // the kernel's count of finished subgroups (0 between dispatches)
   std::uint32_t max_groups_;

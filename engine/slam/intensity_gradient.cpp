@@ -6,8 +6,8 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-IntensityGradient::IntensityGradient(gpu::Context& ctx)
-    : kernel_(ctx, kernels::slam_intensity_gradient, gpu::image_workgroup(ctx)) {}
+IntensityGradient::IntensityGradient(gpu::Context& ctx, MapReads reads)
+    : kernels_(ctx, kernels::slam_intensity_gradient_texels, kernels::slam_intensity_gradient, gpu::image_workgroup(ctx), reads) {}
 
 void IntensityGradient::record(gpu::CommandStream& s, const gpu::Buffer& intensity, gpu::Buffer& gradient,
                                ImageSize size) const {
@@ -21,7 +21,8 @@ void IntensityGradient::record(gpu::CommandStream& s, const gpu::Buffer& intensi
                                   .pad0 = 0u,
                                   .pad1 = 0u,
                                   .pad2 = 0u};
-  s.dispatch(kernel_, {gpu::reads(intensity), gpu::writes(gradient)}, p, kernel_.groups_for(size.width, size.height));
+  kernels_.dispatch_map(s, intensity, MapElement::f32, size.pixels(), gpu::writes(gradient), p, size.width,
+                        size.height);
 }
 
 std::vector<glm::vec4> intensity_gradient_cpu(std::span<const float> in, ImageSize size) {

@@ -6,7 +6,8 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-NormalMap::NormalMap(gpu::Context& ctx) : kernel_(ctx, kernels::slam_normal_map, gpu::image_workgroup(ctx)) {}
+NormalMap::NormalMap(gpu::Context& ctx, MapReads reads)
+    : kernels_(ctx, kernels::slam_normal_map_texels, kernels::slam_normal_map, gpu::image_workgroup(ctx), reads) {}
 
 void NormalMap::record(gpu::CommandStream& s, const gpu::Buffer& vertices, gpu::Buffer& normals,
                        ImageSize size) const {
@@ -17,7 +18,8 @@ void NormalMap::record(gpu::CommandStream& s, const gpu::Buffer& vertices, gpu::
                               .height = size.height,
                               .pad0 = 0u,
                               .pad1 = 0u};
-  s.dispatch(kernel_, {gpu::reads(vertices), gpu::writes(normals)}, p, kernel_.groups_for(size.width, size.height));
+  kernels_.dispatch_map(s, vertices, MapElement::vec4, size.pixels(), gpu::writes(normals), p, size.width,
+                        size.height);
 }
 
 std::vector<glm::vec4> normal_map_cpu(std::span<const glm::vec4> v, ImageSize size) {

@@ -4,6 +4,7 @@
 #include "gpu/command_stream.hpp"
 #include "base/image_size.hpp"
 #include "slam/preprocess_params.hpp"
+#include "slam/texel_reads.hpp"
 
 #include <span>
 #include <vector>
@@ -12,11 +13,15 @@ namespace semap::slam {
 
 class NormalMap {
 public:
-  explicit NormalMap(gpu::Context& ctx);
+  explicit NormalMap(gpu::Context& ctx, MapReads reads = MapReads::automatic);
   void record(gpu::CommandStream& s, const gpu::Buffer& vertices, gpu::Buffer& normals, ImageSize size) const;
 
+  // The variant of the last dispatch: "slam/normal_map_texels" (its input through a texel buffer, where
+  // it fits the device's texel limit) or "slam/normal_map" (storage buffers; slam/texel_reads.hpp).
+  std::string last_kernel() const { return kernels_.last_kernel(); }
+
 private:
-  gpu::TypedKernel<shader::ImageParams> kernel_;
+  TexelVariants<shader::ImageParams> kernels_;
 };
 
 std::vector<glm::vec4> normal_map_cpu(std::span<const glm::vec4> vertices, ImageSize size);

@@ -10,12 +10,12 @@ namespace semap::slam {
 
 Preprocess::Preprocess(gpu::Context& ctx, ImageSize size, glm::vec4 intrinsics, PreprocessConfig config)
     : config_(config),
-      metric_(ctx),
-      bilateral_(ctx, config.bilateral_config),
-      pyramid_(ctx, config.pyramid_max_diff_m),
-      vertex_map_(ctx),
-      normal_map_(ctx),
-      intensity_(ctx),
+      metric_(ctx, config.reads),
+      bilateral_(ctx, config.bilateral_config, config.reads),
+      pyramid_(ctx, config.pyramid_max_diff_m, config.reads),
+      vertex_map_(ctx, config.reads),
+      normal_map_(ctx, config.reads),
+      intensity_(ctx, config.reads),
       depth_in_(ctx, size.pixels(), "depth in"),
       depth_metric_(ctx, size.pixels(), "depth metric"),
       depth_(ctx, size.pixels(), "depth filtered"),

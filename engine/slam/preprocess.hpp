@@ -24,6 +24,9 @@ struct PreprocessConfig {
   BilateralConfig bilateral_config{};
   float pyramid_max_diff_m = 0.03f;  // vertex pyramid: depth-edge test (slam/vertex_pyramid)
   std::uint32_t levels = 3;
+  // The kernels read their input maps through texel buffers where they fit the device's texel
+  // limit, else through storage buffers; or always through storage (slam/texel_reads.hpp).
+  MapReads reads = MapReads::automatic;
 };
 
 struct FrameLevel {

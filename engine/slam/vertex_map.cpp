@@ -6,7 +6,8 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-VertexMap::VertexMap(gpu::Context& ctx) : kernel_(ctx, kernels::slam_vertex_map, gpu::image_workgroup(ctx)) {}
+VertexMap::VertexMap(gpu::Context& ctx, MapReads reads)
+    : kernels_(ctx, kernels::slam_vertex_map_texels, kernels::slam_vertex_map, gpu::image_workgroup(ctx), reads) {}
 
 void VertexMap::record(gpu::CommandStream& s, const gpu::Buffer& depth_m, gpu::Buffer& vertices, ImageSize size,
                        glm::vec4 intrinsics) const {
@@ -17,7 +18,8 @@ void VertexMap::record(gpu::CommandStream& s, const gpu::Buffer& depth_m, gpu::B
                               .height = size.height,
                               .pad0 = 0u,
                               .pad1 = 0u};
-  s.dispatch(kernel_, {gpu::reads(depth_m), gpu::writes(vertices)}, p, kernel_.groups_for(size.width, size.height));
+  kernels_.dispatch_map(s, depth_m, MapElement::f32, size.pixels(), gpu::writes(vertices), p, size.width,
+                        size.height);
 }
 
 std::vector<glm::vec4> vertex_map_cpu(std::span<const float> depth_m, ImageSize size, glm::vec4 intrinsics) {

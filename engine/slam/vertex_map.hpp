@@ -4,6 +4,7 @@
 #include "gpu/command_stream.hpp"
 #include "base/image_size.hpp"
 #include "slam/preprocess_params.hpp"
+#include "slam/texel_reads.hpp"
 
 #include <span>
 #include <vector>
@@ -12,12 +13,16 @@ namespace semap::slam {
 
 class VertexMap {
 public:
-  explicit VertexMap(gpu::Context& ctx);
+  explicit VertexMap(gpu::Context& ctx, MapReads reads = MapReads::automatic);
   void record(gpu::CommandStream& s, const gpu::Buffer& depth_m, gpu::Buffer& vertices, ImageSize size,
               glm::vec4 intrinsics) const;
 
+  // The variant of the last dispatch: "slam/vertex_map_texels" (its input through a texel buffer, where
+  // it fits the device's texel limit) or "slam/vertex_map" (storage buffers; slam/texel_reads.hpp).
+  std::string last_kernel() const { return kernels_.last_kernel(); }
+
 private:
-  gpu::TypedKernel<shader::ImageParams> kernel_;
+  TexelVariants<shader::ImageParams> kernels_;
 };
 
 std::vector<glm::vec4> vertex_map_cpu(std::span<const float> depth_m, ImageSize size, glm::vec4 intrinsics);

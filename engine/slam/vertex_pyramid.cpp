@@ -6,8 +6,8 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-VertexPyramid::VertexPyramid(gpu::Context& ctx, float max_diff_m)
-    : kernel_(ctx, kernels::slam_vertex_pyramid, gpu::image_workgroup(ctx)), max_diff_(max_diff_m) {}
+VertexPyramid::VertexPyramid(gpu::Context& ctx, float max_diff_m, MapReads reads)
+    : kernels_(ctx, kernels::slam_vertex_pyramid_texels, kernels::slam_vertex_pyramid, gpu::image_workgroup(ctx), reads), max_diff_(max_diff_m) {}
 
 void VertexPyramid::record(gpu::CommandStream& s, const gpu::Buffer& vertices_in, gpu::Buffer& vertices_out,
                            ImageSize in) const {
@@ -23,7 +23,8 @@ void VertexPyramid::record(gpu::CommandStream& s, const gpu::Buffer& vertices_in
                                 .pad0 = 0u,
                                 .pad1 = 0u,
                                 .pad2 = 0u};
-  s.dispatch(kernel_, {gpu::reads(vertices_in), gpu::writes(vertices_out)}, p, kernel_.groups_for(out.width, out.height));
+  kernels_.dispatch_map(s, vertices_in, MapElement::vec4, in.pixels(), gpu::writes(vertices_out), p, out.width,
+                        out.height);
 }
 
 std::vector<glm::vec4> vertex_pyramid_cpu(std::span<const glm::vec4> v, ImageSize in, float max_diff_m) {

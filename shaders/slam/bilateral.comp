@@ -7,9 +7,10 @@
 // dispatches ceil(width / PX) columns.
 #include "common/filter.glsl"
 #include "common/slam_params.glsl"
+#include "common/texel_reads.glsl"
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
-layout(std430, binding = 0) readonly buffer DepthIn { float depth_in[]; };
+INPUT_FLOAT(0, DepthIn, depth_in);  // a texel buffer in slam/bilateral_texels
 layout(std430, binding = 1) writeonly buffer DepthOut { float depth_out[]; };
 layout(push_constant) uniform Push { BilateralParams p; };
 
@@ -26,7 +27,7 @@ float filtered(ivec2 xy, ivec2 size, float dc) {
     for (int dx = -p.radius; dx <= p.radius; ++dx) {
       const int x = xy.x + dx;
       if (x < 0 || x >= size.x) continue;
-      const float dn = depth_in[y * size.x + x];
+      const float dn = LOAD1(depth_in, y * size.x + x);
       const float w = bilateral_weight(dx, dy, dc, dn, p.inv_2ss, p.inv_2sd, p.max_diff);
       sum += w * dn;
       wsum += w;
@@ -44,7 +45,7 @@ void main() {
     for (int k = 0; k < int(PX); ++k) {
       const ivec2 xy = ivec2(x0 + k, y);
       if (xy.x >= size.x) break;
-      const float dc = depth_in[y * size.x + xy.x];
+      const float dc = LOAD1(depth_in, y * size.x + xy.x);
       depth_out[y * size.x + xy.x] = dc <= 0.0f ? 0.0f : filtered(xy, size, dc);
     }
     return;
@@ -54,7 +55,7 @@ void main() {
   float win[2 * R_FAST + 1][PX + 2u * uint(R_FAST)];
   for (int r = 0; r <= 2 * R_FAST; ++r) {
     const int row = clamp(y + r - R_FAST, 0, size.y - 1) * size.x;
-    for (int c = 0; c < span; ++c) win[r][c] = depth_in[row + clamp(x0 + c - R_FAST, 0, size.x - 1)];
+    for (int c = 0; c < span; ++c) win[r][c] = LOAD1(depth_in, row + clamp(x0 + c - R_FAST, 0, size.x - 1));
   }
   for (int k = 0; k < int(PX); ++k) {
     const int x = x0 + k;

@@ -16,6 +16,7 @@
 #extension GL_EXT_control_flow_attributes : require
 #include "common/camera.glsl"
 #include "common/slam_params.glsl"
+#include "common/texel_reads.glsl"
 #include "common/tracking.glsl"
 
 #define ROW 31
@@ -30,16 +31,19 @@ layout(constant_id = 4) const float CONF_FULL = 0.0f;
 // association_distance; 0: p.max_dist at every depth).
 layout(constant_id = 5) const float DIST_REF_DEPTH = 0.0f;
 
-layout(std430, binding = 0) readonly buffer FrameVertices { vec4 frame_vertices[]; };
-layout(std430, binding = 1) readonly buffer FrameNormals { vec4 frame_normals[]; };
-layout(std430, binding = 2) readonly buffer FrameIntensity { float frame_intensity[]; };
-layout(std430, binding = 3) readonly buffer ModelVertices { vec4 model_vertices[]; };
-layout(std430, binding = 4) readonly buffer ModelNormals { vec4 model_normals[]; };
-layout(std430, binding = 5) readonly buffer ModelGradient { vec4 model_gradient[]; };
+// The maps, through texel buffers in slam/icp_reduce_texels (common/texel_reads.glsl; chosen by
+// engine/slam/icp_reduce.cpp while every map fits the device's maxTexelBufferElements), through
+// storage buffers here.
+INPUT_VEC4(0, FrameVertices, frame_vertices);
+INPUT_VEC4(1, FrameNormals, frame_normals);
+INPUT_FLOAT(2, FrameIntensity, frame_intensity);
+INPUT_VEC4(3, ModelVertices, model_vertices);
+INPUT_VEC4(4, ModelNormals, model_normals);
+INPUT_VEC4(5, ModelGradient, model_gradient);
+INPUT_VEC4(9, ModelColors, model_colors);  // w = confidence
 layout(std430, binding = 6) coherent buffer Partials { float partials[]; };
 layout(std430, binding = 7) writeonly buffer Sums { float sums[]; };
 layout(std430, binding = 8) coherent buffer Done { uint rows_done; };
-layout(std430, binding = 9) readonly buffer ModelColors { vec4 model_colors[]; };  // w = confidence
 layout(push_constant) uniform Push { IcpParams p; };
 
 
@@ -68,17 +72,17 @@ vec4 sample_gradient(vec2 uv) {
   if (i0.x < 0 || i0.y < 0 || i0.x + 1 >= int(p.model_width) || i0.y + 1 >= int(p.model_height)) return vec4(0.0f);
   const vec2 f = uv - vec2(i0);
   const uint base = uint(i0.y) * p.model_width + uint(i0.x);
-  const vec4 g00 = model_gradient[base];
-  const vec4 g10 = model_gradient[base + 1u];
-  const vec4 g01 = model_gradient[base + p.model_width];
-  const vec4 g11 = model_gradient[base + p.model_width + 1u];
+  const vec4 g00 = LOAD4(model_gradient, base);
+  const vec4 g10 = LOAD4(model_gradient, base + 1u);
+  const vec4 g01 = LOAD4(model_gradient, base + p.model_width);
+  const vec4 g11 = LOAD4(model_gradient, base + p.model_width + 1u);
   if (g00.w == 0.0f || g10.w == 0.0f || g01.w == 0.0f || g11.w == 0.0f) return vec4(0.0f);
   return mix(mix(g00, g10, f.x), mix(g01, g11, f.x), f.y);
 }
 
 void accumulate(uint i) {
-  const vec4 v = frame_vertices[i];
-  const vec4 n = frame_normals[i];
+  const vec4 v = LOAD4(frame_vertices, i);
+  const vec4 n = LOAD4(frame_normals, i);
   if (v.w == 0.0f || n.w == 0.0f) return;
   const vec3 q = vec3(p.frame_to_model * vec4(v.xyz, 1.0f));
   if (q.z <= 0.0f) return;
@@ -87,21 +91,21 @@ void accumulate(uint i) {
   const ivec2 px = ivec2(floor(uv + 0.5f));
   if (px.x < 0 || px.y < 0 || px.x >= int(p.model_width) || px.y >= int(p.model_height)) return;
   const uint j = uint(px.y) * p.model_width + uint(px.x);
-  const vec4 vm = model_vertices[j];
-  const vec4 nm = model_normals[j];
+  const vec4 vm = LOAD4(model_vertices, j);
+  const vec4 nm = LOAD4(model_normals, j);
   if (vm.w == 0.0f || nm.w == 0.0f) return;
   if (!icp_compatible(q, nq, vm.xyz, nm.xyz, association_distance(p.max_dist, q.z, DIST_REF_DEPTH), p.min_normal_cos))
     return;
   const JacobianRow row = icp_row(q, vm.xyz, nm.xyz);
   const float w = robust_weight(row.r, p.huber, p.robust.x);
-  const float cw = CONF_FULL > 0.0f ? confidence_weight(model_colors[j].w, CONF_FULL) : 1.0f;
+  const float cw = CONF_FULL > 0.0f ? confidence_weight(LOAD4(model_colors, j).w, CONF_FULL) : 1.0f;
   add_row(row, cw * w);
   acc[27] += w * row.r * row.r;
   acc[28] += 1.0f;
   if (p.rgb_weight > 0.0f) {
     const vec4 g = sample_gradient(uv);
     if (g.w > 0.999f) {
-      const JacobianRow pr = photometric_row(q, p.model_intrinsics, frame_intensity[i], g.xyz);
+      const JacobianRow pr = photometric_row(q, p.model_intrinsics, LOAD1(frame_intensity, i), g.xyz);
       const float wp = robust_weight(pr.r, p.robust.y > 0.0f ? p.robust.y : PHOTO_HUBER, p.robust.z);
       add_row(pr, cw * p.rgb_weight * wp);
       acc[29] += wp * pr.r * pr.r;

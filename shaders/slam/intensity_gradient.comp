@@ -3,9 +3,10 @@
 // intensity marks pixels without data (rendered maps), the border is invalid.
 #include "common/filter.glsl"
 #include "common/slam_params.glsl"
+#include "common/texel_reads.glsl"
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
-layout(std430, binding = 0) readonly buffer IntensityIn { float intensity_in[]; };
+INPUT_FLOAT(0, IntensityIn, intensity_in);  // a texel buffer in slam/intensity_gradient_texels
 layout(std430, binding = 1) writeonly buffer GradientOut { vec4 gradient_out[]; };
 layout(push_constant) uniform Push { IntensityParams p; };
 
@@ -15,10 +16,12 @@ void main() {
   if (xy.x >= w || xy.y >= p.out_height) return;
   const uint i = xy.y * w + xy.x;
   if (xy.x == 0u || xy.y == 0u || xy.x + 1u >= w || xy.y + 1u >= p.out_height) {
-    gradient_out[i] = vec4(intensity_in[i], 0.0f, 0.0f, 0.0f);
+    gradient_out[i] = vec4(LOAD1(intensity_in, i), 0.0f, 0.0f, 0.0f);
     return;
   }
-  gradient_out[i] = sobel_gradient(intensity_in[i - w - 1u], intensity_in[i - w], intensity_in[i - w + 1u],
-                                   intensity_in[i - 1u], intensity_in[i], intensity_in[i + 1u],
-                                   intensity_in[i + w - 1u], intensity_in[i + w], intensity_in[i + w + 1u]);
+  gradient_out[i] = sobel_gradient(LOAD1(intensity_in, i - w - 1u), LOAD1(intensity_in, i - w),
+                                   LOAD1(intensity_in, i - w + 1u), LOAD1(intensity_in, i - 1u),
+                                   LOAD1(intensity_in, i), LOAD1(intensity_in, i + 1u),
+                                   LOAD1(intensity_in, i + w - 1u), LOAD1(intensity_in, i + w),
+                                   LOAD1(intensity_in, i + w + 1u));
 }

@@ -2,9 +2,10 @@
 // Vertex map -> normal map by central differences (common/normal.glsl); border pixels invalid.
 #include "common/normal.glsl"
 #include "common/preprocess_params.glsl"
+#include "common/texel_reads.glsl"
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
-layout(std430, binding = 0) readonly buffer VertexIn { vec4 vertex_in[]; };
+INPUT_VEC4(0, VertexIn, vertex_in);  // a texel buffer in slam/normal_map_texels
 layout(std430, binding = 1) writeonly buffer NormalOut { vec4 normal_out[]; };
 layout(push_constant) uniform Push { ImageParams p; };
 
@@ -16,6 +17,6 @@ void main() {
     normal_out[i] = vec4(0.0f);
     return;
   }
-  normal_out[i] = normal_from_neighbours(vertex_in[i - 1u], vertex_in[i + 1u],
-                                         vertex_in[i - p.width], vertex_in[i + p.width]);
+  normal_out[i] = normal_from_neighbours(LOAD4(vertex_in, i - 1u), LOAD4(vertex_in, i + 1u),
+                                         LOAD4(vertex_in, i - p.width), LOAD4(vertex_in, i + p.width));
 }

@@ -21,6 +21,12 @@ using gpu::TypedBuffer;
 using test::GpuTest;
 
 constexpr ImageSize kOdd{127, 61};
+constexpr MapReads kBothReads[] = {MapReads::automatic, MapReads::storage};
+
+// The variant a kernel must have dispatched: its input through a texel buffer unless forced to storage.
+std::string variant(const std::string& kernel, MapReads reads) {
+  return reads == MapReads::storage ? kernel : kernel + "_texels";
+}
 const glm::vec4 kIntrinsics{262.5f, 262.5f, 63.2f, 30.1f};
 
 // Random depth with holes: ~10% invalid, the rest 0.3..6 m with piecewise-smooth structure.
@@ -40,61 +46,80 @@ std::vector<float> random_depth(ImageSize size, std::uint32_t seed) {
 }
 
 TEST_F(GpuTest, DepthMetricFromRawMatchesReference) {
-  std::mt19937 rng(7);
-  std::vector<std::uint16_t> raw(kOdd.pixels());
-  for (auto& r : raw) r = static_cast<std::uint16_t>(rng() % 65536);
-  raw[0] = 0;
-  raw[1] = 65535;
-  raw[2] = 5000;
-  const RawDepthFormat format{5000.0f, 65535};
-  const DepthRange range{0.2f, 10.0f};
-  TypedBuffer<std::uint16_t> in(ctx(), raw.size() + 1, "raw");  // odd pixel count: pad the last word
-  in.upload(raw);
-  TypedBuffer<float> out(ctx(), raw.size(), "depth");
-  out.poison();
-  DepthMetric k(ctx());
-  test::run_once(ctx(), [&](auto& s) { k.record_raw(s, in, out, kOdd, format, range); });
-  const auto expected = depth_metric_cpu(raw, format, range);
-  EXPECT_TRUE(test::all_close(out.download(), expected, 0.0f, 1e-6f));
-  EXPECT_EQ(expected[0], 0.0f);
-  EXPECT_EQ(expected[1], 0.0f);
-  EXPECT_FLOAT_EQ(expected[2], 1.0f);
+  // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
+  // storage-buffer reads (forced), each against the reference.
+  for (const MapReads reads : kBothReads) {
+    SCOPED_TRACE(variant("slam/depth_metric", reads));
+    std::mt19937 rng(7);
+    std::vector<std::uint16_t> raw(kOdd.pixels());
+    for (auto& r : raw) r = static_cast<std::uint16_t>(rng() % 65536);
+    raw[0] = 0;
+    raw[1] = 65535;
+    raw[2] = 5000;
+    const RawDepthFormat format{5000.0f, 65535};
+    const DepthRange range{0.2f, 10.0f};
+    TypedBuffer<std::uint16_t> in(ctx(), raw.size() + 1, "raw");  // odd pixel count: pad the last word
+    in.upload(raw);
+    TypedBuffer<float> out(ctx(), raw.size(), "depth");
+    out.poison();
+    DepthMetric k(ctx(), reads);
+    test::run_once(ctx(), [&](auto& s) { k.record_raw(s, in, out, kOdd, format, range); });
+    ASSERT_EQ(k.last_kernel(), variant("slam/depth_metric", reads));
+    const auto expected = depth_metric_cpu(raw, format, range);
+    EXPECT_TRUE(test::all_close(out.download(), expected, 0.0f, 1e-6f));
+    EXPECT_EQ(expected[0], 0.0f);
+    EXPECT_EQ(expected[1], 0.0f);
+    EXPECT_FLOAT_EQ(expected[2], 1.0f);
+  }
 }
 
 TEST_F(GpuTest, DepthMetricFromFloatMapsNanInfAndRangeToInvalid) {
-  auto d = test::random_floats(kOdd.pixels(), -1.0f, 12.0f, 3);
-  d[0] = std::numeric_limits<float>::quiet_NaN();
-  d[1] = std::numeric_limits<float>::infinity();
-  d[2] = -0.0f;
-  const DepthRange range{0.1f, 8.0f};
-  TypedBuffer<float> in(ctx(), d.size(), "in"), out(ctx(), d.size(), "out");
-  in.upload(d);
-  out.poison();
-  DepthMetric k(ctx());
-  test::run_once(ctx(), [&](auto& s) { k.record_float(s, in, out, kOdd, range); });
-  const auto gpu = out.download();
-  EXPECT_TRUE(test::all_close(gpu, depth_metric_cpu(d, range), 0.0f));
-  EXPECT_EQ(gpu[0], 0.0f);
-  EXPECT_EQ(gpu[1], 0.0f);
-  for (float v : gpu) EXPECT_TRUE(v == 0.0f || (v >= range.min_m && v <= range.max_m));
+  // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
+  // storage-buffer reads (forced), each against the reference.
+  for (const MapReads reads : kBothReads) {
+    SCOPED_TRACE(variant("slam/depth_metric", reads));
+    auto d = test::random_floats(kOdd.pixels(), -1.0f, 12.0f, 3);
+    d[0] = std::numeric_limits<float>::quiet_NaN();
+    d[1] = std::numeric_limits<float>::infinity();
+    d[2] = -0.0f;
+    const DepthRange range{0.1f, 8.0f};
+    TypedBuffer<float> in(ctx(), d.size(), "in"), out(ctx(), d.size(), "out");
+    in.upload(d);
+    out.poison();
+    DepthMetric k(ctx(), reads);
+    test::run_once(ctx(), [&](auto& s) { k.record_float(s, in, out, kOdd, range); });
+    ASSERT_EQ(k.last_kernel(), variant("slam/depth_metric", reads));
+    const auto gpu = out.download();
+    EXPECT_TRUE(test::all_close(gpu, depth_metric_cpu(d, range), 0.0f));
+    EXPECT_EQ(gpu[0], 0.0f);
+    EXPECT_EQ(gpu[1], 0.0f);
+    for (float v : gpu) EXPECT_TRUE(v == 0.0f || (v >= range.min_m && v <= range.max_m));
+  }
 }
 
 TEST_F(GpuTest, VertexAndNormalMapsMatchReference) {
-  const auto d = random_depth(kOdd, 11);
-  TypedBuffer<float> depth(ctx(), d.size(), "depth");
-  TypedBuffer<glm::vec4> vertices(ctx(), d.size(), "vertices"), normals(ctx(), d.size(), "normals");
-  depth.upload(d);
-  vertices.poison();
-  normals.poison();
-  VertexMap vm(ctx());
-  NormalMap nm(ctx());
-  test::run_once(ctx(), [&](auto& s) {
-    vm.record(s, depth, vertices, kOdd, kIntrinsics);
-    nm.record(s, vertices, normals, kOdd);
-  });
-  const auto v_cpu = vertex_map_cpu(d, kOdd, kIntrinsics);
-  EXPECT_TRUE(test::all_close(vertices.download(), v_cpu, 1e-6f, 1e-5f));
-  EXPECT_TRUE(test::all_close(normals.download(), normal_map_cpu(v_cpu, kOdd), 1e-4f, 1e-4f));
+  // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
+  // storage-buffer reads (forced), each against the reference.
+  for (const MapReads reads : kBothReads) {
+    SCOPED_TRACE(reads == MapReads::storage ? "storage reads" : "texel reads");
+    const auto d = random_depth(kOdd, 11);
+    TypedBuffer<float> depth(ctx(), d.size(), "depth");
+    TypedBuffer<glm::vec4> vertices(ctx(), d.size(), "vertices"), normals(ctx(), d.size(), "normals");
+    depth.upload(d);
+    vertices.poison();
+    normals.poison();
+    VertexMap vm(ctx(), reads);
+    NormalMap nm(ctx(), reads);
+    test::run_once(ctx(), [&](auto& s) {
+      vm.record(s, depth, vertices, kOdd, kIntrinsics);
+      nm.record(s, vertices, normals, kOdd);
+    });
+    ASSERT_EQ(vm.last_kernel(), variant("slam/vertex_map", reads));
+    ASSERT_EQ(nm.last_kernel(), variant("slam/normal_map", reads));
+    const auto v_cpu = vertex_map_cpu(d, kOdd, kIntrinsics);
+    EXPECT_TRUE(test::all_close(vertices.download(), v_cpu, 1e-6f, 1e-5f));
+    EXPECT_TRUE(test::all_close(normals.download(), normal_map_cpu(v_cpu, kOdd), 1e-4f, 1e-4f));
+  }
 }
 
 // Independent check: a tilted plane n·p = c seen by the camera has vertex map on the plane and
@@ -131,14 +156,20 @@ TEST_F(GpuTest, PlaneGivesItsAnalyticNormal) {
 }
 
 TEST_F(GpuTest, VertexPyramidMatchesReferenceOnOddSizes) {
-  for (const ImageSize in : {kOdd, ImageSize{320, 240}, ImageSize{3, 5}}) {
-    const auto v = vertex_map_cpu(random_depth(in, in.width), in, kIntrinsics);
-    TypedBuffer<glm::vec4> a(ctx(), v.size(), "level0"), b(ctx(), in.half().pixels(), "level1");
-    a.upload(v);
-    b.poison();
-    VertexPyramid k(ctx(), 0.03f);
-    test::run_once(ctx(), [&](auto& s) { k.record(s, a, b, in); });
-    EXPECT_TRUE(test::all_close(b.download(), vertex_pyramid_cpu(v, in, 0.03f), 1e-6f, 1e-6f)) << in.width;
+  // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
+  // storage-buffer reads (forced), each against the reference.
+  for (const MapReads reads : kBothReads) {
+    SCOPED_TRACE(variant("slam/vertex_pyramid", reads));
+    for (const ImageSize in : {kOdd, ImageSize{320, 240}, ImageSize{3, 5}}) {
+      const auto v = vertex_map_cpu(random_depth(in, in.width), in, kIntrinsics);
+      TypedBuffer<glm::vec4> a(ctx(), v.size(), "level0"), b(ctx(), in.half().pixels(), "level1");
+      a.upload(v);
+      b.poison();
+      VertexPyramid k(ctx(), 0.03f, reads);
+      test::run_once(ctx(), [&](auto& s) { k.record(s, a, b, in); });
+      ASSERT_EQ(k.last_kernel(), variant("slam/vertex_pyramid", reads));
+      EXPECT_TRUE(test::all_close(b.download(), vertex_pyramid_cpu(v, in, 0.03f), 1e-6f, 1e-6f)) << in.width;
+    }
   }
 }
 
@@ -199,43 +230,49 @@ TEST(VertexPyramidRule, CoarsePointsLieOnASteepPlane) {
 
 // A real Kinect frame through the GPU chain, compared with the CPU chain.
 TEST_F(GpuTest, RealTumFrameMatchesReference) {
-  SEMAP_NEEDS_DATA("tum-pairs/pair1/dep_prev.png");
-  const auto file = test::data_dir() / "tum-pairs" / "pair1" / "dep_prev.png";
-  const cv::Mat raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
-  ASSERT_FALSE(raw.empty()) << file;
-  ASSERT_EQ(raw.type(), CV_16UC1);
-  const ImageSize size{static_cast<std::uint32_t>(raw.cols), static_cast<std::uint32_t>(raw.rows)};
-  std::vector<std::uint16_t> r(raw.begin<std::uint16_t>(), raw.end<std::uint16_t>());
-  const RawDepthFormat format{5000.0f, 0};
-  const DepthRange range{0.1f, 8.0f};
-  const glm::vec4 k{525.0f, 525.0f, 319.5f, 239.5f};
-  TypedBuffer<std::uint16_t> in(ctx(), r.size(), "raw");
-  in.upload(r);
-  TypedBuffer<float> depth(ctx(), r.size(), "depth");
-  TypedBuffer<glm::vec4> vertices(ctx(), r.size(), "vertices"), normals(ctx(), r.size(), "normals"),
-      half(ctx(), size.half().pixels(), "half");
-  depth.poison();
-  half.poison();
-  normals.poison();
-  DepthMetric dm(ctx());
-  VertexMap vm(ctx());
-  NormalMap nm(ctx());
-  VertexPyramid pyr(ctx());
-  test::run_once(ctx(), [&](auto& s) {
-    dm.record_raw(s, in, depth, size, format, range);
-    vm.record(s, depth, vertices, size, k);
-    nm.record(s, vertices, normals, size);
-    pyr.record(s, vertices, half, size);
-  });
-  const auto d_cpu = depth_metric_cpu(r, format, range);
-  EXPECT_TRUE(test::all_close(depth.download(), d_cpu, 0.0f, 1e-6f));
-  const auto v_cpu = vertex_map_cpu(d_cpu, size, k);
-  EXPECT_TRUE(test::all_close(vertices.download(), v_cpu, 1e-6f, 1e-5f));
-  EXPECT_TRUE(test::all_close(normals.download(), normal_map_cpu(v_cpu, size), 1e-3f, 1e-3f));
-  EXPECT_TRUE(test::all_close(half.download(), vertex_pyramid_cpu(v_cpu, size), 1e-6f, 1e-5f));
-  std::size_t valid = 0;
-  for (float v : d_cpu) valid += v > 0;
-  EXPECT_GT(valid, r.size() / 2);  // a real frame is mostly valid
+  // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
+  // storage-buffer reads (forced), each against the reference.
+  for (const MapReads reads : kBothReads) {
+    SCOPED_TRACE(reads == MapReads::storage ? "storage reads" : "texel reads");
+    SEMAP_NEEDS_DATA("tum-pairs/pair1/dep_prev.png");
+    const auto file = test::data_dir() / "tum-pairs" / "pair1" / "dep_prev.png";
+    const cv::Mat raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(raw.empty()) << file;
+    ASSERT_EQ(raw.type(), CV_16UC1);
+    const ImageSize size{static_cast<std::uint32_t>(raw.cols), static_cast<std::uint32_t>(raw.rows)};
+    std::vector<std::uint16_t> r(raw.begin<std::uint16_t>(), raw.end<std::uint16_t>());
+    const RawDepthFormat format{5000.0f, 0};
+    const DepthRange range{0.1f, 8.0f};
+    const glm::vec4 k{525.0f, 525.0f, 319.5f, 239.5f};
+    TypedBuffer<std::uint16_t> in(ctx(), r.size(), "raw");
+    in.upload(r);
+    TypedBuffer<float> depth(ctx(), r.size(), "depth");
+    TypedBuffer<glm::vec4> vertices(ctx(), r.size(), "vertices"), normals(ctx(), r.size(), "normals"),
+        half(ctx(), size.half().pixels(), "half");
+    depth.poison();
+    half.poison();
+    normals.poison();
+    DepthMetric dm(ctx(), reads);
+    VertexMap vm(ctx(), reads);
+    NormalMap nm(ctx(), reads);
+    VertexPyramid pyr(ctx(), 0.03f, reads);
+    test::run_once(ctx(), [&](auto& s) {
+      dm.record_raw(s, in, depth, size, format, range);
+      vm.record(s, depth, vertices, size, k);
+      nm.record(s, vertices, normals, size);
+      pyr.record(s, vertices, half, size);
+    });
+    ASSERT_EQ(pyr.last_kernel(), variant("slam/vertex_pyramid", reads));
+    const auto d_cpu = depth_metric_cpu(r, format, range);
+    EXPECT_TRUE(test::all_close(depth.download(), d_cpu, 0.0f, 1e-6f));
+    const auto v_cpu = vertex_map_cpu(d_cpu, size, k);
+    EXPECT_TRUE(test::all_close(vertices.download(), v_cpu, 1e-6f, 1e-5f));
+    EXPECT_TRUE(test::all_close(normals.download(), normal_map_cpu(v_cpu, size), 1e-3f, 1e-3f));
+    EXPECT_TRUE(test::all_close(half.download(), vertex_pyramid_cpu(v_cpu, size), 1e-6f, 1e-5f));
+    std::size_t valid = 0;
+    for (float v : d_cpu) valid += v > 0;
+    EXPECT_GT(valid, r.size() / 2);  // a real frame is mostly valid
+  }
 }
 
 }  // namespace

@@ -88,9 +88,13 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
                                          {0.0f, 0.0f, 0.012f, glm::vec4(0.0f)},
                                          {0.0f, 0.5f, 0.012f, glm::vec4(0.0f)},
                                          {0.0f, 0.0f, 0.2f, glm::vec4(5.0f, 0.02f, 3.0f, 0.0f)}}};
+  // Each case through both variants: texel-buffer reads (chosen here: every map fits the
+  // device's texel limit) and storage-buffer reads (forced), each against the same reference.
+  for (const MapReads reads : {MapReads::automatic, MapReads::storage}) {
   for (std::size_t v = 0; v < variants.size(); ++v) {
     const auto [conf_full, dist_ref_depth, max_dist, robust] = variants[v];
-    IcpReduce reduce(ctx(), 0.1f, conf_full, dist_ref_depth);
+    IcpReduce reduce(ctx(), 0.1f, conf_full, dist_ref_depth, 64, reads);
+    const std::string variant = reads == MapReads::storage ? "slam/icp_reduce" : "slam/icp_reduce_texels";
     for (std::uint32_t level = 0; level < 2; ++level) {
       const FrameLevel& fl = pre.level(level);
       shader::IcpParams p{.frame_to_model = to_glm(test::synthetic_pose(0.02, 0, 0.01, 1, 0)),
@@ -115,6 +119,7 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
       reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size}, m, p, again);
       s.submit();
       s.wait();
+      ASSERT_EQ(reduce.last_kernel(), variant);
       EXPECT_EQ(again.download(), sums.download()) << "the same reduction twice in one recording";
       const auto fv = fl.vertices.download(), fn = fl.normals.download();
       const auto fi = fl.intensity.download();
@@ -129,11 +134,12 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
       EXPECT_EQ(actual[28], expected[28]) << "inlier counts are exact";
       EXPECT_EQ(actual[30], expected[30]) << "photometric counts are exact";
       EXPECT_NEAR(actual[29], expected[29], 1e-4 * (1.0 + std::abs(expected[29])))
-          << "level " << level << ", variant " << v;
+          << variant << ", level " << level << ", case " << v;
       EXPECT_TRUE(test::nmse_below(actual, std::vector<double>(expected.begin(), expected.end()), 1e-9))
-          << "level " << level << ", variant " << v;
+          << variant << ", level " << level << ", case " << v;
       if (level == 0) level0[v] = expected;
     }
+  }
   }
   EXPECT_GT(level0[2][28], fl0_pixels / 50.0);
   // The weights reach the sums: the same associations, smaller normal equations.
@@ -620,7 +626,6 @@ TEST_F(GpuTest, IcpReduceMatchesReferenceOnRealFrames) {
   model.gradient.upload(mg);
   Preprocess pre(ctx(), size, k);
   pre.upload(curr.depth, curr.rgba);
-  IcpReduce reduce(ctx(), 0.1f);
   gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums");
   const FrameLevel& fl = pre.level(0);
   const shader::IcpParams p{.frame_to_model = to_glm(rel),
@@ -634,22 +639,44 @@ TEST_F(GpuTest, IcpReduceMatchesReferenceOnRealFrames) {
                             .min_normal_cos = 0.8f,
                             .huber = 0.02f,
                             .rgb_weight = 0.1f};
-  sums.poison();
-  gpu::CommandStream s(ctx());
-  s.begin();
-  pre.record(s);
-  reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size},
-                {model.vertices, model.normals, model.gradient, model.colors, size}, p, sums);
-  s.submit();
-  s.wait();
-  const auto fv = fl.vertices.download(), fn = fl.normals.download();
-  const auto fi = fl.intensity.download();
-  const auto expected = icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, {}, size}, p, 0.1f);
-  const auto got = sums.download();
-  const std::vector<double> actual(got.begin(), got.end());
-  EXPECT_GT(expected[28], fl.size.pixels() / 4.0) << "too few associations to be a meaningful test";
-  EXPECT_EQ(actual[28], expected[28]) << "inlier counts are exact";
-  EXPECT_TRUE(test::nmse_below(actual, std::vector<double>(expected.begin(), expected.end()), 1e-9));
+  // Both variants (640×480 fits lavapipe's texel limit, 2^27; Vulkan guarantees only 65,536).
+  for (const MapReads reads : {MapReads::automatic, MapReads::storage}) {
+    IcpReduce reduce(ctx(), 0.1f, 0.0f, 0.0f, 64, reads);
+    sums.poison();
+    gpu::CommandStream s(ctx());
+    s.begin();
+    pre.record(s);
+    reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size},
+                  {model.vertices, model.normals, model.gradient, model.colors, size}, p, sums);
+    s.submit();
+    s.wait();
+    EXPECT_EQ(reduce.last_kernel(), reads == MapReads::storage ? "slam/icp_reduce" : "slam/icp_reduce_texels");
+    const auto fv = fl.vertices.download(), fn = fl.normals.download();
+    const auto fi = fl.intensity.download();
+    const auto expected = icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, {}, size}, p, 0.1f);
+    const auto got = sums.download();
+    const std::vector<double> actual(got.begin(), got.end());
+    EXPECT_GT(expected[28], fl.size.pixels() / 4.0) << "too few associations to be a meaningful test";
+    EXPECT_EQ(actual[28], expected[28]) << reduce.last_kernel() << ": inlier counts are exact";
+    EXPECT_TRUE(test::nmse_below(actual, std::vector<double>(expected.begin(), expected.end()), 1e-9))
+        << reduce.last_kernel();
+  }
+}
+
+// The variant follows the device's texel limit: texel reads while both maps fit it, storage reads
+// past it (a device with Vulkan's minimum, 65,536 texels, reads a 320×240 map through storage), and
+// storage reads always when forced.
+TEST_F(GpuTest, IcpReduceChoosesStorageReadsPastTheTexelLimit) {
+  const std::uint32_t limit = ctx().limits().maxTexelBufferElements;
+  ASSERT_GE(limit, 65536u);
+  IcpReduce automatic(ctx()), storage(ctx(), 0.1f, 0.0f, 0.0f, 64, MapReads::storage);
+  const ImageSize fits{limit, 1}, past{limit, 2}, small{320, 240};
+  EXPECT_TRUE(automatic.reads_texels(fits, fits));
+  EXPECT_TRUE(automatic.reads_texels(small, small));
+  EXPECT_FALSE(automatic.reads_texels(past, small));
+  EXPECT_FALSE(automatic.reads_texels(small, past));
+  EXPECT_FALSE(storage.reads_texels(small, small));
+  EXPECT_EQ(automatic.last_kernel(), "");
 }
 
 }  // namespace
