@@ -17,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cstring>
 #include <fstream>
 #include <random>
 
@@ -677,6 +678,74 @@ TEST_F(GpuTest, IcpReduceChoosesStorageReadsPastTheTexelLimit) {
   EXPECT_FALSE(automatic.reads_texels(small, past));
   EXPECT_FALSE(storage.reads_texels(small, small));
   EXPECT_EQ(automatic.last_kernel(), "");
+}
+
+// The two variants read the same words: a real frame preprocessed and reduced through texel
+// buffers and through storage buffers gives the same maps at every level and the same 31 sums,
+// bit for bit (so switching variants at a device's texel limit changes no result).
+TEST_F(GpuTest, TexelAndStorageReadsAgreeBitForBit) {
+  SEMAP_NEEDS_DATA("tum-pairs/pair1");
+  const auto dir = test::data_dir() / "tum-pairs" / "pair1";
+  const auto prev = read_tum_frame(dir, "prev"), curr = read_tum_frame(dir, "curr");
+  const ImageSize size{640, 480};
+  const glm::vec4 k{525.0f, 525.0f, 319.5f, 239.5f};
+  const Eigen::Isometry3d rel = read_tum_pose(dir / "pose_prev.txt").inverse() * read_tum_pose(dir / "pose_curr.txt");
+  RenderTarget model(ctx(), size, k);
+  const auto mv = vertex_map_cpu(prev.depth, size, k);
+  model.vertices.upload(mv);
+  model.normals.upload(normal_map_cpu(mv, size));
+  model.gradient.upload(intensity_gradient_cpu(intensity_cpu(prev.rgba, size, 1), size));
+  struct Run {
+    std::vector<glm::vec4> vertices, normals;
+    std::vector<float> intensity, sums;
+  };
+  std::vector<Run> runs;
+  for (const MapReads reads : {MapReads::automatic, MapReads::storage}) {
+    PreprocessConfig pc;
+    pc.reads = reads;
+    Preprocess pre(ctx(), size, k, pc);
+    pre.upload(curr.depth, curr.rgba);
+    IcpReduce reduce(ctx(), 0.1f, 0.0f, 0.0f, 64, reads);
+    gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums");
+    sums.poison();
+    const FrameLevel& fl = pre.level(0);
+    const shader::IcpParams p{.frame_to_model = to_glm(rel),
+                              .robust = glm::vec4(0.0f),
+                              .model_intrinsics = k,
+                              .width = fl.size.width,
+                              .height = fl.size.height,
+                              .model_width = size.width,
+                              .model_height = size.height,
+                              .max_dist = 0.1f,
+                              .min_normal_cos = 0.8f,
+                              .huber = 0.02f,
+                              .rgb_weight = 0.1f};
+    gpu::CommandStream s(ctx());
+    s.begin();
+    pre.record(s);
+    reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size},
+                  {model.vertices, model.normals, model.gradient, model.colors, size}, p, sums);
+    s.submit();
+    s.wait();
+    Run r;
+    for (std::size_t l = 0; l < pre.levels(); ++l) {
+      const auto v = pre.level(l).vertices.download(), n = pre.level(l).normals.download();
+      const auto i = pre.level(l).intensity.download();
+      r.vertices.insert(r.vertices.end(), v.begin(), v.end());
+      r.normals.insert(r.normals.end(), n.begin(), n.end());
+      r.intensity.insert(r.intensity.end(), i.begin(), i.end());
+    }
+    r.sums = sums.download();
+    runs.push_back(std::move(r));
+  }
+  const auto same_bits = [](const auto& a, const auto& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+  };
+  EXPECT_TRUE(same_bits(runs[0].vertices, runs[1].vertices)) << "vertex maps";
+  EXPECT_TRUE(same_bits(runs[0].normals, runs[1].normals)) << "normal maps";
+  EXPECT_TRUE(same_bits(runs[0].intensity, runs[1].intensity)) << "intensity";
+  EXPECT_TRUE(same_bits(runs[0].sums, runs[1].sums)) << "the ICP sums";
+  EXPECT_GT(runs[0].sums[28], 1000.0f) << "too few associations to be a meaningful test";
 }
 
 }  // namespace
