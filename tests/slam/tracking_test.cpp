@@ -17,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cstring>
 #include <fstream>
 #include <random>
 
@@ -88,9 +89,13 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
                                          {0.0f, 0.0f, 0.012f, glm::vec4(0.0f)},
                                          {0.0f, 0.5f, 0.012f, glm::vec4(0.0f)},
                                          {0.0f, 0.0f, 0.2f, glm::vec4(5.0f, 0.02f, 3.0f, 0.0f)}}};
+  // Each case through both variants: texel-buffer reads (chosen here: every map fits the
+  // device's texel limit) and storage-buffer reads (forced), each against the same reference.
+  for (const MapReads reads : {MapReads::automatic, MapReads::storage}) {
   for (std::size_t v = 0; v < variants.size(); ++v) {
     const auto [conf_full, dist_ref_depth, max_dist, robust] = variants[v];
-    IcpReduce reduce(ctx(), 0.1f, conf_full, dist_ref_depth);
+    IcpReduce reduce(ctx(), 0.1f, conf_full, dist_ref_depth, 64, reads);
+    const std::string variant = reads == MapReads::storage ? "slam/icp_reduce" : "slam/icp_reduce_texels";
     for (std::uint32_t level = 0; level < 2; ++level) {
       const FrameLevel& fl = pre.level(level);
       shader::IcpParams p{.frame_to_model = to_glm(test::synthetic_pose(0.02, 0, 0.01, 1, 0)),
@@ -115,6 +120,7 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
       reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size}, m, p, again);
       s.submit();
       s.wait();
+      ASSERT_EQ(reduce.last_kernel(), variant);
       EXPECT_EQ(again.download(), sums.download()) << "the same reduction twice in one recording";
       const auto fv = fl.vertices.download(), fn = fl.normals.download();
       const auto fi = fl.intensity.download();
@@ -129,11 +135,12 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
       EXPECT_EQ(actual[28], expected[28]) << "inlier counts are exact";
       EXPECT_EQ(actual[30], expected[30]) << "photometric counts are exact";
       EXPECT_NEAR(actual[29], expected[29], 1e-4 * (1.0 + std::abs(expected[29])))
-          << "level " << level << ", variant " << v;
+          << variant << ", level " << level << ", case " << v;
       EXPECT_TRUE(test::nmse_below(actual, std::vector<double>(expected.begin(), expected.end()), 1e-9))
-          << "level " << level << ", variant " << v;
+          << variant << ", level " << level << ", case " << v;
       if (level == 0) level0[v] = expected;
     }
+  }
   }
   EXPECT_GT(level0[2][28], fl0_pixels / 50.0);
   // The weights reach the sums: the same associations, smaller normal equations.
@@ -620,7 +627,6 @@ TEST_F(GpuTest, IcpReduceMatchesReferenceOnRealFrames) {
   model.gradient.upload(mg);
   Preprocess pre(ctx(), size, k);
   pre.upload(curr.depth, curr.rgba);
-  IcpReduce reduce(ctx(), 0.1f);
   gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums");
   const FrameLevel& fl = pre.level(0);
   const shader::IcpParams p{.frame_to_model = to_glm(rel),
@@ -634,22 +640,112 @@ TEST_F(GpuTest, IcpReduceMatchesReferenceOnRealFrames) {
                             .min_normal_cos = 0.8f,
                             .huber = 0.02f,
                             .rgb_weight = 0.1f};
-  sums.poison();
-  gpu::CommandStream s(ctx());
-  s.begin();
-  pre.record(s);
-  reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size},
-                {model.vertices, model.normals, model.gradient, model.colors, size}, p, sums);
-  s.submit();
-  s.wait();
-  const auto fv = fl.vertices.download(), fn = fl.normals.download();
-  const auto fi = fl.intensity.download();
-  const auto expected = icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, {}, size}, p, 0.1f);
-  const auto got = sums.download();
-  const std::vector<double> actual(got.begin(), got.end());
-  EXPECT_GT(expected[28], fl.size.pixels() / 4.0) << "too few associations to be a meaningful test";
-  EXPECT_EQ(actual[28], expected[28]) << "inlier counts are exact";
-  EXPECT_TRUE(test::nmse_below(actual, std::vector<double>(expected.begin(), expected.end()), 1e-9));
+  // Both variants (640×480 fits lavapipe's texel limit, 2^27; Vulkan guarantees only 65,536).
+  for (const MapReads reads : {MapReads::automatic, MapReads::storage}) {
+    IcpReduce reduce(ctx(), 0.1f, 0.0f, 0.0f, 64, reads);
+    sums.poison();
+    gpu::CommandStream s(ctx());
+    s.begin();
+    pre.record(s);
+    reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size},
+                  {model.vertices, model.normals, model.gradient, model.colors, size}, p, sums);
+    s.submit();
+    s.wait();
+    EXPECT_EQ(reduce.last_kernel(), reads == MapReads::storage ? "slam/icp_reduce" : "slam/icp_reduce_texels");
+    const auto fv = fl.vertices.download(), fn = fl.normals.download();
+    const auto fi = fl.intensity.download();
+    const auto expected = icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, {}, size}, p, 0.1f);
+    const auto got = sums.download();
+    const std::vector<double> actual(got.begin(), got.end());
+    EXPECT_GT(expected[28], fl.size.pixels() / 4.0) << "too few associations to be a meaningful test";
+    EXPECT_EQ(actual[28], expected[28]) << reduce.last_kernel() << ": inlier counts are exact";
+    EXPECT_TRUE(test::nmse_below(actual, std::vector<double>(expected.begin(), expected.end()), 1e-9))
+        << reduce.last_kernel();
+  }
+}
+
+// The variant follows the device's texel limit: texel reads while both maps fit it, storage reads
+// past it (a device with Vulkan's minimum, 65,536 texels, reads a 320×240 map through storage), and
+// storage reads always when forced.
+TEST_F(GpuTest, IcpReduceChoosesStorageReadsPastTheTexelLimit) {
+  const std::uint32_t limit = ctx().limits().maxTexelBufferElements;
+  ASSERT_GE(limit, 65536u);
+  IcpReduce automatic(ctx()), storage(ctx(), 0.1f, 0.0f, 0.0f, 64, MapReads::storage);
+  const ImageSize fits{limit, 1}, past{limit, 2}, small{320, 240};
+  EXPECT_TRUE(automatic.reads_texels(fits, fits));
+  EXPECT_TRUE(automatic.reads_texels(small, small));
+  EXPECT_FALSE(automatic.reads_texels(past, small));
+  EXPECT_FALSE(automatic.reads_texels(small, past));
+  EXPECT_FALSE(storage.reads_texels(small, small));
+  EXPECT_EQ(automatic.last_kernel(), "");
+}
+
+// The two variants read the same words: a real frame preprocessed and reduced through texel
+// buffers and through storage buffers gives the same maps at every level and the same 31 sums,
+// bit for bit (so switching variants at a device's texel limit changes no result).
+TEST_F(GpuTest, TexelAndStorageReadsAgreeBitForBit) {
+  SEMAP_NEEDS_DATA("tum-pairs/pair1");
+  const auto dir = test::data_dir() / "tum-pairs" / "pair1";
+  const auto prev = read_tum_frame(dir, "prev"), curr = read_tum_frame(dir, "curr");
+  const ImageSize size{640, 480};
+  const glm::vec4 k{525.0f, 525.0f, 319.5f, 239.5f};
+  const Eigen::Isometry3d rel = read_tum_pose(dir / "pose_prev.txt").inverse() * read_tum_pose(dir / "pose_curr.txt");
+  RenderTarget model(ctx(), size, k);
+  const auto mv = vertex_map_cpu(prev.depth, size, k);
+  model.vertices.upload(mv);
+  model.normals.upload(normal_map_cpu(mv, size));
+  model.gradient.upload(intensity_gradient_cpu(intensity_cpu(prev.rgba, size, 1), size));
+  struct Run {
+    std::vector<glm::vec4> vertices, normals;
+    std::vector<float> intensity, sums;
+  };
+  std::vector<Run> runs;
+  for (const MapReads reads : {MapReads::automatic, MapReads::storage}) {
+    PreprocessConfig pc;
+    pc.reads = reads;
+    Preprocess pre(ctx(), size, k, pc);
+    pre.upload(curr.depth, curr.rgba);
+    IcpReduce reduce(ctx(), 0.1f, 0.0f, 0.0f, 64, reads);
+    gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums");
+    sums.poison();
+    const FrameLevel& fl = pre.level(0);
+    const shader::IcpParams p{.frame_to_model = to_glm(rel),
+                              .robust = glm::vec4(0.0f),
+                              .model_intrinsics = k,
+                              .width = fl.size.width,
+                              .height = fl.size.height,
+                              .model_width = size.width,
+                              .model_height = size.height,
+                              .max_dist = 0.1f,
+                              .min_normal_cos = 0.8f,
+                              .huber = 0.02f,
+                              .rgb_weight = 0.1f};
+    gpu::CommandStream s(ctx());
+    s.begin();
+    pre.record(s);
+    reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size},
+                  {model.vertices, model.normals, model.gradient, model.colors, size}, p, sums);
+    s.submit();
+    s.wait();
+    Run r;
+    for (std::size_t l = 0; l < pre.levels(); ++l) {
+      const auto v = pre.level(l).vertices.download(), n = pre.level(l).normals.download();
+      const auto i = pre.level(l).intensity.download();
+      r.vertices.insert(r.vertices.end(), v.begin(), v.end());
+      r.normals.insert(r.normals.end(), n.begin(), n.end());
+      r.intensity.insert(r.intensity.end(), i.begin(), i.end());
+    }
+    r.sums = sums.download();
+    runs.push_back(std::move(r));
+  }
+  const auto same_bits = [](const auto& a, const auto& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+  };
+  EXPECT_TRUE(same_bits(runs[0].vertices, runs[1].vertices)) << "vertex maps";
+  EXPECT_TRUE(same_bits(runs[0].normals, runs[1].normals)) << "normal maps";
+  EXPECT_TRUE(same_bits(runs[0].intensity, runs[1].intensity)) << "intensity";
+  EXPECT_TRUE(same_bits(runs[0].sums, runs[1].sums)) << "the ICP sums";
+  EXPECT_GT(runs[0].sums[28], 1000.0f) << "too few associations to be a meaningful test";
 }
 
 }  // namespace
