@@ -243,14 +243,16 @@ BENCHMARK(BM_Matmul)
     ->UseRealTime();
 
 // Forward pass of the Low-Res Net at 320×240 from 8-bit RGB (normalisation kernel included),
-// one submission per frame, wall time per frame; GFLOP/s of the whole network.
+// one submission per frame, wall time per frame; GFLOP/s of the whole network. texels: the
+// activations through uniform texel buffers (1, the default) or storage buffers (0).
 void BM_LowResNetVulkan(benchmark::State& state) {
   auto& ctx = context();
   const cnn::Model model = state.range(2) ? large_model() : network_model();
   cnn::Network net(ctx, model,
                    {.timed_layers = state.range(0) != 0,
                     .half_weights = state.range(1) != 0,
-                    .winograd_tile = static_cast<std::uint32_t>(state.range(3))});
+                    .winograd_tile = static_cast<std::uint32_t>(state.range(3)),
+                    .texel_buffers = state.range(4) != 0});
   std::vector<std::uint8_t> rgb(std::size_t{320} * 240 * 3);
   std::mt19937 rng(1);
   for (auto& v : rgb) v = static_cast<std::uint8_t>(rng());
@@ -277,14 +279,16 @@ void BM_LowResNetVulkan(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LowResNetVulkan)
-    ->ArgNames({"per_layer_timing", "fp16_weights", "large", "winograd"})
-    ->Args({0, 0, 0, 4})
-    ->Args({0, 0, 0, 2})
-    ->Args({0, 0, 0, 0})
-    ->Args({0, 1, 0, 4})
-    ->Args({1, 0, 0, 4})
-    ->Args({1, 0, 0, 0})
-    ->Args({0, 0, 1, 4})
+    ->ArgNames({"per_layer_timing", "fp16_weights", "large", "winograd", "texels"})
+    ->Args({0, 0, 0, 4, 1})
+    ->Args({0, 0, 0, 4, 0})
+    ->Args({0, 0, 0, 2, 1})
+    ->Args({0, 0, 0, 0, 1})
+    ->Args({0, 1, 0, 4, 1})
+    ->Args({1, 0, 0, 4, 1})
+    ->Args({1, 0, 0, 4, 0})
+    ->Args({1, 0, 0, 0, 1})
+    ->Args({0, 0, 1, 4, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

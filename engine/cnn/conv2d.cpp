@@ -43,10 +43,22 @@ gpu::SpecConstants conv_shared_constants(const Id& k, const Layer& l, const Conv
 }
 
 gpu::SpecConstants conv_constants(const gpu::Context& ctx, const Layer& l, const ConvBlocking& b,
-                                  std::uint32_t in_vecs, std::uint32_t in_w) {
+                                  std::uint32_t range_vecs, std::uint32_t in_w, bool texels) {
   const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
-  // Only for 8+ pixels: with 4 the 6-float span costs 3 vec4 loads (measured slower on lavapipe).
-  const bool vec4_rows = b.vec4_rows && l.stride == 1 && in_w % 4 == 0 && b.pixels % 4 == 0 && b.pixels >= 8 && l.pad <= 4;
+  // Storage buffers: stride 1 and 8+ pixels only (with 4 the 6-float span costs 3 vec4 loads,
+  // measured slower on lavapipe). Texel buffers: wherever a block's row segments are 4-aligned
+  // (an RGBA32F fetch gathers 4 floats per lane for about the price of one).
+  const bool vec4_rows =
+      b.vec4_rows && in_w % 4 == 0 && l.pad <= 4 &&
+      (texels ? (b.pixels * l.stride) % 4 == 0 : l.stride == 1 && b.pixels % 4 == 0 && b.pixels >= 8);
+  const auto uniform = [&](const auto& k) {
+    return conv_shared_constants(k, l, b)
+        .set(k.OCV, b.channels / 4)
+        .set(k.VEC4_ROWS, vec4_rows ? 1u : 0u)
+        .set(k.ROW_PAD, l.pad)
+        .set(k.WEIGHT_VECS, range_vecs)  // of the bound range; with fp16 weights uvec4s of 8 halves
+        .set(k.HALF_WEIGHTS, b.half_weights ? 1u : 0u);
+  };
   switch (b.kernel) {
     case ConvKernel::broadcast: {
       const auto& k = kernels::cnn_conv2d_broadcast;
@@ -59,23 +71,22 @@ gpu::SpecConstants conv_constants(const gpu::Context& ctx, const Layer& l, const
           .set(k.VEC4_ROWS, vec4_rows ? 1u : 0u)
           .set(k.ROW_PAD, l.pad);
     }
-    case ConvKernel::uniform: {
-      const auto& k = kernels::cnn_conv2d_uniform;
-      return conv_shared_constants(k, l, b)
-          .set(k.OCV, b.channels / 4)
-          .set(k.VEC4_ROWS, vec4_rows ? 1u : 0u)
-          .set(k.ROW_PAD, l.pad)
-          .set(k.WEIGHT_VECS, b.half_weights ? in_vecs / 2 : in_vecs)  // uvec4s of 8 halves with fp16 weights
-          .set(k.HALF_WEIGHTS, b.half_weights ? 1u : 0u);
-    }
+    case ConvKernel::uniform:
+      return texels ? uniform(kernels::cnn_conv2d_uniform_texels) : uniform(kernels::cnn_conv2d_uniform);
     case ConvKernel::winograd: break;
   }
   throw std::invalid_argument("cnn/conv2d: unknown kernel");
 }
 
-// Vec4s of one output-channel block's weights (what cnn/conv2d_uniform binds per dispatch).
+// Vec4s of one output-channel block's weights (as floats).
 std::uint32_t block_vecs(const Layer& l, TensorShape in, const ConvBlocking& b) {
   return in.c * l.kernel * l.kernel * (b.channels / 4);
+}
+
+// The bytes cnn/conv2d_uniform binds per dispatch at most: the device's maxUniformBufferRange,
+// capped at 64 KiB (the uniform array stays a size every compiler takes).
+std::size_t uniform_range(const gpu::Context& ctx) {
+  return std::min<std::size_t>(ctx.limits().maxUniformBufferRange, 65536);
 }
 
 // Pairs of floats as fp16 pairs in one 32-bit word (GLSL unpackHalf2x16 order: first in
@@ -87,11 +98,11 @@ std::vector<float> pack_half(const std::vector<float>& w) {
   return out;
 }
 
-gpu::KernelId conv_kernel_id(ConvKernel k) {
+gpu::KernelId conv_kernel_id(ConvKernel k, bool texels) {
   switch (k) {
     case ConvKernel::direct: return kernels::cnn_conv2d;
     case ConvKernel::broadcast: return kernels::cnn_conv2d_broadcast;
-    case ConvKernel::uniform: return kernels::cnn_conv2d_uniform;
+    case ConvKernel::uniform: return texels ? gpu::KernelId(kernels::cnn_conv2d_uniform_texels) : gpu::KernelId(kernels::cnn_conv2d_uniform);
     case ConvKernel::winograd: break;
   }
   throw std::invalid_argument("cnn/conv2d: unknown kernel");
@@ -154,21 +165,31 @@ ConvBlocking choose_blocking(const gpu::Context& ctx, const Layer& layer, Tensor
 Conv2d::Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking)
     : blocking_(checked(ctx, blocking)),
       residual_(layer.inputs.size() == 2),
+      texels_(blocking.kernel == ConvKernel::uniform && blocking.texels && texels_fit(ctx, in.count() * 4)),
       block_bytes_(blocking.kernel == ConvKernel::uniform
                        ? uniform_stride(ctx, block_vecs(layer, in, blocking) / (blocking.half_weights ? 2 : 1))
                        : 0),
-      kernel_(ctx, conv_kernel_id(blocking.kernel),
+      blocks_per_dispatch_(block_bytes_ ? static_cast<std::uint32_t>(std::clamp<std::size_t>(
+                                              uniform_range(ctx) / block_bytes_, 1, div_up(out.c, blocking.channels)))
+                                        : 1),
+      kernel_(ctx, conv_kernel_id(blocking.kernel, texels_),
               blocking.kernel == ConvKernel::uniform ? sizeof(shader::ConvBlockParams) : sizeof(shader::ConvParams),
-              {blocking.workgroup, 1, 1}, conv_constants(ctx, layer, blocking, block_vecs(layer, in, blocking), in.w)) {
+              {blocking.workgroup, 1, 1},
+              conv_constants(ctx, layer, blocking, static_cast<std::uint32_t>(blocks_per_dispatch_ * block_bytes_ / 16),
+                             in.w, texels_)) {
   if (layer.op != LayerOp::conv) throw std::invalid_argument("cnn/conv2d: layer '" + layer.name + "' is not a conv");
   if (blocking.kernel == ConvKernel::uniform && block_bytes_ > ctx.limits().maxUniformBufferRange)
     throw std::invalid_argument("cnn/conv2d_uniform: layer '" + layer.name + "' has " + std::to_string(block_bytes_) +
                                 " bytes of weights per block, over maxUniformBufferRange");
   auto packed = pack_weights(layer.weights, out.c, in.c, layer.kernel, blocking.channels, false);
   if (blocking.half_weights) packed = pack_half(packed);
-  if (block_bytes_)
+  if (block_bytes_) {
     packed = pack_uniform(packed, std::size_t{block_vecs(layer, in, blocking)} * 4 / (blocking.half_weights ? 2 : 1),
                           block_bytes_ / 4);
+    // Zero blocks after the last, so that every dispatch binds a whole range.
+    const std::size_t blocks = div_up(out.c, blocking.channels);
+    packed.resize(std::size_t{div_up(blocks, blocks_per_dispatch_)} * blocks_per_dispatch_ * block_bytes_ / 4, 0.0f);
+  }
   weights_ = upload_floats(ctx, packed, layer.name + " weights");
   bias_ = upload_floats(ctx, pack_bias(layer.bias, blocking.channels), layer.name + " bias");
   params_ = {in.c, in.h, in.w, layer.pad, out.c, out.h, out.w, div_up(out.c, blocking.channels)};
@@ -203,13 +224,21 @@ void Conv2d::record(gpu::CommandStream& s, TensorView in, TensorView out, Tensor
     s.dispatch(kernel_, uses, &params_, sizeof(params_), {groups, params_.oc_blocks, 1});
     return;
   }
-  for (std::uint32_t b = 0; b < params_.oc_blocks; ++b) {
-    const shader::ConvBlockParams push = block_params(params_, b);
-    annotate(std::min<double>(blocking_.channels, double(params_.out_c) - double(b) * blocking_.channels));
-    const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_, b * block_bytes_, block_bytes_), gpu::reads(bias_),
-                                   res.read(), out.write()};
-    s.dispatch(kernel_, uses, &push, sizeof(push), {groups, 1, 1});
+  // blocks_per_dispatch_ blocks per dispatch, one per workgroup row, from one uniform range.
+  const std::size_t range = std::size_t{blocks_per_dispatch_} * block_bytes_;
+  for (std::uint32_t b = 0; b < params_.oc_blocks; b += blocks_per_dispatch_) {
+    const std::uint32_t n = std::min(blocks_per_dispatch_, params_.oc_blocks - b);
+    const shader::ConvBlockParams push = block_params(params_, b, static_cast<std::uint32_t>(block_bytes_ / 16));
+    annotate(std::min<double>(double(n) * blocking_.channels, double(params_.out_c) - double(b) * blocking_.channels));
+    const gpu::BufferUse uses[] = {read_floats(in, texels_), gpu::reads(weights_, b * block_bytes_, range),
+                                   gpu::reads(bias_),           res.read(),
+                                   out.write(),                 read_vec4s(in, texels_)};
+    s.dispatch(kernel_, uses, &push, sizeof(push), {groups, n, 1});
   }
+}
+
+std::uint32_t Conv2d::dispatches() const {
+  return block_bytes_ ? div_up(params_.oc_blocks, blocks_per_dispatch_) : 1;
 }
 
 std::vector<float> conv2d_cpu(std::span<const float> in, TensorShape is, const Layer& l, TensorShape os,

@@ -36,6 +36,9 @@ struct ConvBlocking {
   // the accuracy cost measured in tests/cnn and benchmarks/cnn. Activations stay fp32.
   bool half_weights = false;
   std::uint32_t tile = 0;  // winograd: outputs per tile side (2 or 4)
+  // uniform (and winograd): read the input through uniform texel buffers (cnn/conv2d_uniform_texels)
+  // where the device's maxTexelBufferElements allows; false, or over that limit: storage buffers.
+  bool texels = true;
 };
 // The direct kernels' blocking for a k×k convolution with the given stride.
 ConvBlocking choose_blocking(const gpu::Context& ctx, std::uint32_t kernel, std::uint32_t stride, TensorShape out,
@@ -54,12 +57,16 @@ public:
   Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking);
   void record(gpu::CommandStream& s, TensorView in, TensorView out, TensorView residual = {}) const;
   const ConvBlocking& blocking() const { return blocking_; }
+  bool texels() const { return texels_; }  // whether the input is read through texel buffers
+  std::uint32_t dispatches() const;        // dispatches record() makes
 
 private:
   shader::ConvParams params_{};
   ConvBlocking blocking_;
   bool residual_;
+  bool texels_ = false;
   std::size_t block_bytes_ = 0;  // uniform kernel: bytes between blocks' weights
+  std::uint32_t blocks_per_dispatch_ = 1;  // uniform kernel: blocks in one bound range
   std::uint32_t kernel_size_ = 1;  // k of the k×k kernel (for the dispatch profile)
   gpu::Kernel kernel_;
   gpu::TypedBuffer<float> weights_, bias_;

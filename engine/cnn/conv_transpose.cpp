@@ -11,7 +11,19 @@ namespace {
 // Same-phase outputs per invocation of cnn/conv_transpose.
 constexpr std::uint32_t kTransposePixels = 4;
 
-gpu::SpecConstants transpose_constants(const Layer& l, TensorShape in, bool uniform) {
+// Workgroups of whole subgroups, small enough that a phase's invocations fill them: the
+// network's 128→64 up-sampling has 75 invocations per phase, which 64-wide groups ran in two
+// groups 59 % full (a workgroup runs on one CPU thread in lavapipe, its idle lanes too).
+std::uint32_t transpose_workgroup(const gpu::Context& ctx, TensorShape out, std::uint32_t stride) {
+  const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
+  const std::uint32_t invocations = div_up(div_up(out.w, stride), kTransposePixels) * div_up(out.h, stride);
+  const std::uint32_t full = gpu::linear_workgroup(ctx).x;
+  // The fewest groups that hold a phase, then their width rounded up to whole subgroups.
+  const std::uint32_t groups = div_up(invocations, full);
+  return std::clamp(div_up(div_up(invocations, groups), sub) * sub, sub, full);
+}
+
+gpu::SpecConstants transpose_constants(const Layer& l, TensorShape in, bool uniform, bool texels) {
   const auto shared = [&](const auto& k) {
     return gpu::SpecConstants()
         .set(k.K, l.kernel)
@@ -21,20 +33,24 @@ gpu::SpecConstants transpose_constants(const Layer& l, TensorShape in, bool unif
         .set(k.PX, kTransposePixels);
   };
   if (!uniform) return shared(kernels::cnn_conv_transpose);
-  const auto& k = kernels::cnn_conv_transpose_uniform;
-  return shared(k).set(k.WEIGHT_VECS, in.c * l.kernel * l.kernel * 2);
+  const auto with_weights = [&](const auto& k) { return shared(k).set(k.WEIGHT_VECS, in.c * l.kernel * l.kernel * 2); };
+  return texels ? with_weights(kernels::cnn_conv_transpose_uniform_texels) : with_weights(kernels::cnn_conv_transpose_uniform);
 }
 
 }  // namespace
 
-ConvTranspose::ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out)
+ConvTranspose::ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, bool texels)
     : stride_(layer.stride),
       block_bytes_(std::size_t{in.c} * layer.kernel * layer.kernel * 8 * 4 <= ctx.limits().maxUniformBufferRange
                        ? uniform_stride(ctx, in.c * layer.kernel * layer.kernel * 2)
                        : 0),
-      kernel_(ctx, block_bytes_ ? gpu::KernelId(kernels::cnn_conv_transpose_uniform) : gpu::KernelId(kernels::cnn_conv_transpose),
+      texels_(block_bytes_ != 0 && texels && texels_fit(ctx, in.count() * 4)),
+      kernel_(ctx,
+              !block_bytes_ ? gpu::KernelId(kernels::cnn_conv_transpose)
+              : texels_     ? gpu::KernelId(kernels::cnn_conv_transpose_uniform_texels)
+                            : gpu::KernelId(kernels::cnn_conv_transpose_uniform),
               block_bytes_ ? sizeof(shader::ConvBlockParams) : sizeof(shader::ConvParams),
-              {gpu::linear_workgroup(ctx).x, 1, 1}, transpose_constants(layer, in, block_bytes_ != 0)) {
+              {transpose_workgroup(ctx, out, layer.stride), 1, 1}, transpose_constants(layer, in, block_bytes_ != 0, texels_)) {
   if (layer.op != LayerOp::conv_transpose)
     throw std::invalid_argument("cnn/conv_transpose: layer '" + layer.name + "' is not a transposed conv");
   auto packed = pack_weights(layer.weights, out.c, in.c, layer.kernel, 8, true);
@@ -72,8 +88,8 @@ void ConvTranspose::record(gpu::CommandStream& s, TensorView in, TensorView out)
   for (std::uint32_t b = 0; b < params_.oc_blocks; ++b) {
     const shader::ConvBlockParams push = block_params(params_, b);
     annotate(std::min<double>(8, double(params_.out_c) - double(b) * 8));
-    const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_, b * block_bytes_, block_bytes_), gpu::reads(bias_),
-                                   out.write()};
+    const gpu::BufferUse uses[] = {read_floats(in, texels_), gpu::reads(weights_, b * block_bytes_, block_bytes_),
+                                   gpu::reads(bias_), out.write()};
     s.dispatch(kernel_, uses, &push, sizeof(push), {groups, 1, phases});
   }
 }

@@ -14,13 +14,17 @@ namespace semap::cnn {
 
 class ConvTranspose {
 public:
-  ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out);
+  // texels: where the uniform-weight kernel runs, read the input through a uniform texel buffer
+  // (cnn/conv_transpose_uniform_texels) if the device's maxTexelBufferElements allows.
+  ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, bool texels = true);
   void record(gpu::CommandStream& s, TensorView in, TensorView out) const;
+  bool texels() const { return texels_; }
 
 private:
   shader::ConvParams params_{};
   std::uint32_t stride_;
   std::size_t block_bytes_;  // uniform-buffer kernel: bytes between blocks' weights; 0: storage buffer
+  bool texels_;
   std::uint32_t kernel_size_ = 1;  // k of the k×k kernel (for the dispatch profile)
   gpu::Kernel kernel_;
   gpu::TypedBuffer<float> weights_, bias_;

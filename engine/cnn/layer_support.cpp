@@ -19,6 +19,30 @@ gpu::TypedBuffer<float> upload_floats(gpu::Context& ctx, const std::vector<float
 
 TensorView whole(gpu::Buffer& b) { return {&b, 0, b.bytes()}; }
 
+bool texels_fit(const gpu::Context& ctx, std::size_t bytes) {
+  return bytes / 4 <= ctx.limits().maxTexelBufferElements;
+}
+
+namespace {
+std::size_t view_bytes(const TensorView& v) {
+  return v.bytes ? v.bytes : v.buffer->bytes() - std::min(v.offset, v.buffer->bytes());
+}
+}  // namespace
+
+gpu::BufferUse read_floats(const TensorView& v, bool texels) {
+  if (!texels) return v.read();
+  return gpu::reads_texels(*v.buffer, VK_FORMAT_R32_SFLOAT, v.offset, view_bytes(v) / 4 * 4);
+}
+
+gpu::BufferUse read_vec4s(const TensorView& v, bool texels) {
+  if (!texels) return v.read();
+  const std::size_t bytes = view_bytes(v);
+  std::size_t vec_bytes = (bytes + 15) / 16 * 16;
+  if (v.offset + vec_bytes > v.buffer->bytes()) vec_bytes = bytes / 16 * 16;
+  if (vec_bytes == 0) return read_floats(v, true);
+  return gpu::reads_texels(*v.buffer, VK_FORMAT_R32G32B32A32_SFLOAT, v.offset, vec_bytes);
+}
+
 std::vector<float> pack_weights(std::span<const float> w, std::uint32_t oc, std::uint32_t ic, std::uint32_t k,
                                 std::uint32_t block, bool transposed) {
   const std::uint32_t blocks = div_up(oc, block);

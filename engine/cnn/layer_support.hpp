@@ -26,6 +26,18 @@ TensorView whole(gpu::Buffer& b);
 
 constexpr std::uint32_t div_up(std::size_t a, std::size_t b) { return static_cast<std::uint32_t>((a + b - 1) / b); }
 
+// Reading activations through uniform texel buffers (shaders/cnn/act_in.glsl, the cnn/*_texels
+// kernels): llvmpipe gathers texel fetches where a storage-buffer load loops over the SIMD
+// lanes. Vulkan guarantees only 65,536 texels per view (maxTexelBufferElements), so a kernel
+// takes the texel path only where its ranges of `bytes` bytes, as 4-byte texels, fit the device.
+bool texels_fit(const gpu::Context& ctx, std::size_t bytes);
+// The view as a kernel's float input: an R32F texel view (texels) or a storage-buffer range.
+gpu::BufferUse read_floats(const TensorView& v, bool texels);
+// The same bytes as vec4s: an RGBA32F texel view, its range rounded up to whole 16-byte texels
+// where the buffer has them (the network's tensors are 64-byte aligned), else down; a view of
+// fewer than 4 floats is bound as R32F (the kernels read vec4s only from rows of 4n floats).
+gpu::BufferUse read_vec4s(const TensorView& v, bool texels);
+
 // Throws std::invalid_argument naming `what` when the view has no buffer or holds fewer than
 // `floats` floats.
 void check_view(const TensorView& v, std::size_t floats, const char* what);
@@ -45,9 +57,11 @@ std::vector<float> pack_uniform(const std::vector<float>& packed, std::size_t bl
 // buffer at its own offset (the device's minimum uniform offset alignment, at least 16).
 std::size_t uniform_stride(const gpu::Context& ctx, std::uint32_t vecs);
 
-// The push constants of one output-channel block of the uniform-weight kernels.
-inline shader::ConvBlockParams block_params(const shader::ConvParams& conv, std::uint32_t block) {
-  return {.conv = conv, .block = block, .pad0 = 0u, .pad1 = 0u, .pad2 = 0u};
+// The push constants of a dispatch of the uniform-weight kernels: its first output-channel
+// block, and the vec4s between consecutive blocks' weights in its uniform range.
+inline shader::ConvBlockParams block_params(const shader::ConvParams& conv, std::uint32_t block,
+                                            std::uint32_t block_vecs = 0) {
+  return {.conv = conv, .block = block, .block_vecs = block_vecs, .pad1 = 0u, .pad2 = 0u};
 }
 
 }  // namespace semap::cnn

@@ -8,17 +8,21 @@
 namespace semap::cnn {
 namespace {
 constexpr std::uint32_t kPixels = 4;  // outputs per invocation (PX in cnn/max_pool.comp)
-}
 
-MaxPool::MaxPool(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out)
-    : params_{in.c, in.h, in.w, layer.pad, out.h, out.w, layer.kernel, layer.stride},
-      kernel_(ctx, kernels::cnn_max_pool, gpu::image_workgroup(ctx),
-              gpu::SpecConstants()
-                  .set(kernels::cnn_max_pool.K, layer.kernel)
-                  .set(kernels::cnn_max_pool.STRIDE, layer.stride)
-                  .set(kernels::cnn_max_pool.PAD, layer.pad)
-                  .set(kernels::cnn_max_pool.VEC4_ROWS,
-                       in.w % 4 == 0 && (kPixels * layer.stride) % 4 == 0 && layer.pad <= 4 ? 1u : 0u)) {
+gpu::SpecConstants pool_constants(const Layer& l, TensorShape in, bool texels) {
+  const bool vec4_rows = in.w % 4 == 0 && (kPixels * l.stride) % 4 == 0 && l.pad <= 4;
+  const auto set = [&](const auto& k) {
+    return gpu::SpecConstants().set(k.K, l.kernel).set(k.STRIDE, l.stride).set(k.PAD, l.pad).set(k.VEC4_ROWS, vec4_rows ? 1u : 0u);
+  };
+  return texels ? set(kernels::cnn_max_pool_texels) : set(kernels::cnn_max_pool);
+}
+}  // namespace
+
+MaxPool::MaxPool(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, bool texels)
+    : texels_(texels && texels_fit(ctx, in.count() * 4)),
+      params_{in.c, in.h, in.w, layer.pad, out.h, out.w, layer.kernel, layer.stride},
+      kernel_(ctx, texels_ ? gpu::KernelId(kernels::cnn_max_pool_texels) : gpu::KernelId(kernels::cnn_max_pool),
+              gpu::image_workgroup(ctx), pool_constants(layer, in, texels_)) {
   if (layer.kernel == 0 || layer.stride == 0 || layer.kernel > 8 || layer.stride > 8)
     throw std::invalid_argument("cnn/max_pool: layer '" + layer.name + "' has kernel " + std::to_string(layer.kernel) +
                                 " and stride " + std::to_string(layer.stride) + " (1..8 each supported)");
@@ -33,7 +37,7 @@ void MaxPool::record(gpu::CommandStream& s, TensorView in, TensorView out) const
               .written_bytes = outputs * 4,
               .flops = outputs * params_.kernel * params_.kernel,
               .flops_known = true});
-  s.dispatch(kernel_, {in.read(), out.write()}, params_,
+  s.dispatch(kernel_, {read_floats(in, texels_), out.write(), read_vec4s(in, texels_)}, params_,
              kernel_.groups_for((params_.out_w + kPixels - 1) / kPixels, params_.out_h, params_.c));
 }
 

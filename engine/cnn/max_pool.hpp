@@ -13,10 +13,14 @@ namespace semap::cnn {
 
 class MaxPool {
 public:
-  MaxPool(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out);
+  // texels: read the input through uniform texel buffers (cnn/max_pool_texels) where the
+  // device's maxTexelBufferElements allows; else, or false, through storage buffers.
+  MaxPool(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, bool texels = true);
   void record(gpu::CommandStream& s, TensorView in, TensorView out) const;
+  bool texels() const { return texels_; }
 
 private:
+  bool texels_;
   shader::PoolParams params_{};
   gpu::TypedKernel<shader::PoolParams> kernel_;
 };

@@ -23,7 +23,7 @@ Network::Network(gpu::Context& ctx, Model model, NetworkOptions options)
     : ctx_(ctx),
       model_(std::move(model)),
       options_(options),
-      preprocess_(ctx, model_.input_shape().w, model_.input_shape().h),
+      preprocess_(ctx, model_.input_shape().w, model_.input_shape().h, options_.texel_buffers),
       argmax_(ctx, model_.output_shape()),
       rgb8_(ctx, align_up(std::size_t{model_.input_shape().w} * model_.input_shape().h * 3, 4), "cnn rgb8"),
       labels_(ctx, std::size_t{model_.output_shape().w} * model_.output_shape().h, "cnn labels") {
@@ -35,21 +35,32 @@ Network::Network(gpu::Context& ctx, Model model, NetworkOptions options)
     switch (l.op) {
       case LayerOp::conv: {
         ConvBlocking b = options_.blocking.value_or(choose_blocking(ctx, l, in, out, options_.winograd_tile));
+        b.texels = b.texels && options_.texel_buffers;
         if (b.kernel == ConvKernel::winograd) {
-          auto& w = std::get<WinogradConv>(*drivers_.emplace_back(std::make_unique<Driver>(
-              std::in_place_type<WinogradConv>, ctx, l, in, out, WinogradBlocking{b.tile, b.pixels})));
+          WinogradBlocking wb{b.tile, b.pixels};
+          wb.texels = b.texels;
+          auto& w = std::get<WinogradConv>(
+              *drivers_.emplace_back(std::make_unique<Driver>(std::in_place_type<WinogradConv>, ctx, l, in, out, wb)));
           scratch = std::max(scratch, w.scratch_bytes());
+          texel_layers_ += w.input_texels() ? 1 : 0;
           break;
         }
         if (options_.half_weights && b.kernel == ConvKernel::uniform && b.channels == 8) b.half_weights = true;
-        drivers_.push_back(std::make_unique<Driver>(std::in_place_type<Conv2d>, ctx, l, in, out, b));
+        texel_layers_ += std::get<Conv2d>(*drivers_.emplace_back(
+                                              std::make_unique<Driver>(std::in_place_type<Conv2d>, ctx, l, in, out, b)))
+                             .texels();
         break;
       }
       case LayerOp::conv_transpose:
-        drivers_.push_back(std::make_unique<Driver>(std::in_place_type<ConvTranspose>, ctx, l, in, out));
+        texel_layers_ += std::get<ConvTranspose>(*drivers_.emplace_back(std::make_unique<Driver>(
+                                                     std::in_place_type<ConvTranspose>, ctx, l, in, out,
+                                                     options_.texel_buffers)))
+                             .texels();
         break;
       case LayerOp::max_pool:
-        drivers_.push_back(std::make_unique<Driver>(std::in_place_type<MaxPool>, ctx, l, in, out));
+        texel_layers_ += std::get<MaxPool>(*drivers_.emplace_back(std::make_unique<Driver>(
+                                               std::in_place_type<MaxPool>, ctx, l, in, out, options_.texel_buffers)))
+                             .texels();
         break;
       case LayerOp::add:
       case LayerOp::relu:
@@ -80,7 +91,8 @@ void Network::plan() {
   }
   last[static_cast<std::size_t>(model_.output)] = layers;
   for (std::size_t t = 0; t < n; ++t) last[t] = std::max(last[t], first[t]);  // written, never read
-  const std::size_t align = std::max<std::size_t>(ctx_.limits().minStorageBufferOffsetAlignment, 64);
+  const std::size_t align = std::max<std::size_t>(
+      {ctx_.limits().minStorageBufferOffsetAlignment, ctx_.limits().minTexelBufferOffsetAlignment, 64});
   std::vector<std::size_t> bytes(n);
   for (std::size_t t = 0; t < n; ++t) {
     bytes[t] = align_up(model_.tensors[t].count() * 4, align);

@@ -23,6 +23,10 @@ struct NetworkOptions {
   // 3×3 stride-1 convolutions by Winograd F(m×m, 3×3) with this m (2 or 4; 0: the direct
   // kernels everywhere); ignored where `blocking` is given. Accuracy: tests/cnn, RESULTS.md.
   std::uint32_t winograd_tile = 4;
+  // Read activations (and the RGB8 input, the Winograd products) through uniform texel buffers
+  // where the device's maxTexelBufferElements allows (every kernel keeps its storage-buffer
+  // variant for larger ranges); false forces the storage-buffer kernels everywhere.
+  bool texel_buffers = true;
 };
 
 class Network {
@@ -36,6 +40,8 @@ public:
   std::size_t scratch_bytes() const { return scratch_.bytes(); }
   // Sum of every tensor's bytes: what the arena would need without reuse.
   std::size_t unplanned_bytes() const { return unplanned_bytes_; }
+  // Layers whose kernels read their input through texel buffers (NetworkOptions::texel_buffers).
+  std::size_t texel_layers() const { return texel_layers_; }
 
   TensorView tensor(int id);
   TensorView input() { return tensor(model_.input); }
@@ -72,6 +78,7 @@ private:
   gpu::Context& ctx_;
   Model model_;
   NetworkOptions options_;
+  std::size_t texel_layers_ = 0;
   std::vector<std::size_t> offsets_;
   std::size_t unplanned_bytes_ = 0;
   gpu::Buffer arena_;

@@ -14,11 +14,15 @@ namespace semap::cnn {
 
 class Preprocess {
 public:
-  Preprocess(gpu::Context& ctx, std::uint32_t width, std::uint32_t height);
+  // texels: read the bytes through a uniform texel buffer of words (cnn/preprocess_texels) where
+  // the device's maxTexelBufferElements allows; else, or false, through a storage buffer.
+  Preprocess(gpu::Context& ctx, std::uint32_t width, std::uint32_t height, bool texels = true);
   // rgb8: width·height·3 bytes, interleaved R, G, B (buffer rounded up to whole words).
   void record(gpu::CommandStream& s, TensorView rgb8, TensorView out) const;
+  bool texels() const { return texels_; }
 
 private:
+  bool texels_;
   shader::PlaneParams params_{};
   gpu::TypedKernel<shader::PlaneParams> kernel_;
 };

@@ -40,6 +40,13 @@ float at(std::uint32_t m, std::uint32_t i, std::uint32_t j) { return shader::win
 
 std::size_t align_up(std::size_t v, std::size_t a) { return (v + a - 1) / a * a; }
 
+gpu::SpecConstants output_constants(bool texels, std::uint32_t m, bool relu, bool residual) {
+  const auto set = [&](const auto& k) {
+    return gpu::SpecConstants().set(k.M, m).set(k.RELU, relu ? 1u : 0u).set(k.RESIDUAL, residual ? 1u : 0u);
+  };
+  return texels ? set(kernels::cnn_winograd_output_texels) : set(kernels::cnn_winograd_output);
+}
+
 }  // namespace
 
 bool winograd_applies(const Layer& l) {
@@ -172,8 +179,12 @@ WinogradConv::Plan WinogradConv::plan(const gpu::Context& ctx, const Layer& laye
   pl.params = {in.c, in.h, in.w, layer.pad, out.c, out.h, out.w, tiles_x, tiles, tiles_pad,
                oc_blocks * kChannels, oc_blocks, 0u, chunk_vecs, 0u, 0u};
   pl.tiles_bytes = std::size_t{tt} * in.c * tiles_pad * 4;
-  pl.products_offset = align_up(pl.tiles_bytes, std::max<std::size_t>(64, ctx.limits().minStorageBufferOffsetAlignment));
+  pl.products_offset =
+      align_up(pl.tiles_bytes, std::max<std::size_t>({64, ctx.limits().minStorageBufferOffsetAlignment,
+                                                      ctx.limits().minTexelBufferOffsetAlignment}));
   pl.products_bytes = std::size_t{tt} * pl.params.out_cp * tiles_pad * 4;
+  pl.input_texels = blocking.texels && texels_fit(ctx, in.count() * 4);
+  pl.output_texels = blocking.texels && texels_fit(ctx, pl.products_bytes) && texels_fit(ctx, out.count() * 4);
   return pl;
 }
 
@@ -182,8 +193,10 @@ WinogradConv::WinogradConv(gpu::Context& ctx, const Layer& layer, TensorShape in
     : blocking_(blocking),
       residual_(layer.inputs.size() == 2),
       plan_(plan(ctx, layer, in, out, blocking)),
-      input_(ctx, kernels::cnn_winograd_input, gpu::linear_workgroup(ctx),
-             gpu::SpecConstants().set(kernels::cnn_winograd_input.M, blocking.m)),
+      input_(ctx, plan_.input_texels ? gpu::KernelId(kernels::cnn_winograd_input_texels) : gpu::KernelId(kernels::cnn_winograd_input),
+             gpu::linear_workgroup(ctx),
+             plan_.input_texels ? gpu::SpecConstants().set(kernels::cnn_winograd_input_texels.M, blocking.m)
+                                : gpu::SpecConstants().set(kernels::cnn_winograd_input.M, blocking.m)),
       gemm_(ctx, plan_.uniform_tiles ? gpu::KernelId(kernels::cnn_winograd_gemm_uniform) : gpu::KernelId(kernels::cnn_winograd_gemm),
             {plan_.gemm_workgroup, 1, 1},
             plan_.uniform_tiles
@@ -195,11 +208,8 @@ WinogradConv::WinogradConv(gpu::Context& ctx, const Layer& layer, TensorShape in
                       .set(kernels::cnn_winograd_gemm.PX, blocking.tiles)
                       .set(kernels::cnn_winograd_gemm.WEIGHT_VECS, plan_.chunks_per_range * plan_.params.chunk_vecs)
                       .set(kernels::cnn_winograd_gemm.CHUNKS_PER_RANGE, plan_.chunks_per_range)),
-      output_(ctx, kernels::cnn_winograd_output, gpu::linear_workgroup(ctx),
-              gpu::SpecConstants()
-                  .set(kernels::cnn_winograd_output.M, blocking.m)
-                  .set(kernels::cnn_winograd_output.RELU, layer.relu ? 1u : 0u)
-                  .set(kernels::cnn_winograd_output.RESIDUAL, residual_ ? 1u : 0u)) {
+      output_(ctx, plan_.output_texels ? gpu::KernelId(kernels::cnn_winograd_output_texels) : gpu::KernelId(kernels::cnn_winograd_output),
+              gpu::linear_workgroup(ctx), output_constants(plan_.output_texels, blocking.m, layer.relu, residual_)) {
   // Weights: chunk (ξ, block) holds [input channel][8 output channels], every chunk at an aligned
   // offset, zero chunks after the last so that every binding is a whole range.
   const std::uint32_t tt = tile_side(blocking.m) * tile_side(blocking.m);
@@ -243,7 +253,7 @@ void WinogradConv::record(gpu::CommandStream& s, TensorView in, TensorView out, 
               .written_bytes = double(plan_.tiles_bytes),
               .flops = 4.0 * t * nonzeros(bt, m, t) * p.tiles * p.in_c,
               .flops_known = true});
-  s.dispatch(input_, {in.read(), tiles_w}, p, input_.groups_for(p.tiles_pad, p.in_c));
+  s.dispatch(input_, {read_floats(in, plan_.input_texels), tiles_w}, p, input_.groups_for(p.tiles_pad, p.in_c));
 
   // 2. The products.
   const std::uint32_t chunks = tt * p.oc_blocks;
@@ -296,12 +306,18 @@ void WinogradConv::record(gpu::CommandStream& s, TensorView in, TensorView out, 
   }
 
   // 3. Output transform with bias, residual and ReLU: M of the real tiles once, the output written.
-  const TensorView res = residual_ ? residual : in;  // bound but unread without a residual
+  // Without a residual its binding is one float of the input, bound but unread.
   s.annotate({.read_bytes = double(tt) * p.out_c * p.tiles * 4 + (residual_ ? double(out_count) * 4 : 0),
               .written_bytes = double(out_count) * 4,
               .flops = 2.0 * (t + m) * nonzeros(at, m, m) * p.tiles * p.out_c,
               .flops_known = true});
-  const gpu::BufferUse uses[] = {prods_r, gpu::reads(bias_), res.read(), out.write()};
+  const bool tex = plan_.output_texels;
+  const gpu::BufferUse uses[] = {
+      tex ? gpu::reads_texels(sb, VK_FORMAT_R32_SFLOAT, scratch.offset + plan_.products_offset, plan_.products_bytes)
+          : prods_r,
+      gpu::reads(bias_),
+      read_floats(residual_ ? TensorView{residual.buffer, residual.offset, out_count * 4} : TensorView{in.buffer, in.offset, 4}, tex),
+      out.write()};
   s.dispatch(output_, uses, &p, sizeof(p), output_.groups_for(p.tiles, p.out_c));
 }
 

@@ -29,6 +29,10 @@ struct WinogradBlocking {
   // The products read the tiles through uniform buffers (cnn/winograd_gemm_uniform) where one
   // position's tiles and weights each fit a uniform range; false: always cnn/winograd_gemm.
   bool uniform_tiles = true;
+  // The transforms read the input, the products and the residual through uniform texel buffers
+  // (cnn/winograd_input_texels, cnn/winograd_output_texels) where the device's
+  // maxTexelBufferElements allows; false, or over that limit: storage buffers.
+  bool texels = true;
 };
 
 // Whether a layer is a convolution Winograd F(m×m, 3×3) computes: 3×3, stride 1, padding ≤ 2.
@@ -45,6 +49,8 @@ public:
   const WinogradBlocking& blocking() const { return blocking_; }
   std::uint32_t gemm_dispatches() const { return plan_.gemm_dispatches; }
   bool uniform_tiles() const { return plan_.uniform_tiles; }  // which products kernel runs
+  bool input_texels() const { return plan_.input_texels; }    // which transform kernels run
+  bool output_texels() const { return plan_.output_texels; }
 
 private:
   struct Plan {
@@ -56,6 +62,7 @@ private:
     std::uint32_t gemm_workgroup = 64;
     bool uniform_tiles = false;  // cnn/winograd_gemm_uniform: kSlots positions per dispatch
     std::size_t uniform_align = 16;  // the device's minUniformBufferOffsetAlignment (at least 16)
+    bool input_texels = false, output_texels = false;  // the transforms' texel variants
   };
   static Plan plan(const gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, WinogradBlocking b);
 

@@ -21,6 +21,8 @@ layout(constant_id = 10) const uint VEC4_ROWS = 0;
 layout(constant_id = 11) const uint ROW_PAD = 0;
 layout(std430, binding = 0) readonly buffer ActIn { float act_in[]; };
 layout(std430, binding = 0) readonly buffer ActIn4 { vec4 act_in4[]; };  // the same tensor as vec4s
+float act_load(uint i) { return act_in[i]; }
+vec4 act_load4(uint i) { return act_in4[i]; }
 layout(std430, binding = 1) readonly buffer Weights { vec4 weights[]; };
 layout(std430, binding = 2) readonly buffer Bias { vec4 bias[]; };
 layout(std430, binding = 3) readonly buffer Residual { float residual[]; };

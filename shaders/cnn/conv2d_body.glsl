@@ -1,9 +1,10 @@
 // The body of cnn/conv2d and cnn/conv2d_uniform (see conv2d.comp): the including shader
-// declares act_in, weights, bias, residual, act_out, the push constants p, and defines
+// declares act_load, act_load4, weights, bias, residual, act_out, the push constants p, and defines
 // OUTPUT_BLOCK (this invocation's output-channel block) and WEIGHT_BASE (the vec4 index of
 // that block's weights in `weights`), and VEC4_ROWS (read input rows as vec4s through
-// act_in4, an alias of act_in; the host sets it only where rows are 4-aligned, with ROW_PAD
-// equal to p.pad). With SEMAP_HALF_WEIGHTS defined, the shader also declares weights_h (the
+// act_load4, the same tensor as vec4s; the host sets it only where rows and the row segments
+// of a block are 4-aligned, with ROW_PAD equal to p.pad). Inputs are read through act_load and
+// act_load4 (cnn/act_in.glsl: storage or texel buffers). With SEMAP_HALF_WEIGHTS defined, the shader also declares weights_h (the
 // same weights as fp16 pairs) and the constant HALF_WEIGHTS selects them.
 const uint SPAN = (PX - 1u) * STRIDE + K;  // input columns one output row block touches
 const uint ROW_VECS = (SPAN + 4u + 3u) / 4u;  // VEC4_ROWS: vec4s from ox0 - 4 covering the span
@@ -36,15 +37,15 @@ void main() {
       const uint row_base = plane + uint(iy) * p.in_w;
       float row[SPAN];
       if (VEC4_ROWS != 0u) {
-        // Aligned rows (stride 1, width and ox0 multiples of 4, pad <= 4): the row segment
-        // from ox0 - 4 comes as whole vec4s, each inside or outside the row as a whole.
-        const int first = int(ox0 / 4u) - 1;
+        // Aligned rows (width and ox0·STRIDE multiples of 4, pad <= 4): the row segment from
+        // ox0·STRIDE - 4 comes as whole vec4s, each inside or outside the row as a whole.
+        const int first = int(ox0 * STRIDE / 4u) - 1;
         const int last_vec = int(p.in_w / 4u) - 1;
         const uint vec_base = row_base / 4u;
         vec4 seg[ROW_VECS];
         for (uint t = 0u; t < ROW_VECS; ++t) {
           const int v = first + int(t);
-          const vec4 q = act_in4[vec_base + uint(clamp(v, 0, last_vec))];
+          const vec4 q = act_load4(vec_base + uint(clamp(v, 0, last_vec)));
           seg[t] = (v >= 0 && v <= last_vec) ? q : vec4(0.0f);
         }
         for (uint s = 0u; s < SPAN; ++s) {
@@ -54,7 +55,7 @@ void main() {
       } else {
         for (uint s = 0u; s < SPAN; ++s) {
           const int ix = ix0 + int(s);
-          const float v = act_in[row_base + uint(clamp(ix, 0, last_x))];
+          const float v = act_load(row_base + uint(clamp(ix, 0, last_x)));
           row[s] = (ix >= 0 && ix <= last_x) ? v : 0.0f;
         }
       }

@@ -1,6 +1,7 @@
 #version 450
-// cnn/conv2d with the weights of one output-channel block in a uniform buffer, one dispatch
-// per block (the host binds each block's range; it must fit maxUniformBufferRange). On
+// cnn/conv2d with the weights of output-channel blocks in a uniform buffer: each dispatch binds
+// one range of as many whole blocks as fit maxUniformBufferRange (at most 64 KiB), one block per
+// workgroup row (a 1×1 layer's 16 blocks in one dispatch instead of 16). On
 // lavapipe a uniform-buffer load is one vector gather while a storage-buffer load is a loop
 // over the SIMD lanes, and weight loads are most of this kernel's loads. Otherwise as below.
 //
@@ -24,9 +25,12 @@ layout(constant_id = 8) const uint RESIDUAL = 0;
 
 layout(constant_id = 10) const uint VEC4_ROWS = 0;
 layout(constant_id = 11) const uint ROW_PAD = 0;
-layout(std430, binding = 0) readonly buffer ActIn { float act_in[]; };
-layout(std430, binding = 0) readonly buffer ActIn4 { vec4 act_in4[]; };  // the same tensor as vec4s
-layout(constant_id = 9) const uint WEIGHT_VECS = 4096;  // vec4s of one block's weights (<= 64 KiB)
+// The input at binding 0 (floats) and 5 (the same bytes as vec4s): storage buffers, or texel
+// buffers in the variant cnn/conv2d_uniform_texels (cnn/act_in.glsl).
+#define ACT_IN 0
+#define ACT_IN4 5
+#include "cnn/act_in.glsl"
+layout(constant_id = 9) const uint WEIGHT_VECS = 4096;  // vec4s of the bound range (<= 64 KiB)
 layout(constant_id = 12) const uint HALF_WEIGHTS = 0;   // weights stored as fp16 (option)
 layout(std140, binding = 1) uniform Weights { vec4 weights[WEIGHT_VECS]; };
 // The same binding read as fp16: WEIGHT_VECS counts uvec4s of 8 halves then.
@@ -38,7 +42,9 @@ layout(std430, binding = 4) writeonly buffer ActOut { float act_out[]; };
 layout(push_constant) uniform Push { ConvBlockParams q; };
 #define p q.conv
 
-#define OUTPUT_BLOCK q.block
-#define WEIGHT_BASE 0u
+// Workgroup row y does block q.block + y, its weights q.block_vecs · y vec4s into the bound
+// range (in float vec4s: twice that with fp16 weights, whose uvec4s hold 8 weights).
+#define OUTPUT_BLOCK (q.block + gl_WorkGroupID.y)
+#define WEIGHT_BASE (gl_WorkGroupID.y * q.block_vecs * (HALF_WEIGHTS != 0u ? 2u : 1u))
 #include "cnn/conv2d_body.glsl"
 

@@ -1,5 +1,5 @@
 // The body of cnn/conv_transpose and cnn/conv_transpose_uniform (see conv_transpose.comp):
-// the including shader declares act_in, weights, bias, act_out, the push constants p, and
+// the including shader declares act_load (cnn/act_in.glsl), weights, bias, act_out, the push constants p, and
 // defines OUTPUT_BLOCK and WEIGHT_BASE as cnn/conv2d_body.glsl does.
 const uint T = (K + STRIDE - 1u) / STRIDE;  // taps per axis within one phase
 const uint SPAN = PX + T - 1u;
@@ -45,7 +45,7 @@ void main() {
       float row[SPAN];
       for (uint s = 0u; s < SPAN; ++s) {
         const int ix = ix0 - int(T - 1u) + int(s);
-        const float v = act_in[plane + uint(iy) * p.in_w + uint(clamp(ix, 0, last_x))];
+        const float v = act_load(plane + uint(iy) * p.in_w + uint(clamp(ix, 0, last_x)));
         row[s] = (ix >= 0 && ix <= last_x) ? v : 0.0f;
       }
       for (uint tx = 0u; tx < T; ++tx) {

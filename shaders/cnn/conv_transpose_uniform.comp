@@ -20,7 +20,9 @@ layout(constant_id = 5) const uint OCV = 2;
 layout(constant_id = 6) const uint RELU = 0;
 layout(constant_id = 7) const uint PX = 4;
 
-layout(std430, binding = 0) readonly buffer ActIn { float act_in[]; };
+// The input: a storage buffer, or a texel buffer in cnn/conv_transpose_uniform_texels (cnn/act_in.glsl).
+#define ACT_IN 0
+#include "cnn/act_in.glsl"
 layout(constant_id = 8) const uint WEIGHT_VECS = 4096;  // vec4s of one block's weights (<= 64 KiB)
 layout(std140, binding = 1) uniform Weights { vec4 weights[WEIGHT_VECS]; };
 layout(std430, binding = 2) readonly buffer Bias { vec4 bias[]; };

@@ -12,8 +12,11 @@ layout(constant_id = 4) const uint STRIDE = 2;
 layout(constant_id = 5) const uint PAD = 1;
 // Rows as vec4s: input width and PX·STRIDE multiples of 4, PAD <= 4 (the host checks).
 layout(constant_id = 6) const uint VEC4_ROWS = 0;
-layout(std430, binding = 0) readonly buffer ActIn { float act_in[]; };
-layout(std430, binding = 0) readonly buffer ActIn4 { vec4 act_in4[]; };  // the same tensor as vec4s
+// The input at binding 0 (floats) and 2 (the same bytes as vec4s): storage buffers, or texel
+// buffers in cnn/max_pool_texels (cnn/act_in.glsl).
+#define ACT_IN 0
+#define ACT_IN4 2
+#include "cnn/act_in.glsl"
 layout(std430, binding = 1) writeonly buffer ActOut { float act_out[]; };
 layout(push_constant) uniform Push { PoolParams p; };
 
@@ -43,7 +46,7 @@ void main() {
       vec4 seg[ROW_VECS];
       for (uint t = 0u; t < ROW_VECS; ++t) {
         const int v = first + int(t);
-        const vec4 q = act_in4[row_base / 4u + uint(clamp(v, 0, last_vec))];
+        const vec4 q = act_load4(row_base / 4u + uint(clamp(v, 0, last_vec)));
         seg[t] = (v >= 0 && v <= last_vec) ? q : vec4(LOWEST);
       }
       for (uint s = 0u; s < SPAN; ++s) {
@@ -53,7 +56,7 @@ void main() {
     } else {
       for (uint s = 0u; s < SPAN; ++s) {
         const int ix = x0 + int(s);
-        const float v = act_in[row_base + uint(clamp(ix, 0, last_x))];
+        const float v = act_load(row_base + uint(clamp(ix, 0, last_x)));
         row[s] = (ix >= 0 && ix <= last_x) ? v : LOWEST;
       }
     }

@@ -10,7 +10,9 @@ layout(local_size_x_id = 0) in;
 layout(constant_id = 3) const uint M = 2;  // outputs per tile side: 2 or 4
 const uint T = M + 2u;
 
-layout(std430, binding = 0) readonly buffer ActIn { float act_in[]; };
+// The input: a storage buffer, or a texel buffer in cnn/winograd_input_texels (cnn/act_in.glsl).
+#define ACT_IN 0
+#include "cnn/act_in.glsl"
 layout(std430, binding = 1) writeonly buffer Tiles { float tiles_out[]; };
 layout(push_constant) uniform Push { WinogradParams p; };
 
@@ -34,7 +36,7 @@ void main() {
       const uint row = plane + uint(y) * p.in_w;
       for (uint j = 0u; j < T; ++j) {
         const int x = x0 + int(j);
-        const float v = act_in[row + uint(clamp(x, 0, last_x))];
+        const float v = act_load(row + uint(clamp(x, 0, last_x)));
         d[i][j] = (x >= 0 && x <= last_x) ? v : 0.0f;
       }
     }

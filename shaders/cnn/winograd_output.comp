@@ -11,9 +11,23 @@ layout(constant_id = 4) const uint RELU = 0;
 layout(constant_id = 5) const uint RESIDUAL = 0;
 const uint T = M + 2u;
 
+// The products and the residual: storage buffers, or texel buffers (R32F views) in
+// cnn/winograd_output_texels, which llvmpipe gathers (see cnn/act_in.glsl).
+#ifdef TEXELS
+layout(binding = 0) uniform samplerBuffer products_texels;
+float product(uint i) { return texelFetch(products_texels, int(i)).x; }
+#else
 layout(std430, binding = 0) readonly buffer Products { float products[]; };
+float product(uint i) { return products[i]; }
+#endif
 layout(std430, binding = 1) readonly buffer Bias { float bias[]; };
+#ifdef TEXELS
+layout(binding = 2) uniform samplerBuffer residual_texels;
+float residual_at(uint i) { return texelFetch(residual_texels, int(i)).x; }
+#else
 layout(std430, binding = 2) readonly buffer Residual { float residual[]; };
+float residual_at(uint i) { return residual[i]; }
+#endif
 layout(std430, binding = 3) writeonly buffer ActOut { float act_out[]; };
 layout(push_constant) uniform Push { WinogradParams p; };
 
@@ -25,7 +39,7 @@ void main() {
   const uint base = o * p.tiles_pad + t;
   float m[T][T];
   for (uint i = 0u; i < T; ++i)
-    for (uint j = 0u; j < T; ++j) m[i][j] = products[base + (i * T + j) * position_stride];
+    for (uint j = 0u; j < T; ++j) m[i][j] = product(base + (i * T + j) * position_stride);
   // e = Aᵀ m (M×T), then y = e A (y[i][j] = Σ_k e[i][k] Aᵀ[j][k]); the order of winograd_conv_cpu.
   float e[M][T];
   for (uint i = 0u; i < M; ++i)
@@ -48,7 +62,7 @@ void main() {
       for (uint k = 0u; k < T; ++k) s += e[i][k] * winograd_at(M, j, k);
       float v = s + b;
       const uint idx = plane + oy * p.out_w + ox;
-      if (RESIDUAL != 0u) v += residual[idx];
+      if (RESIDUAL != 0u) v += residual_at(idx);
       if (RELU != 0u) v = max(v, 0.0f);
       act_out[idx] = v;
     }

@@ -18,10 +18,10 @@ struct ConvParams {  // cnn/conv2d and cnn/conv_transpose
   uint oc_blocks;  // ceil(out_c / channels per invocation)
 };
 
-struct ConvBlockParams {  // cnn/conv2d_uniform: one dispatch per output-channel block
+struct ConvBlockParams {  // cnn/conv2d_uniform, cnn/conv_transpose_uniform: blocks of output channels
   ConvParams conv;
-  uint block;
-  uint pad0;
+  uint block;       // the dispatch's first output-channel block (workgroup row y: block + y)
+  uint block_vecs;  // vec4s from one block's weights to the next in the bound range (cnn/conv2d_uniform)
   uint pad1;
   uint pad2;
 };

@@ -48,18 +48,33 @@ TEST_P(ConvTest, MatchesCpuForEveryBlocking) {
   xb.upload(x);
   rb.upload(r);
   using enum ConvKernel;
-  std::vector<ConvBlocking> blockings{{direct, 1, 4, 8},  {direct, 4, 8, 64},  {direct, 8, 4, 32},
+  // The uniform kernel reads its input through texel buffers by default (cnn/conv2d_uniform_texels,
+  // vec4 rows wherever a block's row segments are 4-aligned); `texels = false` is its storage path.
+  ConvBlocking storage8{uniform, 8, 8, 64}, storage4{uniform, 4, 8, 32};
+  storage8.texels = storage4.texels = false;
+  std::vector<ConvBlocking> blockings{{direct, 1, 4, 8},   {direct, 4, 8, 64},  {direct, 8, 4, 32},
                                       {direct, 2, 16, 64}, {uniform, 8, 8, 64}, {uniform, 3, 4, 32},
-                                      choose_blocking(ctx(), c.k, c.stride, out, c.in_c)};
+                                      {uniform, 4, 8, 32}, {uniform, 2, 8, 64}, storage8,
+                                      storage4,            choose_blocking(ctx(), c.k, c.stride, out, c.in_c)};
   const std::uint32_t sub = ctx().info().subgroup_size;
   if (supports_broadcast(ctx()))
     for (ConvBlocking b : {ConvBlocking{broadcast, 4, 2 * sub, 64}, ConvBlocking{broadcast, 1, sub, sub},
                            ConvBlocking{broadcast, 8, sub, 2 * sub}})
       if (b.workgroup <= ctx().limits().maxComputeWorkGroupInvocations) blockings.push_back(b);
   for (const ConvBlocking& b : blockings) {
-    SCOPED_TRACE(::testing::Message() << int(b.kernel) << " pixels " << b.pixels
-                                      << " channels " << b.channels);
+    SCOPED_TRACE(::testing::Message() << int(b.kernel) << " pixels " << b.pixels << " channels " << b.channels
+                                      << (b.texels ? "" : " storage"));
     Conv2d conv(ctx(), l, in, out, b);
+    EXPECT_EQ(conv.texels(), b.kernel == uniform && b.texels);
+    if (b.kernel == uniform && b.channels == 8) {
+      // Blocks of 8 channels bound several to a range: as many as fit 64 KiB (or the device's
+      // smaller maxUniformBufferRange), each at an aligned offset.
+      const std::size_t align = std::max<std::size_t>(16, ctx().limits().minUniformBufferOffsetAlignment);
+      const std::size_t block = (std::size_t{c.in_c} * c.k * c.k * 32 + align - 1) / align * align;
+      const std::size_t range = std::min<std::size_t>(65536, ctx().limits().maxUniformBufferRange);
+      const std::size_t per_range = std::max<std::size_t>(1, range / block);
+      EXPECT_EQ(conv.dispatches(), div_up(div_up(c.out_c, 8), per_range));
+    }
     yb.poison();
     test::run_once(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb)); });
     EXPECT_TRUE(test::all_close(yb.download(), expected, 1e-4f, 1e-4f));
@@ -97,7 +112,16 @@ INSTANTIATE_TEST_SUITE_P(Shapes, ConvTest,
                                            ConvCase{9, 5, 1, 2, 0, 15, 21, false, false},
                                            // widths that are multiples of 4: stride-1 rows load as vec4s
                                            ConvCase{7, 9, 3, 1, 1, 13, 40, true, true},
-                                           ConvCase{6, 12, 1, 1, 0, 7, 20, false, false}));
+                                           ConvCase{6, 12, 1, 1, 0, 7, 20, false, false},
+                                           // stride 2 on widths of 4n: vec4 rows through texel
+                                           // buffers (the stem's shape; a stride-2 3×3 layer)
+                                           ConvCase{3, 10, 7, 2, 3, 19, 48, true, false},
+                                           ConvCase{6, 11, 3, 2, 1, 11, 40, true, true},
+                                           // uniform kernel: 3 blocks of 8 channels per 64 KiB
+                                           // range, 5 blocks in 2 dispatches (the second partial);
+                                           // one block per range, 3 dispatches
+                                           ConvCase{60, 33, 3, 2, 1, 9, 16, true, true},
+                                           ConvCase{130, 20, 3, 1, 1, 5, 12, false, false}));
 
 struct UpCase {
   std::uint32_t in_c, out_c, k, stride, pad, h, w;
@@ -114,10 +138,16 @@ TEST_P(ConvTransposeTest, MatchesScatterReference) {
   const auto x = test::random_floats(in.count(), -1.0f, 1.0f, 8);
   TypedBuffer<float> xb(ctx(), x.size(), "x"), yb(ctx(), out.count(), "y");
   xb.upload(x);
-  yb.poison();
-  ConvTranspose up(ctx(), l, in, out);
-  test::run_once(ctx(), [&](auto& s) { up.record(s, whole(xb), whole(yb)); });
-  EXPECT_TRUE(test::all_close(yb.download(), conv_transpose_cpu(x, in, l, out), 1e-4f, 1e-4f));
+  for (bool texels : {true, false}) {
+    SCOPED_TRACE(texels ? "texel buffers" : "storage buffers");
+    yb.poison();
+    ConvTranspose up(ctx(), l, in, out, texels);
+    if (!texels) {
+      EXPECT_FALSE(up.texels());
+    }
+    test::run_once(ctx(), [&](auto& s) { up.record(s, whole(xb), whole(yb)); });
+    EXPECT_TRUE(test::all_close(yb.download(), conv_transpose_cpu(x, in, l, out), 1e-4f, 1e-4f));
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, ConvTransposeTest,
@@ -136,10 +166,14 @@ TEST_F(GpuTest, MaxPoolMatchesCpu) {
     const auto x = test::random_floats(in.count(), -1.0f, 1.0f, 9 + k);
     TypedBuffer<float> xb(ctx(), x.size(), "x"), yb(ctx(), out.count(), "y");
     xb.upload(x);
-    yb.poison();
-    MaxPool pool(ctx(), l, in, out);
-    test::run_once(ctx(), [&](auto& st) { pool.record(st, whole(xb), whole(yb)); });
-    EXPECT_TRUE(test::all_equal<float>(yb.download(), max_pool_cpu(x, in, l, out))) << k << " " << s << " " << p << " " << w;
+    for (bool texels : {true, false}) {
+      yb.poison();
+      MaxPool pool(ctx(), l, in, out, texels);
+      EXPECT_EQ(pool.texels(), texels);
+      test::run_once(ctx(), [&](auto& st) { pool.record(st, whole(xb), whole(yb)); });
+      EXPECT_TRUE(test::all_equal<float>(yb.download(), max_pool_cpu(x, in, l, out)))
+          << k << " " << s << " " << p << " " << w << (texels ? " texels" : " storage");
+    }
   }
 }
 
@@ -187,11 +221,16 @@ TEST_F(GpuTest, PreprocessMatchesCpuAndImagenetConstants) {
   TypedBuffer<std::uint8_t> in(ctx(), rgb.size(), "rgb8");
   in.upload(rgb);
   TypedBuffer<float> out(ctx(), std::size_t{w} * h * 3, "x");
-  out.poison();
-  Preprocess pre(ctx(), w, h);
-  test::run_once(ctx(), [&](auto& s) { pre.record(s, whole(in), whole(out)); });
   const auto expected = preprocess_cpu(rgb, w, h);
-  EXPECT_TRUE(test::all_close(out.download(), expected, 1e-6f, 1e-6f));
+  // 127 × 61 pixels: the last invocation's quad has 3 of its 4 pixels.
+  for (bool texels : {true, false}) {
+    SCOPED_TRACE(texels ? "texel buffer" : "storage buffer");
+    out.poison();
+    Preprocess pre(ctx(), w, h, texels);
+    EXPECT_EQ(pre.texels(), texels);
+    test::run_once(ctx(), [&](auto& s) { pre.record(s, whole(in), whole(out)); });
+    EXPECT_TRUE(test::all_close(out.download(), expected, 1e-6f, 1e-6f));
+  }
   // Independent of the shared function: torchvision's Normalize on pixel 0.
   EXPECT_NEAR(expected[0], (1.0f - 0.485f) / 0.229f, 1e-5f);
   EXPECT_NEAR(expected[std::size_t{w} * h], (0.0f - 0.456f) / 0.224f, 1e-5f);

@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -85,16 +86,24 @@ TEST_F(GpuTest, SmallFcnMatchesCpuReferenceLayerByLayer) {
   const Model model = parse_onnx(std::as_bytes(std::span(onnx.data(), onnx.size())));
   ASSERT_EQ(model.layers.size(), 12u);  // batch norms folded, ReLUs and two adds fused
   const auto x = random_input(model.input_shape(), 1);
-  Network net(ctx(), model, {.reuse_memory = false});
-  const auto prob = net.run(x);
   const auto expected = network_cpu(model, x);
-  for (const auto& l : model.layers) {
-    SCOPED_TRACE(l.name + " (" + op_name(l.op) + ")");
-    const auto& want = expected[static_cast<std::size_t>(l.output)];
-    EXPECT_TRUE(test::all_close(net.download(l.output), want, 1e-4f, 1e-4f));
+  for (bool texels : {true, false}) {  // activations through texel buffers, and the storage path
+    SCOPED_TRACE(texels ? "texel buffers" : "storage buffers");
+    Network net(ctx(), model, {.reuse_memory = false, .texel_buffers = texels});
+    if (texels) {
+      EXPECT_GT(net.texel_layers(), 0u);
+    } else {
+      EXPECT_EQ(net.texel_layers(), 0u);
+    }
+    const auto prob = net.run(x);
+    for (const auto& l : model.layers) {
+      SCOPED_TRACE(l.name + " (" + op_name(l.op) + ")");
+      const auto& want = expected[static_cast<std::size_t>(l.output)];
+      EXPECT_TRUE(test::all_close(net.download(l.output), want, 1e-4f, 1e-4f));
+    }
+    EXPECT_EQ(model.output_shape(), (TensorShape{5, 24, 32}));
+    EXPECT_TRUE(test::all_close(prob, expected[static_cast<std::size_t>(model.output)], 1e-5f, 1e-4f));
   }
-  EXPECT_EQ(model.output_shape(), (TensorShape{5, 24, 32}));
-  EXPECT_TRUE(test::all_close(prob, expected[static_cast<std::size_t>(model.output)], 1e-5f, 1e-4f));
 }
 
 TEST_F(GpuTest, FirstDifferenceNamesTheFirstLayerThatDiffers) {
@@ -188,18 +197,21 @@ TEST_F(GpuTest, Rgb8InputGoesThroughTheNormalisationKernel) {
   std::vector<std::uint8_t> rgb(std::size_t{s.w} * s.h * 3);
   std::mt19937 rng(4);
   for (auto& v : rgb) v = static_cast<std::uint8_t>(rng());
-  Network net(ctx(), model, {.timed_layers = true});
-  net.rgb8().write(std::as_bytes(std::span(rgb)));
-  gpu::CommandStream stream(ctx(), 0, 32);
-  stream.begin();
-  net.record_from_rgb8(stream);
-  stream.submit();
-  stream.wait();
   const auto expected = network_cpu(model, preprocess_cpu(rgb, s.w, s.h));
-  EXPECT_TRUE(test::all_close(net.download(model.output), expected[static_cast<std::size_t>(model.output)], 1e-5f,
-                              1e-4f));
-  if (!stream.timings().empty()) {
-    EXPECT_EQ(stream.timings().size(), model.layers.size() + 2);
+  for (bool texels : {true, false}) {
+    SCOPED_TRACE(texels ? "texel buffers" : "storage buffers");
+    Network net(ctx(), model, {.timed_layers = true, .texel_buffers = texels});
+    net.rgb8().write(std::as_bytes(std::span(rgb)));
+    gpu::CommandStream stream(ctx(), 0, 32);
+    stream.begin();
+    net.record_from_rgb8(stream);
+    stream.submit();
+    stream.wait();
+    EXPECT_TRUE(test::all_close(net.download(model.output), expected[static_cast<std::size_t>(model.output)], 1e-5f,
+                                1e-4f));
+    if (!stream.timings().empty()) {
+      EXPECT_EQ(stream.timings().size(), model.layers.size() + 2);
+    }
   }
 }
 
@@ -246,6 +258,25 @@ TEST_F(GpuTest, ShippedModelMatchesOpenCvDnn) {
   if (!embedded_model_bytes().empty()) {
     EXPECT_EQ(embedded_model_bytes().size(), onnx.size());
   }
+  // The storage-buffer kernels everywhere (the path for devices with small texel limits): the
+  // same bounds, and the same classes as the texel path but where two scores nearly tie.
+  Network storage(ctx(), model, {.texel_buffers = false});
+  EXPECT_EQ(storage.texel_layers(), 0u);
+  if (ctx().limits().maxTexelBufferElements >= model.input_shape().count()) {
+    // Every convolution, transposed convolution and pool reads through texel buffers here.
+    EXPECT_EQ(net.texel_layers(), std::size_t(std::count_if(model.layers.begin(), model.layers.end(), [](const Layer& l) {
+                return l.op == LayerOp::conv || l.op == LayerOp::conv_transpose || l.op == LayerOp::max_pool;
+              })));
+  }
+  const auto prob_s = storage.run(x);
+  const double err_s = max_relative_error(prob_s, ref);
+  const auto labels_s = storage.labels().download();
+  const double agree_s = argmax_agreement(labels_s, argmax_cpu(ref, model.output_shape()));
+  EXPECT_LE(err_s, 1e-4);
+  EXPECT_GE(agree_s, 0.999);
+  std::printf("shipped model: texel buffers max relative error %.3g, argmax agreement %.5f; storage buffers %.3g, "
+              "%.5f; argmax identical between the two on %.5f of cells\n",
+              err, agree, err_s, agree_s, argmax_agreement(labels_s, net.labels().download()));
   // The fp16-weight option on the same input: its accuracy cost, reported.
   Network half(ctx(), model, {.half_weights = true});
   const auto prob16 = half.run(x);

@@ -85,11 +85,18 @@ TEST_P(WinogradTest, KernelsMatchWinogradAndDirectReferences) {
   for (std::uint32_t m : {2u, 4u})
     for (std::uint32_t tiles : {4u, 8u})
       for (bool uniform_tiles : {false, true}) {
+        // The transforms through texel buffers (the default) and storage buffers, alternating.
+        const bool texels = (tiles == 8) != uniform_tiles;
         SCOPED_TRACE(::testing::Message() << "F(" << m << "x" << m << ", 3x3), " << tiles << " tiles per invocation"
-                                          << (uniform_tiles ? ", uniform tiles" : ""));
-        WinogradConv conv(ctx(), l, in, out, {m, tiles, uniform_tiles});
+                                          << (uniform_tiles ? ", uniform tiles" : "")
+                                          << (texels ? ", texel buffers" : ", storage buffers"));
+        WinogradConv conv(ctx(), l, in, out, {m, tiles, uniform_tiles, texels});
         EXPECT_EQ(conv.uniform_tiles(), uniform_tiles);  // every case's slices fit a uniform range
-        if (c.in_c == 130 && m == 4 && !uniform_tiles) EXPECT_EQ(conv.gemm_dispatches(), 2u);
+        EXPECT_EQ(conv.input_texels(), texels);
+        EXPECT_EQ(conv.output_texels(), texels);
+        if (c.in_c == 130 && m == 4 && !uniform_tiles) {
+          EXPECT_EQ(conv.gemm_dispatches(), 2u);
+        }
         gpu::Buffer scratch(ctx(), conv.scratch_bytes(), "scratch");
         scratch.fill_bytes(0xFF);
         yb.poison();
