@@ -155,7 +155,10 @@ ConvBlocking choose_blocking(const gpu::Context& ctx, const Layer& layer, Tensor
     b.tile = winograd_tile;
     b.channels = 8;
     const std::uint32_t tiles = div_up(out.w, winograd_tile) * div_up(out.h, winograd_tile);
-    b.pixels = tiles % 8 == 0 || tiles > 64 ? 8 : 4;  // 8 tiles per invocation unless that pads a small layer
+    // 8 tiles per invocation unless that pads a small layer; 16 where that divides a larger one
+    // (64→64 at 40×30, 80 tiles: 14.8 → 12.4 ms on lavapipe, RESULTS.md "Fourth round"; at 20×15
+    // the padding of 20 tiles to 32 doubled the time).
+    b.pixels = tiles > 64 && tiles % 16 == 0 ? 16 : tiles % 8 == 0 || tiles > 64 ? 8 : 4;
     b.workgroup = gpu::linear_workgroup(ctx).x;
     return b;
   }

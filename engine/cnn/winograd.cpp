@@ -141,8 +141,8 @@ std::vector<float> winograd_conv_cpu(std::span<const float> in, TensorShape is, 
 WinogradConv::Plan WinogradConv::plan(const gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out,
                                       WinogradBlocking blocking) {
   check_m(blocking.m);
-  if (blocking.tiles != 4 && blocking.tiles != 8)
-    throw std::invalid_argument("cnn/winograd: tiles per invocation must be 4 or 8");
+  if (blocking.tiles != 4 && blocking.tiles != 8 && blocking.tiles != 16)
+    throw std::invalid_argument("cnn/winograd: tiles per invocation must be 4, 8 or 16");
   if (!winograd_applies(layer))
     throw std::invalid_argument("cnn/winograd: layer '" + layer.name + "' is not a 3×3 stride-1 convolution (kernel " +
                                 std::to_string(layer.kernel) + ", stride " + std::to_string(layer.stride) + ", pad " +

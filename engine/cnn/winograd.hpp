@@ -25,7 +25,7 @@ namespace semap::cnn {
 
 struct WinogradBlocking {
   std::uint32_t m = 2;       // outputs per tile side: 2 or 4
-  std::uint32_t tiles = 8;   // tiles per invocation of the matrix products: 4 or 8
+  std::uint32_t tiles = 8;   // tiles per invocation of the matrix products: 4, 8 or 16
   // The products read the tiles through uniform buffers (cnn/winograd_gemm_uniform) where one
   // position's tiles and weights each fit a uniform range; false: always cnn/winograd_gemm.
   bool uniform_tiles = true;

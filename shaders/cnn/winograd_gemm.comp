@@ -14,7 +14,7 @@
 #include "common/winograd.glsl"
 
 layout(local_size_x_id = 0) in;
-layout(constant_id = 3) const uint PX = 8;              // tiles per invocation: 4 or 8
+layout(constant_id = 3) const uint PX = 8;              // tiles per invocation: 4, 8 or 16
 layout(constant_id = 4) const uint WEIGHT_VECS = 4096;      // vec4s of one bound weight range (<= 64 KiB)
 layout(constant_id = 5) const uint CHUNKS_PER_RANGE = 1;
 const uint RANGES = 8u;  // weight bindings per dispatch (Vulkan guarantees 12 uniform buffers per stage)

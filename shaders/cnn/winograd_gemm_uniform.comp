@@ -11,7 +11,7 @@
 #include "common/winograd.glsl"
 
 layout(local_size_x_id = 0) in;
-layout(constant_id = 3) const uint PX = 8;              // tiles per invocation: 4 or 8
+layout(constant_id = 3) const uint PX = 8;              // tiles per invocation: 4, 8 or 16
 layout(constant_id = 4) const uint WEIGHT_VECS = 4096;  // vec4s of one position's weights
 layout(constant_id = 5) const uint TILE_VECS = 4096;    // vec4s of one position's tiles
 const uint SLOTS = 6u;  // positions per dispatch: 12 uniform bindings, what Vulkan guarantees per stage

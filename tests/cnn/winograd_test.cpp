@@ -83,10 +83,10 @@ TEST_P(WinogradTest, KernelsMatchWinogradAndDirectReferences) {
   xb.upload(x);
   rb.upload(r);
   for (std::uint32_t m : {2u, 4u})
-    for (std::uint32_t tiles : {4u, 8u})
+    for (std::uint32_t tiles : {4u, 8u, 16u})
       for (bool uniform_tiles : {false, true}) {
         // The transforms through texel buffers (the default) and storage buffers, alternating.
-        const bool texels = (tiles == 8) != uniform_tiles;
+        const bool texels = (tiles != 4) != uniform_tiles;
         SCOPED_TRACE(::testing::Message() << "F(" << m << "x" << m << ", 3x3), " << tiles << " tiles per invocation"
                                           << (uniform_tiles ? ", uniform tiles" : "")
                                           << (texels ? ", texel buffers" : ", storage buffers"));
