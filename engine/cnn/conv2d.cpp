@@ -102,7 +102,8 @@ gpu::KernelId conv_kernel_id(ConvKernel k, bool texels) {
   switch (k) {
     case ConvKernel::direct: return kernels::cnn_conv2d;
     case ConvKernel::broadcast: return kernels::cnn_conv2d_broadcast;
-    case ConvKernel::uniform: return texels ? gpu::KernelId(kernels::cnn_conv2d_uniform_texels) : gpu::KernelId(kernels::cnn_conv2d_uniform);
+    case ConvKernel::uniform:
+      return texels ? gpu::KernelId(kernels::cnn_conv2d_uniform_texels) : gpu::KernelId(kernels::cnn_conv2d_uniform);
     case ConvKernel::winograd: break;
   }
   throw std::invalid_argument("cnn/conv2d: unknown kernel");

@@ -34,7 +34,8 @@ gpu::SpecConstants transpose_constants(const Layer& l, TensorShape in, bool unif
   };
   if (!uniform) return shared(kernels::cnn_conv_transpose);
   const auto with_weights = [&](const auto& k) { return shared(k).set(k.WEIGHT_VECS, in.c * l.kernel * l.kernel * 2); };
-  return texels ? with_weights(kernels::cnn_conv_transpose_uniform_texels) : with_weights(kernels::cnn_conv_transpose_uniform);
+  return texels ? with_weights(kernels::cnn_conv_transpose_uniform_texels)
+                : with_weights(kernels::cnn_conv_transpose_uniform);
 }
 
 }  // namespace
@@ -50,7 +51,8 @@ ConvTranspose::ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape 
               : texels_     ? gpu::KernelId(kernels::cnn_conv_transpose_uniform_texels)
                             : gpu::KernelId(kernels::cnn_conv_transpose_uniform),
               block_bytes_ ? sizeof(shader::ConvBlockParams) : sizeof(shader::ConvParams),
-              {transpose_workgroup(ctx, out, layer.stride), 1, 1}, transpose_constants(layer, in, block_bytes_ != 0, texels_)) {
+              {transpose_workgroup(ctx, out, layer.stride), 1, 1},
+              transpose_constants(layer, in, block_bytes_ != 0, texels_)) {
   if (layer.op != LayerOp::conv_transpose)
     throw std::invalid_argument("cnn/conv_transpose: layer '" + layer.name + "' is not a transposed conv");
   auto packed = pack_weights(layer.weights, out.c, in.c, layer.kernel, 8, true);

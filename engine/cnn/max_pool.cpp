@@ -12,7 +12,11 @@ constexpr std::uint32_t kPixels = 4;  // outputs per invocation (PX in cnn/max_p
 gpu::SpecConstants pool_constants(const Layer& l, TensorShape in, bool texels) {
   const bool vec4_rows = in.w % 4 == 0 && (kPixels * l.stride) % 4 == 0 && l.pad <= 4;
   const auto set = [&](const auto& k) {
-    return gpu::SpecConstants().set(k.K, l.kernel).set(k.STRIDE, l.stride).set(k.PAD, l.pad).set(k.VEC4_ROWS, vec4_rows ? 1u : 0u);
+    return gpu::SpecConstants()
+        .set(k.K, l.kernel)
+        .set(k.STRIDE, l.stride)
+        .set(k.PAD, l.pad)
+        .set(k.VEC4_ROWS, vec4_rows ? 1u : 0u);
   };
   return texels ? set(kernels::cnn_max_pool_texels) : set(kernels::cnn_max_pool);
 }

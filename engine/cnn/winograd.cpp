@@ -193,7 +193,9 @@ WinogradConv::WinogradConv(gpu::Context& ctx, const Layer& layer, TensorShape in
     : blocking_(blocking),
       residual_(layer.inputs.size() == 2),
       plan_(plan(ctx, layer, in, out, blocking)),
-      input_(ctx, plan_.input_texels ? gpu::KernelId(kernels::cnn_winograd_input_texels) : gpu::KernelId(kernels::cnn_winograd_input),
+      input_(ctx,
+             plan_.input_texels ? gpu::KernelId(kernels::cnn_winograd_input_texels)
+                                : gpu::KernelId(kernels::cnn_winograd_input),
              gpu::linear_workgroup(ctx),
              plan_.input_texels ? gpu::SpecConstants().set(kernels::cnn_winograd_input_texels.M, blocking.m)
                                 : gpu::SpecConstants().set(kernels::cnn_winograd_input.M, blocking.m)),
@@ -208,7 +210,9 @@ WinogradConv::WinogradConv(gpu::Context& ctx, const Layer& layer, TensorShape in
                       .set(kernels::cnn_winograd_gemm.PX, blocking.tiles)
                       .set(kernels::cnn_winograd_gemm.WEIGHT_VECS, plan_.chunks_per_range * plan_.params.chunk_vecs)
                       .set(kernels::cnn_winograd_gemm.CHUNKS_PER_RANGE, plan_.chunks_per_range)),
-      output_(ctx, plan_.output_texels ? gpu::KernelId(kernels::cnn_winograd_output_texels) : gpu::KernelId(kernels::cnn_winograd_output),
+      output_(ctx,
+              plan_.output_texels ? gpu::KernelId(kernels::cnn_winograd_output_texels)
+                                  : gpu::KernelId(kernels::cnn_winograd_output),
               gpu::linear_workgroup(ctx), output_constants(plan_.output_texels, blocking.m, layer.relu, residual_)) {
   // Weights: chunk (ξ, block) holds [input channel][8 output channels], every chunk at an aligned
   // offset, zero chunks after the last so that every binding is a whole range.
@@ -316,7 +320,9 @@ void WinogradConv::record(gpu::CommandStream& s, TensorView in, TensorView out, 
       tex ? gpu::reads_texels(sb, VK_FORMAT_R32_SFLOAT, scratch.offset + plan_.products_offset, plan_.products_bytes)
           : prods_r,
       gpu::reads(bias_),
-      read_floats(residual_ ? TensorView{residual.buffer, residual.offset, out_count * 4} : TensorView{in.buffer, in.offset, 4}, tex),
+      read_floats(residual_ ? TensorView{residual.buffer, residual.offset, out_count * 4}
+                            : TensorView{in.buffer, in.offset, 4},
+                  tex),
       out.write()};
   s.dispatch(output_, uses, &p, sizeof(p), output_.groups_for(p.tiles, p.out_c));
 }

@@ -1,6 +1,6 @@
 // The body of cnn/conv_transpose and cnn/conv_transpose_uniform (see conv_transpose.comp):
-// the including shader declares act_load (cnn/act_in.glsl), weights, bias, act_out, the push constants p, and
-// defines OUTPUT_BLOCK and WEIGHT_BASE as cnn/conv2d_body.glsl does.
+// the including shader declares act_load (cnn/act_in.glsl), weights, bias, act_out, the push
+// constants p, and defines OUTPUT_BLOCK and WEIGHT_BASE as cnn/conv2d_body.glsl does.
 const uint T = (K + STRIDE - 1u) / STRIDE;  // taps per axis within one phase
 const uint SPAN = PX + T - 1u;
 

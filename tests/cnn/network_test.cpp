@@ -264,9 +264,10 @@ TEST_F(GpuTest, ShippedModelMatchesOpenCvDnn) {
   EXPECT_EQ(storage.texel_layers(), 0u);
   if (ctx().limits().maxTexelBufferElements >= model.input_shape().count()) {
     // Every convolution, transposed convolution and pool reads through texel buffers here.
-    EXPECT_EQ(net.texel_layers(), std::size_t(std::count_if(model.layers.begin(), model.layers.end(), [](const Layer& l) {
-                return l.op == LayerOp::conv || l.op == LayerOp::conv_transpose || l.op == LayerOp::max_pool;
-              })));
+    const auto reads = [](const Layer& l) {
+      return l.op == LayerOp::conv || l.op == LayerOp::conv_transpose || l.op == LayerOp::max_pool;
+    };
+    EXPECT_EQ(net.texel_layers(), std::size_t(std::count_if(model.layers.begin(), model.layers.end(), reads)));
   }
   const auto prob_s = storage.run(x);
   const double err_s = max_relative_error(prob_s, ref);
