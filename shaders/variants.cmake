@@ -38,6 +38,7 @@ semap_add_kernel(NAME slam/icp_reduce_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/
 # choice, engine/slam/texel_reads.hpp).
 foreach(k IN ITEMS depth_metric bilateral vertex_map vertex_pyramid normal_map intensity intensity_gradient)
   semap_add_kernel(NAME slam/${k}_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/${k}.comp DEFINES TEXELS=1)
+endforeach()
 
 # The Low-Res Net's kernels reading their activation input (and the Winograd output transform its
 # products and residual) through uniform texel buffers (shaders/cnn/act_in.glsl); the plain

@@ -153,12 +153,7 @@ int bench(std::span<const std::string> argv) {
     if (with_table3) extra["table3"] = table3_json(stats);
     if (with_roofline) {
       runner.context().set_dispatch_profile(nullptr);
-      auto peaks = cli::measure_peaks(runner.context());
-      if (peaks_before.copy_gb_s > peaks.copy_gb_s) peaks.copy_gb_s = peaks_before.copy_gb_s;
-      if (peaks_before.matmul_gflop_s > peaks.matmul_gflop_s) {
-        peaks.matmul_gflop_s = peaks_before.matmul_gflop_s;
-        peaks.matmul_blocking = peaks_before.matmul_blocking;
-      }
+      const auto peaks = cli::better_peaks(cli::measure_peaks(runner.context()), peaks_before);
       const auto rows = cli::roofline(profile.kernels(), peaks);
       std::cout << "\n" << cli::roofline_table(rows, peaks, profile.frames());
       extra["roofline"] = cli::roofline_json(rows, peaks, profile.frames());

@@ -45,14 +45,24 @@ DevicePeaks measure_peaks(gpu::Context& ctx, int repetitions) {
     constexpr std::size_t bytes = 64u << 20;
     gpu::Buffer a(ctx, bytes, "peak copy source"), b(ctx, bytes, "peak copy destination");
     a.fill_bytes(1);
-    gpu::TypedKernel<CopyPush> copy(ctx, kernels::gpu_copy, gpu::linear_workgroup(ctx));
     const auto n = static_cast<std::uint32_t>(bytes / 16);
-    const std::uint32_t per_row = 4096 * copy.workgroup().x;  // gpu/copy's 2-D grid of groups
-    const gpu::Groups groups{4096, (n + per_row - 1) / per_row, 1};
-    const double ms = timed_ms(ctx, repetitions, [&](gpu::CommandStream& s) {
-      s.dispatch(copy, {gpu::reads(a), gpu::writes(b)}, CopyPush{n}, groups);
-    });
-    peaks.copy_gb_s = 2.0 * double(bytes) / (ms * 1e6);
+    // The copy both ways the kernels read: through storage buffers and, where a view spans the
+    // source, through a texel view (on llvmpipe about 3× faster: the storage copy alone made a
+    // texel-reading kernel look faster than the device's ceiling).
+    auto copy_gb_s = [&](gpu::KernelId id, bool texels) {
+      gpu::TypedKernel<CopyPush> copy(ctx, id, gpu::linear_workgroup(ctx));
+      const std::uint32_t per_row = 4096 * copy.workgroup().x;  // gpu/copy's 2-D grid of groups
+      const gpu::Groups groups{4096, (n + per_row - 1) / per_row, 1};
+      const gpu::BufferUse src = texels ? gpu::reads_texels(a, VK_FORMAT_R32G32B32A32_UINT) : gpu::reads(a);
+      const double ms = timed_ms(ctx, repetitions, [&](gpu::CommandStream& s) {
+        s.dispatch(copy, {src, gpu::writes(b)}, CopyPush{n}, groups);
+      });
+      return ms > 0 ? 2.0 * double(bytes) / (ms * 1e6) : 0.0;
+    };
+    peaks.copy_storage_gb_s = copy_gb_s(kernels::gpu_copy, false);
+    if (gpu::texels_fit(ctx, VK_FORMAT_R32G32B32A32_UINT, bytes))
+      peaks.copy_texels_gb_s = copy_gb_s(kernels::gpu_copy_texels, true);
+    peaks.copy_gb_s = std::max(peaks.copy_storage_gb_s, peaks.copy_texels_gb_s);
   }
   {
     // C[M][N] = A[M][K] · B[K][N] as a 1×1 convolution of a K-channel 1×N image to M channels.
@@ -97,6 +107,18 @@ DevicePeaks measure_peaks(gpu::Context& ctx, int repetitions) {
   return peaks;
 }
 
+DevicePeaks better_peaks(const DevicePeaks& a, const DevicePeaks& b) {
+  DevicePeaks p = a;
+  p.copy_storage_gb_s = std::max(a.copy_storage_gb_s, b.copy_storage_gb_s);
+  p.copy_texels_gb_s = std::max(a.copy_texels_gb_s, b.copy_texels_gb_s);
+  p.copy_gb_s = std::max(a.copy_gb_s, b.copy_gb_s);
+  if (b.matmul_gflop_s > a.matmul_gflop_s) {
+    p.matmul_gflop_s = b.matmul_gflop_s;
+    p.matmul_blocking = b.matmul_blocking;
+  }
+  return p;
+}
+
 std::vector<RooflineRow> roofline(const std::vector<gpu::KernelProfile>& kernels, const DevicePeaks& peaks) {
   std::vector<RooflineRow> rows;
   for (const auto& k : kernels) {
@@ -120,8 +142,9 @@ std::string roofline_table(const std::vector<RooflineRow>& rows, const DevicePea
   char line[320];
   std::snprintf(line, sizeof line,
                 "roofline (medians per frame over %zu frames; ceilings, the better of before and after the frames in this run: "
-                "copy %.2f GB/s read+written, matrix product %.2f GFLOP/s, %s)\n",
-                frames, peaks.copy_gb_s, peaks.matmul_gflop_s, peaks.matmul_blocking.c_str());
+                "copy %.2f GB/s read+written (storage reads %.2f, texel reads %.2f), matrix product %.2f GFLOP/s, %s)\n",
+                frames, peaks.copy_gb_s, peaks.copy_storage_gb_s, peaks.copy_texels_gb_s, peaks.matmul_gflop_s,
+                peaks.matmul_blocking.c_str());
   out += line;
   std::snprintf(line, sizeof line, "%-26s %-28s %6s %8s %8s %8s %9s %7s %8s %6s %6s %7s %s\n", "stage", "kernel", "disp",
                 "ms", "MB read", "MB wrtn", "MFLOP", "GB/s", "GFLOP/s", "%copy", "%mm", "%roof", "bound (cost from)");
@@ -181,6 +204,8 @@ nlohmann::json roofline_json(const std::vector<RooflineRow>& rows, const DeviceP
   }
   return {{"frames", frames},
           {"copy_gb_s", peaks.copy_gb_s},
+          {"copy_storage_gb_s", peaks.copy_storage_gb_s},
+          {"copy_texels_gb_s", peaks.copy_texels_gb_s},
           {"matmul_gflop_s", peaks.matmul_gflop_s},
           {"matmul_blocking", peaks.matmul_blocking},
           {"kernels", std::move(kernels)}};

@@ -16,12 +16,16 @@ namespace semap::cli {
 
 struct DevicePeaks {
   // Each the best of its repetitions (on a shared machine the others measure the load).
-  double copy_gb_s = 0;        // bytes read + written per second by gpu/copy over 64 MiB
+  double copy_gb_s = 0;        // the copy ceiling: the better of the two below
+  double copy_storage_gb_s = 0;  // bytes read + written per second by gpu/copy over 64 MiB (storage reads)
+  double copy_texels_gb_s = 0;   // the same by gpu/copy_texels (reads through a texel view; 0 where none fits)
   double matmul_gflop_s = 0;   // the best of a few blockings of a 256×256 · 256×4096 product
   std::string matmul_blocking;
 };
 
 DevicePeaks measure_peaks(gpu::Context& ctx, int repetitions = 5);
+// Each ceiling of `a` and `b` at its better value (peaks measured before and after the frames).
+DevicePeaks better_peaks(const DevicePeaks& a, const DevicePeaks& b);
 
 // Per kernel: time at the roofline = max(bytes / copy bandwidth, flops / matmul rate); the
 // fraction of the roofline = that time / the measured time.
