@@ -19,9 +19,7 @@ gpu::TypedBuffer<float> upload_floats(gpu::Context& ctx, const std::vector<float
 
 TensorView whole(gpu::Buffer& b) { return {&b, 0, b.bytes()}; }
 
-bool texels_fit(const gpu::Context& ctx, std::size_t bytes) {
-  return bytes / 4 <= ctx.limits().maxTexelBufferElements;
-}
+bool texels_fit(const gpu::Context& ctx, std::size_t bytes) { return gpu::texels_fit(ctx, VK_FORMAT_R32_SFLOAT, bytes); }
 
 namespace {
 std::size_t view_bytes(const TensorView& v) {
