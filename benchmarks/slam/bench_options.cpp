@@ -88,6 +88,13 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
   c.tracker.degenerate_info = args.real("degenerate-info", c.tracker.degenerate_info,
                                        "the same where the eigenvalue per associated pixel is below this (0: off)", 0.0, 1e6);
   c.recovery.degenerate_info = c.tracker.degenerate_info;
+  c.tracker.degenerate_prediction_m = args.real("degenerate-prediction-m", c.tracker.degenerate_prediction_m,
+                                               "with --degenerate-info/-ratio: hold a weak direction only where the constant-velocity prediction's measured error along it is below this (0: always)",
+                                               0.0, 1e3);
+  c.recovery.degenerate_prediction_m = c.tracker.degenerate_prediction_m;
+  c.tracker.prediction_window = int(args.integer("prediction-window", c.tracker.prediction_window,
+                                                 "frames of the prediction error's running average", 1, 100000));
+  c.recovery.prediction_window = c.tracker.prediction_window;
   c.tracker.motion_prior = args.real("motion-prior", c.tracker.motion_prior,
                                      "damp the tracking step toward the prediction with this times the system's largest eigenvalue (0: off)",
                                      0.0, 1e3);

@@ -120,6 +120,15 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
     }
     // The interval the velocity spans (from the last good frame), when the frames are stamped.
     velocity_dt_ = r.tracked && timestamp && last_good_time_ ? *timestamp - *last_good_time_ : 0.0;
+    // How far the estimate moved from the prediction, in the model camera as the tracker solves
+    // (TrackerConfig::degenerate_prediction_m). Frames whose solve kept the prediction along some
+    // direction say nothing about it there and are left out of the record.
+    if (r.tracked && r.tracking.weak_max == 0) {
+      const Eigen::Isometry3d to_model = model_pose_.inverse();
+      const auto deviation = twist_between(to_model * guess, to_model * r.pose);
+      tracker_.observe_prediction_error(deviation);
+      recovery_tracker_.observe_prediction_error(deviation);
+    }
   }
   // Where the next frame's tracking model is drawn (velocity_ is this frame's motion by now,
   // identity on the first frame).

@@ -29,7 +29,8 @@ Eigen::Matrix<double, 6, 1> twist_between(const Eigen::Isometry3d& from, const E
 
 GaussNewtonStep solve_step(const Eigen::Matrix<double, 6, 6>& H_in, const Eigen::Matrix<double, 6, 1>& b_in,
                            const Eigen::Matrix<double, 6, 1>& deviation, double degenerate_ratio, double motion_prior,
-                           double degenerate_info, double count) {
+                           double degenerate_info, double count,
+                           const Eigen::Matrix<double, 6, 6>* prediction_covariance, double prediction_max) {
   GaussNewtonStep step;
   Eigen::Matrix<double, 6, 6> H = H_in;
   Eigen::Matrix<double, 6, 1> b = b_in;
@@ -49,6 +50,10 @@ GaussNewtonStep solve_step(const Eigen::Matrix<double, 6, 6>& H_in, const Eigen:
   step.eigen_ratio = l(5) > 0 ? std::max(l(0), 0.0) / l(5) : 0.0;
   step.weakest = eig.eigenvectors().col(0);
   step.weakest_info = count > 0 ? l(0) / count : 0.0;
+  const auto prediction_sd = [&](const auto& v) {
+    return prediction_covariance ? std::sqrt(std::max(0.0, v.dot(*prediction_covariance * v))) : -1.0;
+  };
+  step.weakest_prediction_sd = prediction_sd(step.weakest);
   if (degenerate_ratio <= 0.0 && degenerate_info <= 0.0) {
     step.xi = H.ldlt().solve(-b);
     return step;
@@ -60,11 +65,15 @@ GaussNewtonStep solve_step(const Eigen::Matrix<double, 6, 6>& H_in, const Eigen:
     return step;
   }
   for (int i = 0; i < 6; ++i) {
-    if (l(i) < degenerate_ratio * l(5) || l(i) < degenerate_info * count) {
+    const auto v = eig.eigenvectors().col(i);
+    // A weak direction keeps the prediction unless the prediction's own record along it says
+    // that the data, weak as it is, knows better.
+    const bool weak = l(i) < degenerate_ratio * l(5) || l(i) < degenerate_info * count;
+    const bool trusted = prediction_max <= 0.0 || (prediction_covariance && prediction_sd(v) < prediction_max);
+    if (weak && trusted) {
       ++step.weak;
       continue;
     }
-    const auto v = eig.eigenvectors().col(i);
     step.xi -= v * (v.dot(b) / l(i));
   }
   return step;
@@ -100,6 +109,19 @@ Tracker::Tracker(gpu::Context& ctx, TrackerConfig config)
   photometric_scale_.fill(config.photometric_huber);
 }
 
+void Tracker::observe_prediction_error(const Eigen::Matrix<double, 6, 1>& deviation) {
+  if (!deviation.allFinite()) return;
+  const double a = 1.0 / std::max(1, config_.prediction_window);
+  prediction_moment_ = (1.0 - a) * prediction_moment_ + a * deviation * deviation.transpose();
+  prediction_weight_ = (1.0 - a) * prediction_weight_ + a;
+  prediction_cov_ = prediction_moment_ / prediction_weight_;
+  ++predictions_observed_;
+}
+
+const Eigen::Matrix<double, 6, 6>* Tracker::prediction_covariance() const {
+  return predictions_observed_ >= std::max(1, config_.prediction_min_frames) ? &prediction_cov_ : nullptr;
+}
+
 void Tracker::start(const Preprocess& frame, const RenderTarget& model, const Eigen::Isometry3d& model_pose,
                     const Eigen::Isometry3d& guess) {
   frame_ = &frame;
@@ -113,6 +135,7 @@ void Tracker::start(const Preprocess& frame, const RenderTarget& model, const Ei
   eigen_ratio_ = 0;
   weakest_.setZero();
   weak_ = weak_max_ = 0;
+  weakest_prediction_sd_ = -1;
   level_ = static_cast<int>(std::min<std::size_t>(frame.levels(), config_.iterations.size())) - 1;
   iteration_ = 0;
   iterations_ = 0;
@@ -183,11 +206,13 @@ void Tracker::update() {
   if (rotation_only) xi.tail<3>() = last_.H.bottomRightCorner<3, 3>().ldlt().solve(-last_.b.tail<3>());
   else {
     const GaussNewtonStep step = solve_step(last_.H, last_.b, twist_between(rel_guess_, rel_), config_.degenerate_ratio,
-                                            config_.motion_prior, config_.degenerate_info, last_.inliers);
+                                            config_.motion_prior, config_.degenerate_info, last_.inliers,
+                                            prediction_covariance(), config_.degenerate_prediction_m);
     xi = step.xi;
     eigen_ratio_ = step.eigen_ratio;
     weakest_info_ = step.weakest_info;
     weakest_ = step.weakest;
+    weakest_prediction_sd_ = step.weakest_prediction_sd;
     weak_ = step.weak;
     weak_max_ = std::max(weak_max_, step.weak);
   }
@@ -214,6 +239,7 @@ TrackResult Tracker::result(std::size_t valid) const {
   result.weakest = weakest_;
   result.weak_directions = weak_;
   result.weak_max = weak_max_;
+  result.weakest_prediction_sd = weakest_prediction_sd_;
   // Re-orthonormalised: Isometry3d::inverse() transposes the rotation, so a rotation off by ε
   // comes back from P · (P⁻¹ · guess) off by about 3ε; chained over frames that grew from
   // rounding (1e-16) to centimetre pose errors in ~25 frames (benchmarks/RESULTS.md, SLAM).

@@ -89,6 +89,16 @@ struct TrackerConfig {
   // and δ the estimate's deviation from the guess (a damping toward the prediction that only
   // matters where the data's information is of κ's order or below). 0: off.
   double motion_prior = 0.0;
+  // > 0 (with degenerate_ratio or degenerate_info): a weak direction keeps the prediction only where
+  // the prediction is known to be good along it: the constant-velocity guess's measured error
+  // along that direction (the RMS, over recent tracked frames, of the estimate's deviation from its
+  // guess: Tracker::observe_prediction_error) below this (metres along a translation, radians
+  // along a rotation). Where the motion does not follow the model (a handheld camera's jerks),
+  // the weak direction is solved from the data as without the test; with fewer than
+  // prediction_min_frames observed, never held. 0: held whatever the prediction's record.
+  double degenerate_prediction_m = 0.0;
+  int prediction_window = 10;      // frames of the prediction error's running average (1/α)
+  int prediction_min_frames = 5;
   // Failure tests on the final (finest) iteration.
   float min_inlier_ratio = 0.1f;            // inliers / valid frame pixels
   float max_rms_m = 0.03f;                  // √(Σ w r² / inliers)
@@ -121,6 +131,9 @@ struct TrackResult {
   double weakest_info = 0;  // the smallest eigenvalue / inliers (TrackerConfig::degenerate_info)
   Eigen::Matrix<double, 6, 1> weakest = Eigen::Matrix<double, 6, 1>::Zero();
   int weak_directions = 0, weak_max = 0;
+  // The constant-velocity prediction's measured error along the weakest direction (the RMS of
+  // recent deviations, TrackerConfig::degenerate_prediction_m); negative while unknown.
+  double weakest_prediction_sd = -1;
 };
 
 // Gauss-Newton over the pyramid, one iteration at a time: the tracker records each iteration's
@@ -145,6 +158,13 @@ public:
 
   const TrackerConfig& config() const { return config_; }
 
+  // A tracked frame's deviation from its prediction, twist_between(guess, estimate) in the model
+  // camera: folded into the running second moment of the prediction's error
+  // (TrackerConfig::degenerate_prediction_m) with weight 1 / prediction_window.
+  void observe_prediction_error(const Eigen::Matrix<double, 6, 1>& deviation);
+  // That moment (bias-corrected), or nothing before prediction_min_frames observations.
+  const Eigen::Matrix<double, 6, 6>* prediction_covariance() const;
+
 private:
   TrackerConfig config_;
   IcpReduce reduce_;
@@ -159,6 +179,13 @@ private:
   double eigen_ratio_ = 0, weakest_info_ = 0;
   Eigen::Matrix<double, 6, 1> weakest_ = Eigen::Matrix<double, 6, 1>::Zero();
   int weak_ = 0, weak_max_ = 0;
+  double weakest_prediction_sd_ = -1;
+  // The prediction's error record (observe_prediction_error): running E[δδᵀ], its total weight,
+  // the bias-corrected moment and how many frames went in.
+  Eigen::Matrix<double, 6, 6> prediction_moment_ = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 6> prediction_cov_ = Eigen::Matrix<double, 6, 6>::Zero();
+  double prediction_weight_ = 0;
+  int predictions_observed_ = 0;
   IcpSystem last_;
   int level_ = -1, iteration_ = 0, iterations_ = 0;
   bool rotation_phase_ = false;  // the recorded iteration solves for the rotation alone
@@ -190,10 +217,16 @@ struct GaussNewtonStep {
   double eigen_ratio = 0;     // smallest / largest eigenvalue of the system solved
   double weakest_info = 0;    // smallest eigenvalue / count
   Eigen::Matrix<double, 6, 1> weakest = Eigen::Matrix<double, 6, 1>::Zero();  // its eigenvector
+  double weakest_prediction_sd = -1;  // √(vᵀ P v) along it (with prediction_covariance; else -1)
 };
+// prediction_max > 0: a direction that fails a test is left out only when prediction_covariance
+// P is given and √(vᵀ P v) < prediction_max (TrackerConfig::degenerate_prediction_m); without P,
+// none is.
 GaussNewtonStep solve_step(const Eigen::Matrix<double, 6, 6>& H, const Eigen::Matrix<double, 6, 1>& b,
                            const Eigen::Matrix<double, 6, 1>& deviation, double degenerate_ratio, double motion_prior,
-                           double degenerate_info = 0.0, double count = 0.0);
+                           double degenerate_info = 0.0, double count = 0.0,
+                           const Eigen::Matrix<double, 6, 6>* prediction_covariance = nullptr,
+                           double prediction_max = 0.0);
 // δ of TrackerConfig::motion_prior: the twist (t, ω) with twist_exp(δ) · from = to.
 Eigen::Matrix<double, 6, 1> twist_between(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to);
 

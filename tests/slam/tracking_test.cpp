@@ -49,11 +49,13 @@ void fill_model(RenderTarget& model, const test::SyntheticFrame& f) {
 // Tracks `frame` once against the model maps of `model_frame` (rendered at model_pose), from `guess`.
 TrackResult track_once(gpu::Context& ctx, ImageSize size, glm::vec4 k, const test::SyntheticFrame& model_frame,
                        const test::SyntheticFrame& frame, const PreprocessConfig& pc, const TrackerConfig& tc,
-                       const Eigen::Isometry3d& model_pose, const Eigen::Isometry3d& guess) {
+                       const Eigen::Isometry3d& model_pose, const Eigen::Isometry3d& guess,
+                       const std::vector<Eigen::Matrix<double, 6, 1>>& prediction_errors = {}) {
   Preprocess pre(ctx, size, k, pc);
   RenderTarget model(ctx, size, k);
   fill_model(model, model_frame);
   Tracker tracker(ctx, tc);
+  for (const auto& e : prediction_errors) tracker.observe_prediction_error(e);
   pre.upload(frame.depth, frame.rgba);
   gpu::CommandStream s(ctx);
   s.begin();
@@ -500,6 +502,39 @@ TEST(SolveStep, KeepsThePredictionAlongWeakDirections) {
   EXPECT_NEAR(V.col(5).dot(prior.xi), -0.01 * 0.01 / 1.01, 1e-9);
 }
 
+// The same system with a record of the prediction's error (TrackerConfig::degenerate_prediction_m):
+// of two weak directions only the one along which the prediction has been good keeps it.
+TEST(SolveStep, HoldsOnlyWhereThePredictionHasBeenGood) {
+  Eigen::Matrix<double, 6, 6> V = Eigen::Matrix<double, 6, 6>::Random();
+  V = Eigen::HouseholderQR<Eigen::Matrix<double, 6, 6>>(V).householderQ();
+  Eigen::Matrix<double, 6, 1> l;
+  l << 1e-6, 3e-4, 0.05, 0.2, 0.5, 1.0;
+  const Eigen::Matrix<double, 6, 6> H = V * l.asDiagonal() * V.transpose();
+  const Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Random();
+  const Eigen::Matrix<double, 6, 1> zero = Eigen::Matrix<double, 6, 1>::Zero();
+  // The prediction's error: 0.5 mm along the weakest direction, 8 mm along the second, 1 mm elsewhere.
+  Eigen::Matrix<double, 6, 1> sd = Eigen::Matrix<double, 6, 1>::Constant(1e-3);
+  sd(0) = 5e-4;
+  sd(1) = 8e-3;
+  const Eigen::Matrix<double, 6, 6> P = V * sd.cwiseAbs2().asDiagonal() * V.transpose();
+  const double ratio = 1e-3;  // flags the two weakest
+  ASSERT_EQ(solve_step(H, b, zero, ratio, 0.0).weak, 2);
+  const auto step = solve_step(H, b, zero, ratio, 0.0, 0.0, 0.0, &P, 2e-3);
+  EXPECT_EQ(step.weak, 1);
+  EXPECT_NEAR(step.weakest_prediction_sd, 5e-4, 1e-9);
+  EXPECT_NEAR(V.col(0).dot(step.xi), 0.0, 1e-9) << "the well-predicted weak direction moved";
+  for (int i = 1; i < 6; ++i) {
+    const double expected = -V.col(i).dot(b) / l(i);
+    EXPECT_NEAR(V.col(i).dot(step.xi), expected, 1e-9 * std::max(1.0, std::abs(expected))) << i;
+  }
+  // With a looser bound both are held; without a record, neither.
+  EXPECT_EQ(solve_step(H, b, zero, ratio, 0.0, 0.0, 0.0, &P, 1e-2).weak, 2);
+  const auto no_record = solve_step(H, b, zero, ratio, 0.0, 0.0, 0.0, nullptr, 2e-3);
+  EXPECT_EQ(no_record.weak, 0);
+  EXPECT_EQ(no_record.weakest_prediction_sd, -1.0);
+  EXPECT_NEAR((H * no_record.xi + b).norm(), 0.0, 1e-6);
+}
+
 // Two planes (a wall ahead and the floor below it) whose colour varies only across their
 // intersection line: neither the geometry nor the intensity says anything about a translation
 // along that line (x). A frame moved along it and in the other five directions, tracked from a
@@ -564,10 +599,41 @@ TEST_F(GpuTest, DegenerateDirectionKeepsThePrediction) {
     EXPECT_LT(off.norm(), 2e-3) << "the constrained translation was not recovered";
     EXPECT_LT(angle_deg(b.inverse() * r.pose), 0.1) << "the rotation was not recovered";
   }
+  // With the test gated on the prediction's record (TrackerConfig::degenerate_prediction_m): a
+  // record of small errors (≤ 0.5 mm, 0.03°) holds x as above; a record of 1 cm errors along x, as
+  // a camera that jerks sideways leaves, and no record at all leave x to the data.
+  TrackerConfig gated = by_info;
+  gated.degenerate_prediction_m = 0.002;
+  std::vector<Eigen::Matrix<double, 6, 1>> calm, jerky;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> small(-5e-4, 5e-4);
+  for (int i = 0; i < 8; ++i) {
+    Eigen::Matrix<double, 6, 1> e;
+    for (int j = 0; j < 6; ++j) e(j) = small(rng);
+    calm.push_back(e);
+    e(0) = i % 2 ? 0.01 : -0.01;
+    jerky.push_back(e);
+  }
+  const auto held = track_once(ctx(), size, k, fa, fb, pc, gated, a, guess, calm);
+  ASSERT_TRUE(held.ok) << held.failure;
+  EXPECT_GE(held.weak_directions, 1);
+  EXPECT_GT(held.weakest_prediction_sd, 0.0);
+  EXPECT_LT(held.weakest_prediction_sd, gated.degenerate_prediction_m);
+  EXPECT_NEAR(held.pose.translation().x(), b.translation().x(), 1e-3) << "moved off the prediction along the blind direction";
+  for (const auto& record : {jerky, std::vector<Eigen::Matrix<double, 6, 1>>{}}) {
+    const auto solved = track_once(ctx(), size, k, fa, fb, pc, gated, a, guess, record);
+    EXPECT_EQ(solved.weak_directions, 0) << "prediction sd along the weakest direction " << solved.weakest_prediction_sd;
+    EXPECT_EQ(solved.weak_max, 0);
+    if (!record.empty()) {
+      EXPECT_GT(solved.weakest_prediction_sd, gated.degenerate_prediction_m);
+    }
+  }
   // Without it the blind direction follows the noise: the same frame, the same guess, the x
   // estimate lands farther from the prediction than the degeneracy-aware one (or the frame fails
   // as ill-conditioned).
-  const auto plain = track_once(ctx(), size, k, fa, fb, pc, TrackerConfig{}, a, guess);
+  TrackerConfig plain_config;
+  plain_config.degenerate_info = plain_config.degenerate_ratio = 0.0;
+  const auto plain = track_once(ctx(), size, k, fa, fb, pc, plain_config, a, guess);
   EXPECT_EQ(plain.weak_directions, 0);
   EXPECT_LT(plain.eigen_ratio, by_ratio.degenerate_ratio);
   EXPECT_LT(plain.weakest_info, by_info.degenerate_info);
