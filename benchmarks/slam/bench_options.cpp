@@ -56,6 +56,13 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
                                       "blend the tracking model's surfels within this fraction of the depth (0: closest only)",
                                       0.0, 1.0));
   c.tracker.rgb_weight = float(args.real("rgb-weight", c.tracker.rgb_weight, "weight of the photometric term", 0.0, 1e6));
+  c.tracker.rgb_info_target = float(args.real("rgb-info-target", c.tracker.rgb_info_target,
+                                             "per level, raise the photometric weight until the information along the geometry's weakest direction reaches this per pixel (0: the fixed weight)",
+                                             0.0, 1e3));
+  c.tracker.rgb_weight_max = float(args.real("rgb-weight-max", c.tracker.rgb_weight_max,
+                                            "with --rgb-info-target: the largest photometric weight", 0.0, 1e6));
+  c.recovery.rgb_info_target = c.tracker.rgb_info_target;
+  c.recovery.rgb_weight_max = c.tracker.rgb_weight_max;
   c.tracker.photometric_levels = int(args.integer("photometric-levels", c.tracker.photometric_levels,
                                                   "the photometric term on the finest this many pyramid levels", 0, 3));
   c.tracker.conf_full = float(args.real("track-conf-full", c.tracker.conf_full,
@@ -92,6 +99,8 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
                                                "with --degenerate-info/-ratio: hold a weak direction only where the constant-velocity prediction's measured error along it is below this (0: always)",
                                                0.0, 1e3);
   c.recovery.degenerate_prediction_m = c.tracker.degenerate_prediction_m;
+  c.degenerate_without_photometric = args.flag("degenerate-without-photometric",
+                                               "the degeneracy-aware solve also where tracking has no photometric term");
   c.tracker.prediction_window = int(args.integer("prediction-window", c.tracker.prediction_window,
                                                  "frames of the prediction error's running average", 1, 100000));
   c.recovery.prediction_window = c.tracker.prediction_window;

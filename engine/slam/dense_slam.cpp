@@ -29,6 +29,10 @@ TrackerConfig recovery_tracker() {
 
 SlamConfig effective_config(SlamConfig config) {
   if (!config.depth_registered) config.tracker.rgb_weight = config.recovery.rgb_weight = 0.0f;
+  // The degeneracy-aware solve holds a direction that neither term constrains; with geometry
+  // alone a weak direction is not known to be free (TrackerConfig::degenerate_info).
+  for (TrackerConfig* t : {&config.tracker, &config.recovery})
+    if (t->rgb_weight <= 0.0f && !config.degenerate_without_photometric) t->degenerate_ratio = t->degenerate_info = 0.0;
   return config;
 }
 

@@ -34,6 +34,12 @@ struct SlamConfig {
   // With raw depth (7-Scenes: the colour camera a few centimetres away) tracking is geometry-only;
   // with the term on there, 7scenes-a went from 4.95 to 5.97 cm ATE (benchmarks/RESULTS.md).
   bool depth_registered = true;
+  // The degeneracy-aware solve (TrackerConfig::degenerate_info, degenerate_ratio) also where the
+  // tracker has no photometric term. Off: on geometry alone a weak direction may still be
+  // determined by the data (7scenes-a's rotation/translation coupling: 4.95 -> 15.28 cm ATE with
+  // the solve there, benchmarks/RESULTS.md issue 14), so only a direction that both terms leave
+  // weak is held.
+  bool degenerate_without_photometric = false;
   bool constant_velocity = true;
   // With frame timestamps, the constant-velocity guess is the last motion scaled to this frame's
   // interval (TUM's frames are 32–40 ms apart, with drops); without, the last motion as it was.

@@ -70,6 +70,10 @@ pipeline::RunnerConfig read_runner_options(Args& args, const SessionDefaults& de
                                        "evaluate the map against the labels every N-th labelled frame (0: never)", 0, kMany);
   const long max_bad = args.integer("max-bad-frames", 10, "stop after this many unreadable or unusable frames in a row", 1, kMany);
   const long max_lost = args.integer("max-lost", 0, "stop after tracking failed this many frames in a row (0: never)", 0, kMany);
+  const double degenerate_info =
+      args.real("degenerate-info", slam::TrackerConfig{}.degenerate_info,
+                "tracking keeps the predicted motion along directions whose information per pixel is below this, "
+                "where neither depth nor colour constrains them (0: off)", 0.0, 1e6);
   r.gt_poses = args.flag("gt-poses", "fuse at the ground-truth poses instead of the tracked ones (where known)");
   r.stop_when_full = args.flag("stop-when-full", "stop once the surfel map or the label table is full");
   try {
@@ -82,6 +86,7 @@ pipeline::RunnerConfig read_runner_options(Args& args, const SessionDefaults& de
   r.pipeline.semantic.semantic_edge_confidence = float(edge_confidence);
   r.pipeline.semantic.fusion.merge_veto_gamma = float(veto_gamma);
   r.pipeline.slam.warmup_frames = std::size_t(warmup);
+  r.pipeline.slam.tracker.degenerate_info = r.pipeline.slam.recovery.degenerate_info = degenerate_info;
   if (model) r.pipeline.model = *model;
   r.eval_every = std::size_t(eval_every);
   r.max_bad_frames = std::size_t(max_bad);
