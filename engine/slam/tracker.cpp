@@ -252,12 +252,25 @@ void Tracker::balance_terms() {
   const Eigen::Matrix<double, 6, 1> bp = (last_.b - geo.b) / lambda;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(geo.H);
   if (eig.info() != Eigen::Success) return;
-  const Eigen::Matrix<double, 6, 1> v = eig.eigenvectors().col(0);
-  const double g = std::max(0.0, eig.eigenvalues()(0)) / geo.inliers, p = v.dot(Hp * v) / geo.inliers;
-  if (level_ == 0) geometric_info_ = g;
-  double chosen = config_.rgb_weight;
-  if (g < config_.rgb_info_target && p > 0.0) chosen = (config_.rgb_info_target - g) / p;
-  chosen = std::clamp(chosen, double(config_.rgb_weight), double(std::max(config_.rgb_weight, config_.rgb_weight_max)));
+  if (level_ == 0) geometric_info_ = std::max(0.0, eig.eigenvalues()(0)) / geo.inliers;
+  // The least weight in [rgb_weight, rgb_weight_max] at which the combined system's smallest
+  // eigenvalue per associated pixel reaches the target (it grows with the weight: H_photo ⪰ 0).
+  const auto info = [&](double w) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> e(geo.H + w * Hp, Eigen::EigenvaluesOnly);
+    return e.eigenvalues()(0) / geo.inliers;
+  };
+  double lo = config_.rgb_weight, hi = std::max(config_.rgb_weight, config_.rgb_weight_max);
+  double chosen = lo;
+  if (info(lo) < config_.rgb_info_target) {
+    if (info(hi) < config_.rgb_info_target) chosen = hi;
+    else {
+      for (int i = 0; i < 20; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (info(mid) < config_.rgb_info_target ? lo : hi) = mid;
+      }
+      chosen = hi;
+    }
+  }
   level_rgb_[level_] = float(chosen);
   last_.H = geo.H + chosen * Hp;
   last_.b = geo.b + chosen * bp;

@@ -45,11 +45,10 @@ struct TrackerConfig {
   int photometric_levels = 3;
   // > 0: the photometric weight per pyramid level from the two terms' own information instead of
   // the fixed rgb_weight (issue 14, round six). On a level's first iteration a second,
-  // geometry-only reduction goes beside the full one; along the geometric system's weakest
-  // direction v, g = vᵀH_icp v / n is the information per associated pixel that the geometry
-  // gives and p = vᵀH_photo v / n the photometric term's per unit weight, and where g is below
-  // this the level's weight becomes (rgb_info_target − g) / p, at least rgb_weight and at most
-  // rgb_weight_max (the first iteration's step solved again with it). 0: off.
+  // geometry-only reduction goes beside the full one, which separates H = H_icp + λ H_photo;
+  // where the combined system's smallest eigenvalue per associated pixel is below this at
+  // λ = rgb_weight, the level's weight becomes the least λ ≤ rgb_weight_max that brings it there
+  // (the first iteration's step solved again with it). 0: off.
   float rgb_info_target = 0.0f;
   float rgb_weight_max = 0.4f;
   float photometric_huber = 0.1f;

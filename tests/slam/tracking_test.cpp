@@ -437,6 +437,35 @@ TEST_F(GpuTest, UnregisteredDepthTracksOnGeometryAlone) {
   EXPECT_LT((b.inverse() * unregistered).translation().norm(), 2e-3);
 }
 
+// The degeneracy-aware solve is on by default where tracking has a photometric term and off on
+// geometry alone (TrackerConfig::degenerate_info, SlamConfig::degenerate_without_photometric):
+// unregistered depth, or a photometric weight of 0, leaves both trackers with the plain solve.
+TEST(EffectiveConfig, DegenerateSolveNeedsThePhotometricTerm) {
+  ASSERT_GT(TrackerConfig{}.degenerate_info, 0.0) << "the solve is no longer on by default: update this test";
+  const auto effective = [](bool registered, float rgb_weight, bool without_photometric) {
+    SlamConfig c;
+    c.depth_registered = registered;
+    c.tracker.rgb_weight = c.recovery.rgb_weight = rgb_weight;
+    c.tracker.degenerate_ratio = c.recovery.degenerate_ratio = 1e-3;
+    c.degenerate_without_photometric = without_photometric;
+    return effective_config(c);
+  };
+  const SlamConfig registered = effective(true, 0.2f, false);
+  EXPECT_EQ(registered.tracker.degenerate_info, TrackerConfig{}.degenerate_info);
+  EXPECT_EQ(registered.recovery.degenerate_info, TrackerConfig{}.degenerate_info);
+  EXPECT_EQ(registered.tracker.degenerate_ratio, 1e-3);
+  for (const SlamConfig& off : {effective(false, 0.2f, false), effective(true, 0.0f, false)})
+    for (const TrackerConfig* t : {&off.tracker, &off.recovery}) {
+      EXPECT_EQ(t->rgb_weight, 0.0f);
+      EXPECT_EQ(t->degenerate_info, 0.0);
+      EXPECT_EQ(t->degenerate_ratio, 0.0);
+    }
+  const SlamConfig forced = effective(false, 0.2f, true);
+  EXPECT_EQ(forced.tracker.rgb_weight, 0.0f);
+  EXPECT_EQ(forced.tracker.degenerate_info, TrackerConfig{}.degenerate_info);
+  EXPECT_EQ(forced.recovery.degenerate_ratio, 1e-3);
+}
+
 // A frame whose first attempt fails is tried again (SlamConfig::recover) and, recovered, counted
 // as such rather than as a failure. The first attempt is made to fail by giving it no iterations
 // (no associations: "too few inliers"); the recovery tracker has its own.
