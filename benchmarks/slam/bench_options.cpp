@@ -56,13 +56,6 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
                                       "blend the tracking model's surfels within this fraction of the depth (0: closest only)",
                                       0.0, 1.0));
   c.tracker.rgb_weight = float(args.real("rgb-weight", c.tracker.rgb_weight, "weight of the photometric term", 0.0, 1e6));
-  c.tracker.rgb_info_target = float(args.real("rgb-info-target", c.tracker.rgb_info_target,
-                                             "per level, raise the photometric weight until the information along the geometry's weakest direction reaches this per pixel (0: the fixed weight)",
-                                             0.0, 1e3));
-  c.tracker.rgb_weight_max = float(args.real("rgb-weight-max", c.tracker.rgb_weight_max,
-                                            "with --rgb-info-target: the largest photometric weight", 0.0, 1e6));
-  c.recovery.rgb_info_target = c.tracker.rgb_info_target;
-  c.recovery.rgb_weight_max = c.tracker.rgb_weight_max;
   c.tracker.photometric_levels = int(args.integer("photometric-levels", c.tracker.photometric_levels,
                                                   "the photometric term on the finest this many pyramid levels", 0, 3));
   c.tracker.conf_full = float(args.real("track-conf-full", c.tracker.conf_full,

@@ -156,7 +156,7 @@ void run_sequence(benchmark::State& state, const Sequence& seq) {
                   << r.tracking.inlier_ratio << " rms " << r.tracking.rms_m << " cond " << r.tracking.condition
                   << " it " << r.tracking.iterations << " scale " << r.tracking.icp_scale_m << " pscale "
                   << r.tracking.photometric_scale << " gate " << r.tracking.gate_m << " eig " << r.tracking.eigen_ratio << " info " << r.tracking.weakest_info << " weak "
-                  << r.tracking.weak_directions << "/" << r.tracking.weak_max << " predsd " << r.tracking.weakest_prediction_sd * 1000 << " lambda " << r.tracking.rgb_weight << " ginfo " << r.tracking.geometric_info << " weakest "
+                  << r.tracking.weak_directions << "/" << r.tracking.weak_max << " predsd " << r.tracking.weakest_prediction_sd * 1000 << " weakest "
                   << r.tracking.weakest.transpose().format(Eigen::IOFormat(2, Eigen::DontAlignCols, ",", ",")) << " surfels " << slam.map().counts().surfels << " err "
                   << (f.gt ? (f.gt->translation() - r.pose.translation()).norm() : -1.0) << " rot err "
                   << (f.gt ? Eigen::AngleAxisd((f.gt->inverse() * r.pose).linear()).angle() * 57.2958 : -1.0)

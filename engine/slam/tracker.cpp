@@ -107,11 +107,6 @@ Tracker::Tracker(gpu::Context& ctx, TrackerConfig config)
       sums_(ctx, kIcpRowFloats, "icp sums", gpu::MemoryUse::readback) {
   icp_scale_.fill(config.huber_m);
   photometric_scale_.fill(config.photometric_huber);
-  level_rgb_.fill(config.rgb_weight);
-  if (config.rgb_info_target > 0.0f && config.rgb_weight > 0.0f) {
-    geo_reduce_.emplace(ctx, config.photometric_huber, config.conf_full, config.max_dist_ref_depth_m);
-    geo_sums_.emplace(ctx, kIcpRowFloats, "icp sums, geometry only", gpu::MemoryUse::readback);
-  }
 }
 
 void Tracker::observe_prediction_error(const Eigen::Matrix<double, 6, 1>& deviation) {
@@ -141,8 +136,6 @@ void Tracker::start(const Preprocess& frame, const RenderTarget& model, const Ei
   weakest_.setZero();
   weak_ = weak_max_ = 0;
   weakest_prediction_sd_ = -1;
-  level_rgb_.fill(config_.rgb_weight);
-  geometric_info_ = -1;
   level_ = static_cast<int>(std::min<std::size_t>(frame.levels(), config_.iterations.size())) - 1;
   iteration_ = 0;
   iterations_ = 0;
@@ -181,16 +174,10 @@ bool Tracker::record_iteration(gpu::CommandStream& s) {
                             .max_dist = gate_m_,
                             .min_normal_cos = config_.min_normal_cos,
                             .huber = adaptive_icp ? icp_scale_[level_] : config_.huber_m,
-                            .rgb_weight = level_ < config_.photometric_levels ? level_rgb_[level_] : 0.0f};
+                            .rgb_weight = level_ < config_.photometric_levels ? config_.rgb_weight : 0.0f};
   rotation_phase_ = iteration_ < config_.rotation_iterations[level_];
-  geo_recorded_ = geo_reduce_ && iteration_ == 0 && p.rgb_weight > 0.0f && !rotation_phase_;
   s.begin_stage("tracking");
   reduce_.record(s, f, m, p, sums_);
-  if (geo_recorded_) {
-    shader::IcpParams geometry = p;
-    geometry.rgb_weight = 0.0f;
-    geo_reduce_->record(s, f, m, geometry, *geo_sums_);
-  }
   s.end_stage();
   return true;
 }
@@ -214,7 +201,6 @@ void Tracker::update() {
     level_done_ = true;
     return;
   }
-  if (geo_recorded_) balance_terms();
   const bool rotation_only = rotation_phase_;
   Eigen::Matrix<double, 6, 1> xi = Eigen::Matrix<double, 6, 1>::Zero();
   if (rotation_only) xi.tail<3>() = last_.H.bottomRightCorner<3, 3>().ldlt().solve(-last_.b.tail<3>());
@@ -242,40 +228,6 @@ void Tracker::update() {
   }
 }
 
-void Tracker::balance_terms() {
-  // H = H_icp + λ H_photo (the same associations in both reductions): the photometric system per
-  // unit weight is the difference over λ.
-  const IcpSystem geo = unpack_icp_system(geo_sums_->download());
-  const double lambda = level_rgb_[level_];
-  if (geo.inliers < 6 || lambda <= 0.0) return;
-  const Eigen::Matrix<double, 6, 6> Hp = (last_.H - geo.H) / lambda;
-  const Eigen::Matrix<double, 6, 1> bp = (last_.b - geo.b) / lambda;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(geo.H);
-  if (eig.info() != Eigen::Success) return;
-  if (level_ == 0) geometric_info_ = std::max(0.0, eig.eigenvalues()(0)) / geo.inliers;
-  // The least weight in [rgb_weight, rgb_weight_max] at which the combined system's smallest
-  // eigenvalue per associated pixel reaches the target (it grows with the weight: H_photo ⪰ 0).
-  const auto info = [&](double w) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> e(geo.H + w * Hp, Eigen::EigenvaluesOnly);
-    return e.eigenvalues()(0) / geo.inliers;
-  };
-  double lo = config_.rgb_weight, hi = std::max(config_.rgb_weight, config_.rgb_weight_max);
-  double chosen = lo;
-  if (info(lo) < config_.rgb_info_target) {
-    if (info(hi) < config_.rgb_info_target) chosen = hi;
-    else {
-      for (int i = 0; i < 20; ++i) {
-        const double mid = 0.5 * (lo + hi);
-        (info(mid) < config_.rgb_info_target ? lo : hi) = mid;
-      }
-      chosen = hi;
-    }
-  }
-  level_rgb_[level_] = float(chosen);
-  last_.H = geo.H + chosen * Hp;
-  last_.b = geo.b + chosen * bp;
-}
-
 TrackResult Tracker::result(std::size_t valid) const {
   TrackResult result;
   result.iterations = iterations_;
@@ -288,8 +240,6 @@ TrackResult Tracker::result(std::size_t valid) const {
   result.weak_directions = weak_;
   result.weak_max = weak_max_;
   result.weakest_prediction_sd = weakest_prediction_sd_;
-  result.rgb_weight = config_.photometric_levels > 0 ? level_rgb_[0] : 0.0;
-  result.geometric_info = geometric_info_;
   // Re-orthonormalised: Isometry3d::inverse() transposes the rotation, so a rotation off by ε
   // comes back from P · (P⁻¹ · guess) off by about 3ε; chained over frames that grew from
   // rounding (1e-16) to centimetre pose errors in ~25 frames (benchmarks/RESULTS.md, SLAM).

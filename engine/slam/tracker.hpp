@@ -14,7 +14,6 @@
 #include <Eigen/Geometry>
 
 #include <array>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,14 +42,6 @@ struct TrackerConfig {
   // noise-free frame tracked against itself at level 2 moves 3.8 mm, 0.13°; the finest level
   // after it takes that back): measured with all levels on, level 0 only is not yet measured.
   int photometric_levels = 3;
-  // > 0: the photometric weight per pyramid level from the two terms' own information instead of
-  // the fixed rgb_weight (issue 14, round six). On a level's first iteration a second,
-  // geometry-only reduction goes beside the full one, which separates H = H_icp + λ H_photo;
-  // where the combined system's smallest eigenvalue per associated pixel is below this at
-  // λ = rgb_weight, the level's weight becomes the least λ ≤ rgb_weight_max that brings it there
-  // (the first iteration's step solved again with it). 0: off.
-  float rgb_info_target = 0.0f;
-  float rgb_weight_max = 0.4f;
   float photometric_huber = 0.1f;
   // > 0: each correspondence (ICP and photometric) weighted by min(1, conf / this), conf the
   // model surfel's confidence (≈ its observations); 0: every drawn surfel alike. With a tracking
@@ -98,7 +89,9 @@ struct TrackerConfig {
   // photometric term (rgb_weight 0, e.g. depth not registered to colour) DenseSlam turns the test
   // off (effective_config): geometric weakness alone did not mean a free direction there
   // (7scenes-a 4.95 -> 15.28 cm with it), while the rooms' two-plane and bare-wall views that
-  // neither term sees slip without it (7003, 7006, 7007: 19.3 / 6.6 / 6.1 cm -> about 1 cm).
+  // neither term sees slip without it (300 frames, rooms 7006 / 7007: 9.34 / 7.71 -> 1.70 / 2.88 cm
+  // ATE, 7003 19.3 -> 1.04 cm; TUM and the synthetic handheld sequence never trigger it;
+  // benchmarks/RESULTS.md, issue 14, sixth round).
   double degenerate_info = 0.015;
   // > 0: a prior on the motion instead, κ |δ + ξ|² with κ = motion_prior × the largest eigenvalue
   // and δ the estimate's deviation from the guess (a damping toward the prediction that only
@@ -149,8 +142,6 @@ struct TrackResult {
   // The constant-velocity prediction's measured error along the weakest direction (the RMS of
   // recent deviations, TrackerConfig::degenerate_prediction_m); negative while unknown.
   double weakest_prediction_sd = -1;
-  double rgb_weight = 0;       // the finest level's photometric weight (TrackerConfig::rgb_info_target)
-  double geometric_info = -1;  // g there (negative: not measured)
 };
 
 // Gauss-Newton over the pyramid, one iteration at a time: the tracker records each iteration's
@@ -183,20 +174,9 @@ public:
   const Eigen::Matrix<double, 6, 6>* prediction_covariance() const;
 
 private:
-  // TrackerConfig::rgb_info_target: the level's photometric weight from the two reductions, and
-  // the last system rebuilt with it.
-  void balance_terms();
-
   TrackerConfig config_;
   IcpReduce reduce_;
   gpu::TypedBuffer<float> sums_;
-  // The geometry-only reduction of TrackerConfig::rgb_info_target (its own partial sums), the
-  // weight per level it chose and whether the recorded iteration carries it.
-  std::optional<IcpReduce> geo_reduce_;
-  std::optional<gpu::TypedBuffer<float>> geo_sums_;
-  std::array<float, 3> level_rgb_{};
-  bool geo_recorded_ = false;
-  double geometric_info_ = -1;
   // The solve in progress.
   const Preprocess* frame_ = nullptr;
   const RenderTarget* model_ = nullptr;
