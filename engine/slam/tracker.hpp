@@ -90,7 +90,7 @@ struct TrackerConfig {
   // off (effective_config): geometric weakness alone did not mean a free direction there
   // (7scenes-a 4.95 -> 15.28 cm with it), while the rooms' two-plane and bare-wall views that
   // neither term sees slip without it (300 frames, rooms 7006 / 7007: 9.34 / 7.71 -> 1.70 / 2.88 cm
-  // ATE, 7003 19.3 -> 1.04 cm; TUM and the synthetic handheld sequence never trigger it;
+  // ATE, 7003 38.5 -> 1.04 cm; TUM and the synthetic handheld sequence never trigger it;
   // benchmarks/RESULTS.md, issue 14, sixth round).
   double degenerate_info = 0.015;
   // > 0: a prior on the motion instead, κ |δ + ξ|² with κ = motion_prior × the largest eigenvalue
