@@ -226,22 +226,20 @@ SurfelMap::Rendered SurfelMap::record_render(gpu::CommandStream& s, RenderTarget
     // Per pixel: the packed word, the drawn surfel; four model maps, index and depth.
     s.annotate({.read_bytes = px * (8 + sizeof(Surfel)), .written_bytes = px * (16 + 16 + 16 + 4 + 8), .flops = px * 30,
                 .flops_known = true});
-    const auto& resolve = resolver(t.size);
-    s.dispatch(resolve,
-               {gpu::reads_rows(current(), kRows), gpu::reads_rows(t.packed, kPairs), gpu::writes(t.vertices),
-                gpu::writes(t.normals), gpu::writes(t.colors), gpu::writes(t.intensity), gpu::writes(t.index),
-                gpu::writes(t.depth)},
-               p, resolve.groups_for(t.size.width, t.size.height));
+    // slam/surfel_resolve_packed of target r's packed words, in p.mode.
+    auto resolve_into = [&](RenderTarget& r) {
+      const auto& resolve = resolver(r.size);
+      s.dispatch(resolve,
+                 {gpu::reads_rows(current(), kRows), gpu::reads_rows(r.packed, kPairs), gpu::writes(r.vertices),
+                  gpu::writes(r.normals), gpu::writes(r.colors), gpu::writes(r.intensity), gpu::writes(r.index),
+                  gpu::writes(r.depth)},
+                 p, resolve.groups_for(r.size.width, r.size.height));
+    };
+    resolve_into(t);
     if (second) {
-      RenderTarget& u = *second->target;
       p.mode = 1u;  // index and depth only
       s.annotate({.read_bytes = px * 8, .written_bytes = px * 8, .flops = 0, .flops_known = true});
-      const auto& resolve_second = resolver(u.size);
-      s.dispatch(resolve_second,
-                 {gpu::reads_rows(current(), kRows), gpu::reads_rows(u.packed, kPairs), gpu::writes(u.vertices),
-                  gpu::writes(u.normals), gpu::writes(u.colors), gpu::writes(u.intensity), gpu::writes(u.index),
-                  gpu::writes(u.depth)},
-                 p, resolve_second.groups_for(u.size.width, u.size.height));
+      resolve_into(*second->target);
     }
   } else {
     record_splat_two_pass(s, t.depth, t.index, p, groups);
