@@ -7,6 +7,7 @@
 #include "slam/surfel_map.hpp"
 #include "slam/tracker.hpp"
 #include "support/gpu_fixture.hpp"
+#include "surfel_map_ways.hpp"
 #include "synthetic_scene.hpp"
 
 #include <algorithm>
@@ -260,15 +261,7 @@ void expect_fused_like_reference(const std::vector<Surfel>& got, const FuseRefer
 // Every fusion test runs on the index maps of both splats (the packed words of the one-pass
 // splat, 64-bit atomics, where the device has them, and the ids of the two-pass one) and both
 // ways of reading the inputs (texel views, and the storage buffers of devices whose views are small).
-class SurfelFuseTest : public GpuTest, public ::testing::WithParamInterface<std::tuple<bool, bool>> {
-protected:
-  static SurfelMapConfig param_config() {
-    SurfelMapConfig c;
-    c.int64_atomics = std::get<0>(GetParam());
-    c.texel_reads = std::get<1>(GetParam());
-    return c;
-  }
-};
+class SurfelFuseTest : public SurfelMapWaysTest {};
 
 const ImageSize kSize{127, 61};
 const glm::vec4 kK{90.0f, 90.0f, 63.0f, 30.0f};
@@ -373,10 +366,7 @@ TEST_P(SurfelFuseTest, MatchesReferenceOnSyntheticFrames) {
 }
 
 INSTANTIATE_TEST_SUITE_P(IndexMap, SurfelFuseTest, ::testing::Combine(::testing::Bool(), ::testing::Bool()),
-                         [](const auto& info) {
-                           return std::string(std::get<0>(info.param) ? "PackedWhereInt64Atomics" : "Ids") +
-                                  (std::get<1>(info.param) ? "Texels" : "Storage");
-                         });
+                         [](const auto& info) { return surfel_map_ways_name(info, "PackedWhereInt64Atomics", "Ids"); });
 
 // Cleanup recorded after a fusion in the same submission, as DenseSlam does: the host then knows
 // only an upper bound of the count, and the remap entries past the live count must say "removed".

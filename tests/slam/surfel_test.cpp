@@ -5,6 +5,7 @@
 #include "slam/tracker.hpp"
 #include "support/compare.hpp"
 #include "support/gpu_fixture.hpp"
+#include "surfel_map_ways.hpp"
 #include "synthetic_scene.hpp"
 
 #include <algorithm>
@@ -109,15 +110,7 @@ std::size_t depth_mismatches(const std::vector<std::uint32_t>& got, const std::v
 // Both splats (one pass with 64-bit atomics where the device has them, two passes), reading the
 // surfels through texel views or storage buffers, against the CPU reference: index exactly,
 // depth of the winner, the winner's model vertex, normal, colour and intensity.
-class SurfelRenderTest : public GpuTest, public ::testing::WithParamInterface<std::tuple<bool, bool>> {
-protected:
-  static SurfelMapConfig param_config() {
-    SurfelMapConfig c;
-    c.int64_atomics = std::get<0>(GetParam());
-    c.texel_reads = std::get<1>(GetParam());
-    return c;
-  }
-};
+class SurfelRenderTest : public SurfelMapWaysTest {};
 
 TEST_P(SurfelRenderTest, MatchesReference) {
   const std::vector<Surfel> surfels = random_surfels(3001, 21);
@@ -205,10 +198,7 @@ TEST_P(SurfelRenderTest, SecondTargetMatchesItsOwnRendering) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Splat, SurfelRenderTest, ::testing::Combine(::testing::Bool(), ::testing::Bool()),
-                         [](const auto& info) {
-                           return std::string(std::get<0>(info.param) ? "OnePassWhereInt64Atomics" : "TwoPass") +
-                                  (std::get<1>(info.param) ? "Texels" : "Storage");
-                         });
+                         [](const auto& info) { return surfel_map_ways_name(info, "OnePassWhereInt64Atomics", "TwoPass"); });
 
 // Blended model maps: random surfels (several per pixel, on tilted planes, some back-facing or
 // outside the window) against the CPU reference: vertices within 0.05 mm, normals within 1e-4

@@ -703,6 +703,22 @@ TEST_F(GpuTest, RealTumPairMatchesGroundTruth) {
             << " deg; inliers " << r.tracking.inlier_ratio << "\n";
 }
 
+// The ICP parameters both real-pair reduction tests use: the frame at `frame` against model maps
+// of `model` pixels at the true motion, photometric term on.
+shader::IcpParams real_pair_params(const Eigen::Isometry3d& rel, glm::vec4 k, ImageSize frame, ImageSize model) {
+  return {.frame_to_model = to_glm(rel),
+          .robust = glm::vec4(0.0f),
+          .model_intrinsics = k,
+          .width = frame.width,
+          .height = frame.height,
+          .model_width = model.width,
+          .model_height = model.height,
+          .max_dist = 0.1f,
+          .min_normal_cos = 0.8f,
+          .huber = 0.02f,
+          .rgb_weight = 0.1f};
+}
+
 // slam/icp_reduce against its CPU reference on the real TUM pair (photometric term on): the
 // model maps of the first frame, the second frame preprocessed on the device, at the true motion.
 TEST_F(GpuTest, IcpReduceMatchesReferenceOnRealFrames) {
@@ -724,17 +740,7 @@ TEST_F(GpuTest, IcpReduceMatchesReferenceOnRealFrames) {
   pre.upload(curr.depth, curr.rgba);
   gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums");
   const FrameLevel& fl = pre.level(0);
-  const shader::IcpParams p{.frame_to_model = to_glm(rel),
-                            .robust = glm::vec4(0.0f),
-                            .model_intrinsics = k,
-                            .width = fl.size.width,
-                            .height = fl.size.height,
-                            .model_width = size.width,
-                            .model_height = size.height,
-                            .max_dist = 0.1f,
-                            .min_normal_cos = 0.8f,
-                            .huber = 0.02f,
-                            .rgb_weight = 0.1f};
+  const shader::IcpParams p = real_pair_params(rel, k, fl.size, size);
   // Both variants (640×480 fits lavapipe's texel limit, 2^27; Vulkan guarantees only 65,536).
   for (const MapReads reads : {MapReads::automatic, MapReads::storage}) {
     IcpReduce reduce(ctx(), 0.1f, 0.0f, 0.0f, 64, reads);
@@ -804,17 +810,7 @@ TEST_F(GpuTest, TexelAndStorageReadsAgreeBitForBit) {
     gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums");
     sums.poison();
     const FrameLevel& fl = pre.level(0);
-    const shader::IcpParams p{.frame_to_model = to_glm(rel),
-                              .robust = glm::vec4(0.0f),
-                              .model_intrinsics = k,
-                              .width = fl.size.width,
-                              .height = fl.size.height,
-                              .model_width = size.width,
-                              .model_height = size.height,
-                              .max_dist = 0.1f,
-                              .min_normal_cos = 0.8f,
-                              .huber = 0.02f,
-                              .rgb_weight = 0.1f};
+    const shader::IcpParams p = real_pair_params(rel, k, fl.size, size);
     gpu::CommandStream s(ctx());
     s.begin();
     pre.record(s);
