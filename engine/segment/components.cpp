@@ -5,7 +5,9 @@
 namespace semap::segment {
 
 Components::Components(gpu::Context& ctx)
-    : local_(ctx, kernels::segment_components_local, gpu::image_workgroup(ctx)),
+    // components_local keeps its tile as a 64-bit mask: 8×8 on every device (64 invocations, a
+    // whole number of subgroups of 4 to 64).
+    : local_(ctx, kernels::segment_components_local, gpu::Workgroup{8, 8, 1}),
       merge_(ctx, kernels::segment_components_merge, gpu::linear_workgroup(ctx)),
       compress_(ctx, kernels::segment_components_compress, gpu::image_workgroup(ctx)),
       area_(ctx, kernels::segment_components_area, gpu::image_workgroup(ctx)) {}

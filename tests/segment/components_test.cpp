@@ -87,6 +87,39 @@ INSTANTIATE_TEST_SUITE_P(OddSizes, ComponentsTest,
                          ::testing::Combine(::testing::Values(ImageSize{127, 61}, ImageSize{320, 240}, ImageSize{1, 9}),
                                             ::testing::Values(5, 35, 60)));
 
+// A serpentine: open columns joined alternately at the top and bottom rows, so inside every
+// 8×8 tile the component is one path of ~36 pixels, the longest walk the local pass's flood
+// has to make (and, across tiles, one component that merge must chain through every tile).
+TEST_F(GpuTest, ComponentsFollowASerpentineThroughEveryTile) {
+  const ImageSize size{64, 24};
+  std::vector<std::uint32_t> edges(size.pixels(), 0);
+  for (std::uint32_t y = 0; y < size.height; ++y)
+    for (std::uint32_t x = 1; x < size.width; x += 2) {
+      const std::uint32_t gap = (x / 2) % 2 == 0 ? size.height - 1 : 0;
+      edges[y * size.width + x] = y != gap;
+    }
+  TypedBuffer<std::uint32_t> eb(ctx(), size.pixels(), "edges"), labels(ctx(), size.pixels(), "labels"),
+      area(ctx(), size.pixels(), "area");
+  eb.upload(edges);
+  labels.poison();
+  area.poison();
+  Components k(ctx());
+  gpu::CommandStream s(ctx());
+  s.begin();
+  k.record(s, eb, labels, area, size);
+  s.submit();
+  s.wait();
+  const auto gpu = labels.download();
+  EXPECT_TRUE(test::all_equal<std::uint32_t>(gpu, components_cpu(edges, size)));
+  std::uint32_t open = 0;
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (edges[i]) continue;
+    ++open;
+    EXPECT_EQ(gpu[i], 0u) << "pixel " << i << " is not on the one path";
+  }
+  EXPECT_EQ(area.download()[0], open);
+}
+
 TEST(ComponentsRule, RootIsTheSmallestIndex) {
   // A U shape: the two arms meet only at the bottom, so merging must go through the base.
   const std::vector<std::uint32_t> e = {0, 1, 0,  //
