@@ -14,13 +14,22 @@ PropagationResult propagate_labels(std::span<const std::uint32_t> segments, std:
                                 std::to_string(n) + " pixels");
   // Overlap |s ∩ l| per (segment root, map label) and each label's visible area, with labels
   // resolved through earlier merges. Ordered maps keep the decisions independent of hashing.
+  // Counted per run of equal (rendered label, segment) pixels along the rows, not per pixel:
+  // the same sums with a map update per run (a frame's runs are a few thousand, its pixels 76,800).
   std::map<std::uint32_t, std::map<std::uint32_t, std::uint32_t>> overlap;
   std::map<std::uint32_t, std::uint32_t> visible;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t l = rendered[i] == LabelTable::kNone ? LabelTable::kNone : table.find(rendered[i]);
-    if (l == LabelTable::kNone) continue;
-    ++visible[l];
-    if (segments[i] != LabelTable::kNone) ++overlap[segments[i]][l];
+  auto count_run = [&](std::uint32_t rendered_label, std::uint32_t segment, std::uint32_t pixels) {
+    if (rendered_label == LabelTable::kNone) return;
+    const std::uint32_t l = table.find(rendered_label);
+    if (l == LabelTable::kNone) return;
+    visible[l] += pixels;
+    if (segment != LabelTable::kNone) overlap[segment][l] += pixels;
+  };
+  for (std::size_t i = 0; i < n;) {
+    std::size_t end = i + 1;
+    while (end < n && rendered[end] == rendered[i] && segments[end] == segments[i]) ++end;
+    count_run(rendered[i], segments[i], static_cast<std::uint32_t>(end - i));
+    i = end;
   }
 
   PropagationResult out;
@@ -68,11 +77,19 @@ PropagationResult propagate_labels(std::span<const std::uint32_t> segments, std:
     assigned.emplace(root, label);
   }
 
+  // Each segment's final label once (after every merge of this frame), then per pixel.
+  for (auto& [root, label] : assigned)
+    if (label != LabelTable::kNone) label = table.find(label);
   out.pixel_labels.assign(n, LabelTable::kNone);
+  std::uint32_t last_segment = LabelTable::kNone, last_label = LabelTable::kNone;
   for (std::size_t i = 0; i < n; ++i) {
     if (segments[i] == LabelTable::kNone) continue;
-    const auto it = assigned.find(segments[i]);
-    if (it != assigned.end() && it->second != LabelTable::kNone) out.pixel_labels[i] = table.find(it->second);
+    if (segments[i] != last_segment) {
+      const auto it = assigned.find(segments[i]);
+      last_segment = segments[i];
+      last_label = it != assigned.end() ? it->second : LabelTable::kNone;
+    }
+    out.pixel_labels[i] = last_label;
   }
   return out;
 }
