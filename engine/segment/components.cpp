@@ -9,8 +9,7 @@ Components::Components(gpu::Context& ctx)
     // whole number of subgroups of 4 to 64).
     : local_(ctx, kernels::segment_components_local, gpu::Workgroup{8, 8, 1}),
       merge_(ctx, kernels::segment_components_merge, gpu::linear_workgroup(ctx)),
-      compress_(ctx, kernels::segment_components_compress, gpu::image_workgroup(ctx)),
-      area_(ctx, kernels::segment_components_area, gpu::image_workgroup(ctx)) {}
+      compress_(ctx, kernels::segment_components_compress, gpu::image_workgroup(ctx)) {}
 
 void Components::record(gpu::CommandStream& s, const gpu::Buffer& edges, gpu::Buffer& labels, gpu::Buffer& area,
                         ImageSize size) const {
@@ -28,9 +27,8 @@ void Components::record(gpu::CommandStream& s, const gpu::Buffer& edges, gpu::Bu
       (size.height - 1) / tile.y * size.width + (size.width - 1) / tile.x * size.height;
   s.dispatch(local_, {gpu::reads(edges), gpu::writes(labels)}, p, groups);
   s.dispatch(merge_, {gpu::reads(edges), gpu::reads_writes(labels)}, p, merge_.groups_for(border_pairs));
-  s.dispatch(compress_, {gpu::reads_writes(labels)}, p, groups);
   s.fill(area, 0, 0, size.pixels() * 4);
-  s.dispatch(area_, {gpu::reads(labels), gpu::reads_writes(area)}, p, groups);
+  s.dispatch(compress_, {gpu::reads_writes(labels), gpu::reads_writes(area)}, p, groups);
 }
 
 std::vector<std::uint32_t> components_cpu(std::span<const std::uint32_t> edges, ImageSize size) {

@@ -1,7 +1,7 @@
-// Kernels segment/components_{local,merge,compress,area}: connected components of the non-edge
-// pixels of B (4-connectivity) by block-based union-find on the device (Playne & Hawick 2018):
-// tiles in shared memory, then their borders, in a fixed number of dispatches with no host
-// round trip. Each pixel ends with its component's root,
+// Kernels segment/components_{local,merge,compress}: connected components of the non-edge
+// pixels of B (4-connectivity), block-based on the device (after Playne & Hawick 2018): 8×8
+// tiles solved as bit masks, then union-find along their borders, then every pixel pointed at
+// its root while the areas are counted, in three dispatches with no host round trip. Each pixel ends with its component's root,
 // the smallest pixel index in the component (deterministic), or kNoLabel on edges; area[root]
 // counts the component's pixels.
 #pragma once
@@ -25,7 +25,7 @@ public:
               ImageSize size) const;
 
 private:
-  gpu::TypedKernel<shader::ComponentParams> local_, merge_, compress_, area_;
+  gpu::TypedKernel<shader::ComponentParams> local_, merge_, compress_;
 };
 
 // CPU reference: sequential union-find with the same rule (root = smallest index).
