@@ -4,6 +4,7 @@
 // consecutive pixels of a row, so the 3 × (PX + 2) neighbourhood is loaded once for all of them:
 // 36 vec4 loads for 4 pixels instead of 72 (on lavapipe a storage-buffer load is a loop over the
 // SIMD lanes, and loads are this kernel's cost). The host dispatches ceil(width / PX) columns.
+#extension GL_EXT_control_flow_attributes : require
 #include "common/texel_reads.glsl"
 #include "common/edges.glsl"
 #include "common/segment_params.glsl"
@@ -26,22 +27,22 @@ void main() {
   // Rows y-1..y+1, columns x0-1..x0+PX, clamped into the image (neighbours outside are skipped).
   vec4 v[3][PX + 2u];
   vec4 n[3][PX + 2u];
-  for (int r = 0; r < 3; ++r) {
+  [[unroll]] for (int r = 0; r < 3; ++r) {
     const int row = clamp(y + r - 1, 0, h - 1) * w;
-    for (int c = 0; c < int(PX) + 2; ++c) {
+    [[unroll]] for (int c = 0; c < int(PX) + 2; ++c) {
       const uint j = uint(row + clamp(x0 + c - 1, 0, w - 1));
       v[r][c] = LOAD4(vertex_in, j);
       n[r][c] = LOAD4(normal_in, j);
     }
   }
-  for (int k = 0; k < int(PX); ++k) {
+  [[unroll]] for (int k = 0; k < int(PX); ++k) {
     const int x = x0 + k;
     if (x >= w) break;
     const vec4 vc = v[1][k + 1];
     const vec4 nc = n[1][k + 1];
     vec2 terms = vec2(0.0f);
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
+    [[unroll]] for (int dy = -1; dy <= 1; ++dy)
+      [[unroll]] for (int dx = -1; dx <= 1; ++dx) {
         const ivec2 q = ivec2(x + dx, y + dy);
         if ((dx == 0 && dy == 0) || q.x < 0 || q.y < 0 || q.x >= w || q.y >= h) continue;
         terms = max(terms, edge_terms(vc, nc, v[dy + 1][k + 1 + dx], n[dy + 1][k + 1 + dx]));

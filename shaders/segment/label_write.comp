@@ -51,6 +51,9 @@ void main() {
       }
   }
   const uvec2 next = label_observe(held, label_row.z, seen, p.max_confidence);
-  surfels[s].label_created.x = surfel_label_encode(next.x);
-  surfels[s].label_created.z = next.y;
+  // Most visible surfels of a settled map keep their label at full confidence: only a change is
+  // written (a CPU device stores lane by lane).
+  const uint encoded = surfel_label_encode(next.x);
+  if (encoded != label_row.x) surfels[s].label_created.x = encoded;
+  if (next.y != label_row.z) surfels[s].label_created.z = next.y;
 }
