@@ -5,6 +5,7 @@
 // pixels instead of 100: on lavapipe a storage-buffer load is a loop over the SIMD lanes), with
 // the taps summed in the same order as the per-pixel loop used for other radii. The host
 // dispatches ceil(width / PX) columns.
+#extension GL_EXT_control_flow_attributes : require
 #include "common/filter.glsl"
 #include "common/slam_params.glsl"
 #include "common/texel_reads.glsl"
@@ -53,11 +54,11 @@ void main() {
   // Rows y-R..y+R, columns x0-R..x0+PX-1+R, clamped into the image (taps outside are skipped).
   const int span = int(PX) + 2 * R_FAST;
   float win[2 * R_FAST + 1][PX + 2u * uint(R_FAST)];
-  for (int r = 0; r <= 2 * R_FAST; ++r) {
+  [[unroll]] for (int r = 0; r <= 2 * R_FAST; ++r) {
     const int row = clamp(y + r - R_FAST, 0, size.y - 1) * size.x;
-    for (int c = 0; c < span; ++c) win[r][c] = LOAD1(depth_in, row + clamp(x0 + c - R_FAST, 0, size.x - 1));
+    [[unroll]] for (int c = 0; c < span; ++c) win[r][c] = LOAD1(depth_in, row + clamp(x0 + c - R_FAST, 0, size.x - 1));
   }
-  for (int k = 0; k < int(PX); ++k) {
+  [[unroll]] for (int k = 0; k < int(PX); ++k) {
     const int x = x0 + k;
     if (x >= size.x) break;
     const float dc = win[R_FAST][k + R_FAST];
@@ -67,9 +68,9 @@ void main() {
     }
     float sum = 0.0f;
     float wsum = 0.0f;
-    for (int dy = -R_FAST; dy <= R_FAST; ++dy) {
+    [[unroll]] for (int dy = -R_FAST; dy <= R_FAST; ++dy) {
       if (y + dy < 0 || y + dy >= size.y) continue;
-      for (int dx = -R_FAST; dx <= R_FAST; ++dx) {
+      [[unroll]] for (int dx = -R_FAST; dx <= R_FAST; ++dx) {
         if (x + dx < 0 || x + dx >= size.x) continue;
         const float dn = win[dy + R_FAST][k + R_FAST + dx];
         const float w = bilateral_weight(dx, dy, dc, dn, p.inv_2ss, p.inv_2sd, p.max_diff);
