@@ -17,6 +17,8 @@ semap_add_kernel(NAME slam/surfel_fuse_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}
 
 # segment/geometric_edges reading the vertex and normal maps through uniform texel buffers.
 semap_add_kernel(NAME segment/geometric_edges_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/segment/geometric_edges.comp DEFINES TEXELS=1)
+# segment/semantic_edges reading the geometric edges and the filtered classes through them too.
+semap_add_kernel(NAME segment/semantic_edges_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/segment/semantic_edges.comp DEFINES TEXELS=1)
 
 # The one-pass splats and their resolve reading the surfels (and the packed words) through
 # uniform texel buffers (slam::SurfelMap picks them where the device's views span the map).

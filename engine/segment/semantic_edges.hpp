@@ -16,6 +16,7 @@
 #include "segment/segment_params.hpp"
 #include "base/image_size.hpp"
 
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -35,16 +36,23 @@ struct SemanticEdgeConfig {
 
 class SemanticEdges {
 public:
-  explicit SemanticEdges(gpu::Context& ctx);
+  // texel_reads: segment/semantic_edges reads its maps through texel views (its _texels variant)
+  // wherever a frame's map fits one on this device; false: always through storage buffers.
+  explicit SemanticEdges(gpu::Context& ctx, bool texel_reads = true);
   // classes: S̃^c (cells.pixels() uint); prob: S̃ (N × cells floats, channel-major); filtered:
   // scratch of cells.pixels() uint (the median, with kUnsureBit where unsure).
   void record(gpu::CommandStream& s, const gpu::Buffer& geometric, const gpu::Buffer& classes, const gpu::Buffer& prob,
               gpu::Buffer& filtered, gpu::Buffer& edges, ImageSize size, ImageSize cells, std::uint32_t classes_n,
               const SemanticEdgeConfig& config = {}) const;
 
+  // The variant record uses for a frame of this size.
+  bool reads_texels(ImageSize size) const;
+
 private:
+  gpu::Context& ctx_;
   gpu::TypedKernel<shader::SemanticEdgeParams> median_;
   gpu::TypedKernel<shader::SemanticEdgeParams> edges_;
+  std::optional<gpu::TypedKernel<shader::SemanticEdgeParams>> edges_texels_;
 };
 
 std::vector<std::uint32_t> class_median_cpu(std::span<const std::uint32_t> classes, ImageSize cells);

@@ -194,9 +194,12 @@ TEST_F(GpuTest, SemanticEdgesMatchReference) {
     gb.upload(geometric);
     cb.upload(classes);
     pb.upload(prob);
-    SemanticEdges k(ctx());
+    for (const bool texel_reads : {true, false})
     for (const bool semantic : {true, false})
       for (const float confidence : {0.0f, 0.5f}) {
+        SCOPED_TRACE(texel_reads ? "texel reads" : "storage reads");
+        const SemanticEdges k(ctx(), texel_reads);
+        EXPECT_EQ(k.reads_texels(size), texel_reads);  // lavapipe's views span these maps
         fb.poison();
         eb.poison();
         test::run_once(ctx(), [&](auto& s) {
