@@ -7,13 +7,10 @@ namespace semap::shader {
 namespace semap::segment {
 
 GeometricEdges::GeometricEdges(gpu::Context& ctx, bool texel_reads)
-    : ctx_(ctx), storage_(ctx, kernels::segment_geometric_edges, gpu::image_workgroup(ctx)) {
-  if (texel_reads) texels_.emplace(ctx, kernels::segment_geometric_edges_texels, gpu::image_workgroup(ctx));
-}
+    : kernels_(ctx, kernels::segment_geometric_edges_texels, kernels::segment_geometric_edges, gpu::image_workgroup(ctx),
+               texel_reads ? gpu::MapReads::automatic : gpu::MapReads::storage) {}
 
-bool GeometricEdges::reads_texels(ImageSize size) const {
-  return texels_ && gpu::texels_fit(ctx_, VK_FORMAT_R32G32B32A32_SFLOAT, size.pixels() * 16);
-}
+bool GeometricEdges::reads_texels(ImageSize size) const { return kernels_.reads_texels(size.pixels()); }
 
 void GeometricEdges::record(gpu::CommandStream& s, const gpu::Buffer& vertices, const gpu::Buffer& normals,
                             gpu::Buffer& edges, ImageSize size, const GeometricEdgeConfig& c) const {
@@ -32,7 +29,7 @@ void GeometricEdges::record(gpu::CommandStream& s, const gpu::Buffer& vertices, 
   const double px = double(size.pixels());
   s.annotate({.read_bytes = px * 32, .written_bytes = px * 4, .flops = px * 200, .flops_known = true});
   constexpr std::uint32_t kPixelsPerInvocation = 4;  // PX of segment/geometric_edges
-  const auto& kernel = reads_texels(size) ? *texels_ : storage_;
+  const auto& kernel = kernels_.kernel(reads_texels(size));
   constexpr VkFormat kRows = VK_FORMAT_R32G32B32A32_SFLOAT;
   s.dispatch(kernel,
              {gpu::reads_rows(vertices, kRows, 0, size.pixels() * 16), gpu::reads_rows(normals, kRows, 0, size.pixels() * 16),

@@ -3,10 +3,10 @@
 #pragma once
 
 #include "gpu/command_stream.hpp"
+#include "gpu/texel_variants.hpp"
 #include "segment/segment_params.hpp"
 #include "base/image_size.hpp"
 
-#include <optional>
 #include <span>
 #include <vector>
 
@@ -29,9 +29,7 @@ public:
   bool reads_texels(ImageSize size) const;
 
 private:
-  gpu::Context& ctx_;
-  gpu::TypedKernel<shader::GeometricEdgeParams> storage_;
-  std::optional<gpu::TypedKernel<shader::GeometricEdgeParams>> texels_;
+  gpu::TexelVariants<shader::GeometricEdgeParams> kernels_;
 };
 
 std::vector<std::uint32_t> geometric_edges_cpu(std::span<const glm::vec4> vertices, std::span<const glm::vec4> normals,

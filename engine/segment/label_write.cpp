@@ -1,5 +1,6 @@
 #include "segment/label_write.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -15,15 +16,11 @@ LabelWrite::LabelWrite(gpu::Context& ctx, std::uint32_t max_confidence, slam::De
                        bool texel_reads)
     : max_confidence_(max_confidence),
       visibility_(visibility),
-      ctx_(ctx),
-      write_(ctx, kernels::segment_label_write, gpu::linear_workgroup(ctx)),
+      write_(ctx, kernels::segment_label_write_texels, kernels::segment_label_write, gpu::linear_workgroup(ctx),
+             texel_reads ? gpu::MapReads::automatic : gpu::MapReads::storage),
       histogram_(ctx, kernels::segment_label_histogram, gpu::linear_workgroup(ctx)) {
-  if (texel_reads) write_texels_.emplace(ctx, kernels::segment_label_write_texels, gpu::linear_workgroup(ctx));
-  // Per surfel, for the dispatch profile: the write reads the surfel, the depth and frame label
-  // at its projection and rewrites its label word; the histogram reads the label word and adds
-  // to one counter.
-  for (auto* k : {&write_, write_texels_ ? &*write_texels_ : nullptr})
-    if (k) k->set_cost({.read_bytes = sizeof(shader::Surfel) + 8.0, .written_bytes = 16, .flops = 40, .flops_known = true});
+  // Per surfel, for the dispatch profile: the histogram reads the label word and adds to one
+  // counter (the write's cost is annotated per dispatch, record_write).
   histogram_.set_cost({.read_bytes = 16, .written_bytes = 4, .flops = 0, .flops_known = true});
 }
 
@@ -46,9 +43,14 @@ void LabelWrite::record_write(gpu::CommandStream& s, gpu::Buffer& surfels, std::
                                    .depth_tol_rel = visibility_.rel,
                                    .pad0 = 0u};
   constexpr VkFormat kRows = VK_FORMAT_R32G32B32A32_UINT, kWords = VK_FORMAT_R32_UINT;
-  const bool texels = write_texels_ && gpu::texels_fit(ctx_, kRows, surfels.bytes()) &&
-                      gpu::texels_fit(ctx_, kWords, size.pixels() * 4);
-  const auto& k = texels ? *write_texels_ : write_;
+  // The largest view: the surfel buffer as rows of 16 bytes, or the frame's words.
+  const auto& k = write_.kernel(write_.reads_texels(std::max(surfels.bytes() / 16, size.pixels())));
+  // Per surfel: its position and label row, the depth and frame label at its projection, and
+  // (where they change) its two label words.
+  s.annotate({.read_bytes = double(surfel_count) * (sizeof(shader::Surfel) + 8.0),
+              .written_bytes = double(surfel_count) * 16,
+              .flops = double(surfel_count) * 40,
+              .flops_known = true});
   s.dispatch(k,
              {gpu::reads_writes(surfels), gpu::reads_rows(depth, kWords, 0, size.pixels() * 4),
               gpu::reads_rows(frame_labels, kWords, 0, size.pixels() * 4), gpu::reads_rows(surfels, kRows)},

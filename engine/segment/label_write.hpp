@@ -5,13 +5,14 @@
 #pragma once
 
 #include "gpu/command_stream.hpp"
+#include "gpu/texel_variants.hpp"
 #include "segment/segment_params.hpp"
 #include "base/image_size.hpp"
 #include "slam/depth_tolerance.hpp"
 #include "slam/slam_params.hpp"
 
-#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace semap::segment {
@@ -28,6 +29,8 @@ public:
   void record_write(gpu::CommandStream& s, gpu::Buffer& surfels, std::uint32_t surfel_count, const gpu::Buffer& depth,
                     const gpu::Buffer& frame_labels, const glm::mat4& world_to_camera, glm::vec4 intrinsics,
                     ImageSize size, std::uint32_t label_capacity) const;
+  // The variant of the last record_write ("segment/label_write_texels" or "segment/label_write").
+  std::string last_write_kernel() const { return write_.last_kernel(); }
   // holders: label_capacity uints, overwritten; resolve: label_capacity uints, each label's root
   // (>= label_capacity: none). Surfels holding a merged-away label move to its root.
   void record_histogram(gpu::CommandStream& s, gpu::Buffer& surfels, std::uint32_t surfel_count,
@@ -36,9 +39,7 @@ public:
 private:
   std::uint32_t max_confidence_;
   slam::DepthTolerance visibility_;
-  gpu::Context& ctx_;
-  gpu::TypedKernel<shader::LabelWriteParams> write_;
-  std::optional<gpu::TypedKernel<shader::LabelWriteParams>> write_texels_;
+  gpu::TexelVariants<shader::LabelWriteParams> write_;
   gpu::TypedKernel<shader::LabelHistogramParams> histogram_;
 };
 

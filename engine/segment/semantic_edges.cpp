@@ -29,15 +29,12 @@ shader::SemanticEdgeParams params(ImageSize size, ImageSize cells, bool use_sema
 }  // namespace
 
 SemanticEdges::SemanticEdges(gpu::Context& ctx, bool texel_reads)
-    : ctx_(ctx),
-      median_(ctx, kernels::segment_class_median, gpu::image_workgroup(ctx)),
-      edges_(ctx, kernels::segment_semantic_edges, gpu::image_workgroup(ctx)) {
-  if (texel_reads) edges_texels_.emplace(ctx, kernels::segment_semantic_edges_texels, gpu::image_workgroup(ctx));
-}
+    : median_(ctx, kernels::segment_class_median, gpu::image_workgroup(ctx)),
+      edges_(ctx, kernels::segment_semantic_edges_texels, kernels::segment_semantic_edges, gpu::image_workgroup(ctx),
+             texel_reads ? gpu::MapReads::automatic : gpu::MapReads::storage) {}
 
-bool SemanticEdges::reads_texels(ImageSize size) const {
-  return edges_texels_ && gpu::texels_fit(ctx_, VK_FORMAT_R32_UINT, size.pixels() * 4);
-}
+// The geometric edges are the larger map (the class map has 1/64 of its pixels).
+bool SemanticEdges::reads_texels(ImageSize size) const { return edges_.reads_texels(size.pixels()); }
 
 void SemanticEdges::record(gpu::CommandStream& s, const gpu::Buffer& geometric, const gpu::Buffer& classes,
                            const gpu::Buffer& prob, gpu::Buffer& filtered, gpu::Buffer& edges, ImageSize size,
@@ -53,8 +50,7 @@ void SemanticEdges::record(gpu::CommandStream& s, const gpu::Buffer& geometric, 
   edges.check_range(0, size.pixels() * 4, "segment/semantic_edges output");
   s.dispatch(median_, {gpu::reads(classes), gpu::writes(filtered), gpu::reads(prob)}, p,
              median_.groups_for(cells.width, cells.height));
-  // The geometric edges are the larger map (the class map has 1/64 of its pixels).
-  const auto& k = reads_texels(size) ? *edges_texels_ : edges_;
+  const auto& k = edges_.kernel(reads_texels(size));
   constexpr VkFormat kWords = VK_FORMAT_R32_UINT;
   s.dispatch(k,
              {gpu::reads_rows(geometric, kWords, 0, size.pixels() * 4), gpu::reads_rows(filtered, kWords, 0, cells.pixels() * 4),

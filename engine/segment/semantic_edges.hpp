@@ -13,10 +13,10 @@
 #pragma once
 
 #include "gpu/command_stream.hpp"
+#include "gpu/texel_variants.hpp"
 #include "segment/segment_params.hpp"
 #include "base/image_size.hpp"
 
-#include <optional>
 #include <span>
 #include <vector>
 
@@ -49,10 +49,8 @@ public:
   bool reads_texels(ImageSize size) const;
 
 private:
-  gpu::Context& ctx_;
   gpu::TypedKernel<shader::SemanticEdgeParams> median_;
-  gpu::TypedKernel<shader::SemanticEdgeParams> edges_;
-  std::optional<gpu::TypedKernel<shader::SemanticEdgeParams>> edges_texels_;
+  gpu::TexelVariants<shader::SemanticEdgeParams> edges_;
 };
 
 std::vector<std::uint32_t> class_median_cpu(std::span<const std::uint32_t> classes, ImageSize cells);

@@ -9,11 +9,9 @@ namespace semap::shader {
 namespace semap::semantic {
 
 SemanticRender::SemanticRender(gpu::Context& ctx, bool texel_reads)
-    : ctx_(ctx),
-      label_map_(ctx, kernels::semantic_label_map, gpu::image_workgroup(ctx)),
-      class_map_(ctx, kernels::semantic_class_map, gpu::image_workgroup(ctx)) {
-  if (texel_reads) label_map_texels_.emplace(ctx, kernels::semantic_label_map_texels, gpu::image_workgroup(ctx));
-}
+    : label_map_(ctx, kernels::semantic_label_map_texels, kernels::semantic_label_map, gpu::image_workgroup(ctx),
+                 texel_reads ? gpu::MapReads::automatic : gpu::MapReads::storage),
+      class_map_(ctx, kernels::semantic_class_map, gpu::image_workgroup(ctx)) {}
 
 void SemanticRender::record_label_map(gpu::CommandStream& s, const gpu::Buffer& index, const gpu::Buffer& surfels,
                                       const gpu::Buffer& resolve, gpu::Buffer& label_map, ImageSize size,
@@ -30,9 +28,9 @@ void SemanticRender::record_label_map(gpu::CommandStream& s, const gpu::Buffer& 
   const double px = double(size.pixels());
   s.annotate({.read_bytes = px * 12, .written_bytes = px * 4, .flops = 0, .flops_known = true});
   constexpr VkFormat kRows = VK_FORMAT_R32G32B32A32_UINT, kWords = VK_FORMAT_R32_UINT;
-  const bool texels = label_map_texels_ && gpu::texels_fit(ctx_, kRows, surfels.bytes()) &&
-                      gpu::texels_fit(ctx_, kWords, std::max(size.pixels(), std::size_t{label_capacity}) * 4);
-  const auto& k = texels ? *label_map_texels_ : label_map_;
+  // The largest view: the surfel buffer as rows of 16 bytes, or the index or resolve words.
+  const auto& k = label_map_.kernel(
+      label_map_.reads_texels(std::max({surfels.bytes() / 16, size.pixels(), std::size_t{label_capacity}})));
   s.dispatch(k,
              {gpu::reads_rows(index, kWords, 0, size.pixels() * 4), gpu::reads_rows(surfels, kRows),
               gpu::reads_rows(resolve, kWords, 0, std::size_t{label_capacity} * 4), gpu::writes(label_map)},

@@ -4,12 +4,13 @@
 #pragma once
 
 #include "gpu/command_stream.hpp"
+#include "gpu/texel_variants.hpp"
 #include "semantic/fusion_params.hpp"
 #include "semantic/block_fusion.hpp"
 #include "base/image_size.hpp"
 #include "slam/slam_params.hpp"
 
-#include <optional>
+#include <string>
 #include <span>
 #include <vector>
 
@@ -25,13 +26,14 @@ public:
   void record_label_map(gpu::CommandStream& s, const gpu::Buffer& index, const gpu::Buffer& surfels,
                         const gpu::Buffer& resolve, gpu::Buffer& label_map, ImageSize size,
                         std::uint32_t label_capacity) const;
+  // The variant of the last record_label_map ("semantic/label_map_texels" or "semantic/label_map").
+  std::string last_label_map_kernel() const { return label_map_.last_kernel(); }
   void record_class_map(gpu::CommandStream& s, const gpu::Buffer& label_map, LabelProbabilities& table,
                         gpu::Buffer& classes, gpu::Buffer& class_prob, ImageSize size) const;
 
 private:
-  gpu::Context& ctx_;
-  gpu::TypedKernel<shader::LabelRenderParams> label_map_, class_map_;
-  std::optional<gpu::TypedKernel<shader::LabelRenderParams>> label_map_texels_;
+  gpu::TexelVariants<shader::LabelRenderParams> label_map_;
+  gpu::TypedKernel<shader::LabelRenderParams> class_map_;
 };
 
 std::vector<std::uint32_t> label_map_cpu(std::span<const std::uint32_t> index, std::span<const shader::Surfel> surfels,

@@ -17,7 +17,7 @@ shader::BilateralParams bilateral_params(const BilateralConfig& c, ImageSize siz
           .pad1 = 0u};
 }
 
-Bilateral::Bilateral(gpu::Context& ctx, BilateralConfig config, MapReads reads)
+Bilateral::Bilateral(gpu::Context& ctx, BilateralConfig config, gpu::MapReads reads)
     : kernels_(ctx, kernels::slam_bilateral_texels, kernels::slam_bilateral, gpu::image_workgroup(ctx), reads), config_(config) {}
 
 void Bilateral::record(gpu::CommandStream& s, const gpu::Buffer& depth_in, gpu::Buffer& depth_out,
@@ -28,7 +28,7 @@ void Bilateral::record(gpu::CommandStream& s, const gpu::Buffer& depth_in, gpu::
   const double px = double(size.pixels()), taps = double(2 * config_.radius + 1) * (2 * config_.radius + 1);
   s.annotate({.read_bytes = px * 4, .written_bytes = px * 4, .flops = px * taps * 12, .flops_known = true});
   constexpr std::uint32_t kPixelsPerInvocation = 4;  // PX of slam/bilateral
-  kernels_.dispatch_map(s, depth_in, MapElement::f32, size.pixels(), gpu::writes(depth_out),
+  kernels_.dispatch_map(s, depth_in, gpu::MapElement::f32, size.pixels(), gpu::writes(depth_out),
                         bilateral_params(config_, size),
                         (size.width + kPixelsPerInvocation - 1) / kPixelsPerInvocation, size.height);
 }

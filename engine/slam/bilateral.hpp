@@ -4,7 +4,7 @@
 #include "gpu/command_stream.hpp"
 #include "base/image_size.hpp"
 #include "slam/slam_params.hpp"
-#include "slam/texel_reads.hpp"
+#include "gpu/texel_variants.hpp"
 
 #include <span>
 #include <vector>
@@ -19,16 +19,16 @@ struct BilateralConfig {
 
 class Bilateral {
 public:
-  explicit Bilateral(gpu::Context& ctx, BilateralConfig config = {}, MapReads reads = MapReads::automatic);
+  explicit Bilateral(gpu::Context& ctx, BilateralConfig config = {}, gpu::MapReads reads = gpu::MapReads::automatic);
   void record(gpu::CommandStream& s, const gpu::Buffer& depth_in, gpu::Buffer& depth_out, ImageSize size) const;
   const BilateralConfig& config() const { return config_; }
 
   // The variant of the last dispatch: "slam/bilateral_texels" (its input through a texel buffer, where
-  // it fits the device's texel limit) or "slam/bilateral" (storage buffers; slam/texel_reads.hpp).
+  // it fits the device's texel limit) or "slam/bilateral" (storage buffers; gpu/texel_variants.hpp).
   std::string last_kernel() const { return kernels_.last_kernel(); }
 
 private:
-  TexelVariants<shader::BilateralParams> kernels_;
+  gpu::TexelVariants<shader::BilateralParams> kernels_;
   BilateralConfig config_;
 };
 

@@ -8,7 +8,7 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-DepthMetric::DepthMetric(gpu::Context& ctx, MapReads reads)
+DepthMetric::DepthMetric(gpu::Context& ctx, gpu::MapReads reads)
     : kernels_(ctx, kernels::slam_depth_metric_texels, kernels::slam_depth_metric, gpu::image_workgroup(ctx), reads) {}
 
 void DepthMetric::record_raw(gpu::CommandStream& s, const gpu::Buffer& depth_raw, gpu::Buffer& depth_m,
@@ -23,7 +23,7 @@ void DepthMetric::record_raw(gpu::CommandStream& s, const gpu::Buffer& depth_raw
                                     .pad0 = 0u};
   depth_raw.check_range(0, (size.pixels() + 1) / 2 * 4, "slam/depth_metric raw input");
   depth_m.check_range(0, size.pixels() * 4, "slam/depth_metric output");
-  kernels_.dispatch_map(s, depth_raw, MapElement::u32, (size.pixels() + 1) / 2, gpu::writes(depth_m), p, size.width,
+  kernels_.dispatch_map(s, depth_raw, gpu::MapElement::u32, (size.pixels() + 1) / 2, gpu::writes(depth_m), p, size.width,
                         size.height);
 }
 
@@ -39,7 +39,7 @@ void DepthMetric::record_float(gpu::CommandStream& s, const gpu::Buffer& depth_i
                                     .pad0 = 0u};
   depth_in.check_range(0, size.pixels() * 4, "slam/depth_metric input");
   depth_m.check_range(0, size.pixels() * 4, "slam/depth_metric output");
-  kernels_.dispatch_map(s, depth_in, MapElement::u32, size.pixels(), gpu::writes(depth_m), p, size.width,
+  kernels_.dispatch_map(s, depth_in, gpu::MapElement::u32, size.pixels(), gpu::writes(depth_m), p, size.width,
                         size.height);
 }
 

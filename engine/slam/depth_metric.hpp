@@ -5,7 +5,7 @@
 #include "gpu/command_stream.hpp"
 #include "base/image_size.hpp"
 #include "slam/preprocess_params.hpp"
-#include "slam/texel_reads.hpp"
+#include "gpu/texel_variants.hpp"
 
 #include <span>
 #include <vector>
@@ -24,7 +24,7 @@ struct RawDepthFormat {
 
 class DepthMetric {
 public:
-  explicit DepthMetric(gpu::Context& ctx, MapReads reads = MapReads::automatic);
+  explicit DepthMetric(gpu::Context& ctx, gpu::MapReads reads = gpu::MapReads::automatic);
   // depth_raw: packed uint16 (2 per 32-bit word, little-endian), size.pixels() values.
   void record_raw(gpu::CommandStream& s, const gpu::Buffer& depth_raw, gpu::Buffer& depth_m, ImageSize size,
                   RawDepthFormat format, DepthRange range) const;
@@ -33,11 +33,11 @@ public:
                     DepthRange range) const;
 
   // The variant of the last dispatch: "slam/depth_metric_texels" (its input through a texel buffer, where
-  // it fits the device's texel limit) or "slam/depth_metric" (storage buffers; slam/texel_reads.hpp).
+  // it fits the device's texel limit) or "slam/depth_metric" (storage buffers; gpu/texel_variants.hpp).
   std::string last_kernel() const { return kernels_.last_kernel(); }
 
 private:
-  TexelVariants<shader::DepthMetricParams> kernels_;
+  gpu::TexelVariants<shader::DepthMetricParams> kernels_;
 };
 
 std::vector<float> depth_metric_cpu(std::span<const std::uint16_t> raw, RawDepthFormat format, DepthRange range);

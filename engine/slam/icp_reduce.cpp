@@ -52,7 +52,7 @@ IcpSystem unpack_icp_system(std::span<const float> sums) { return unpack(sums); 
 IcpSystem unpack_icp_system(std::span<const double> sums) { return unpack(sums); }
 
 IcpReduce::IcpReduce(gpu::Context& ctx, float photometric_huber, float conf_full, float dist_ref_depth,
-                     std::uint32_t max_groups, MapReads reads)
+                     std::uint32_t max_groups, gpu::MapReads reads)
     : kernels_(ctx, kernels::slam_icp_reduce_texels, kernels::slam_icp_reduce, gpu::linear_workgroup(ctx), reads,
                gpu::SpecConstants()
                    .set(kernels::slam_icp_reduce_texels.PHOTO_HUBER, photometric_huber)
@@ -106,9 +106,9 @@ void IcpReduce::record(gpu::CommandStream& s, const IcpFrame& frame, const IcpMo
               .flops_known = true});
   // Each map bound as exactly its pixels (a texel view, or a storage range of the same bytes).
   const std::size_t fp = frame.size.pixels(), mp = model.size.pixels();
-  const auto vec4s = [&](const gpu::Buffer& b, std::size_t n) { return map_input(b, MapElement::vec4, n, texels); };
+  const auto vec4s = [&](const gpu::Buffer& b, std::size_t n) { return gpu::map_input(b, gpu::MapElement::vec4, n, texels); };
   s.dispatch(k,
-             {vec4s(frame.vertices, fp), vec4s(frame.normals, fp), map_input(frame.intensity, MapElement::f32, fp, texels),
+             {vec4s(frame.vertices, fp), vec4s(frame.normals, fp), gpu::map_input(frame.intensity, gpu::MapElement::f32, fp, texels),
               vec4s(model.vertices, mp), vec4s(model.normals, mp), vec4s(model.gradient, mp),
               gpu::reads_writes(partials_, 0, std::size_t{groups} * wg * kIcpRowFloats * 4),
               gpu::writes(out, out_offset_floats * 4, kIcpRowFloats * 4), gpu::reads_writes(groups_done_),

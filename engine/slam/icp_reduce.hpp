@@ -6,7 +6,7 @@
 #include "gpu/reduce.hpp"
 #include "base/image_size.hpp"
 #include "slam/slam_params.hpp"
-#include "slam/texel_reads.hpp"
+#include "gpu/texel_variants.hpp"
 
 #include <Eigen/Core>
 
@@ -53,10 +53,10 @@ public:
   // dist_ref_depth > 0: the association distance grows with (z / dist_ref_depth)² beyond it.
   // reads: the frame and model maps through texel buffers where they fit the device's texel
   // limit (slam/icp_reduce_texels), else through storage buffers (slam/icp_reduce); or storage
-  // buffers always (slam/texel_reads.hpp).
+  // buffers always (gpu/texel_variants.hpp).
   explicit IcpReduce(gpu::Context& ctx, float photometric_huber = 0.1f, float conf_full = 0.0f,
                      float dist_ref_depth = 0.0f, std::uint32_t max_groups = 64,
-                     MapReads reads = MapReads::automatic);
+                     gpu::MapReads reads = gpu::MapReads::automatic);
   // Records the reduction (one dispatch); the 31 sums land in out[out_offset_floats ...].
   void record(gpu::CommandStream& s, const IcpFrame& frame, const IcpModel& model, const shader::IcpParams& params,
               gpu::Buffer& out, std::size_t out_offset_floats = 0);
@@ -69,7 +69,7 @@ public:
   std::string last_kernel() const { return kernels_.last_kernel(); }
 
 private:
-  TexelVariants<shader::IcpParams> kernels_;
+  gpu::TexelVariants<shader::IcpParams> kernels_;
   gpu::Buffer partials_;
   gpu::Buffer groups_done_;  // the kernel's count of finished subgroups (0 between dispatches)
   std::uint32_t max_groups_;

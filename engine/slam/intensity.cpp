@@ -8,7 +8,7 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-Intensity::Intensity(gpu::Context& ctx, MapReads reads)
+Intensity::Intensity(gpu::Context& ctx, gpu::MapReads reads)
     : kernels_(ctx, kernels::slam_intensity_texels, kernels::slam_intensity, gpu::image_workgroup(ctx), reads) {}
 
 void Intensity::record(gpu::CommandStream& s, const gpu::Buffer& color, gpu::Buffer& intensity, ImageSize in,
@@ -25,7 +25,7 @@ void Intensity::record(gpu::CommandStream& s, const gpu::Buffer& color, gpu::Buf
                                   .pad0 = 0u,
                                   .pad1 = 0u,
                                   .pad2 = 0u};
-  kernels_.dispatch_map(s, color, MapElement::u32, in.pixels(), gpu::writes(intensity), p, out.width, out.height);
+  kernels_.dispatch_map(s, color, gpu::MapElement::u32, in.pixels(), gpu::writes(intensity), p, out.width, out.height);
 }
 
 std::vector<float> intensity_cpu(std::span<const std::uint32_t> color, ImageSize in, std::uint32_t stride) {

@@ -6,7 +6,7 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-IntensityGradient::IntensityGradient(gpu::Context& ctx, MapReads reads)
+IntensityGradient::IntensityGradient(gpu::Context& ctx, gpu::MapReads reads)
     : kernels_(ctx, kernels::slam_intensity_gradient_texels, kernels::slam_intensity_gradient, gpu::image_workgroup(ctx), reads) {}
 
 void IntensityGradient::record(gpu::CommandStream& s, const gpu::Buffer& intensity, gpu::Buffer& gradient,
@@ -21,7 +21,7 @@ void IntensityGradient::record(gpu::CommandStream& s, const gpu::Buffer& intensi
                                   .pad0 = 0u,
                                   .pad1 = 0u,
                                   .pad2 = 0u};
-  kernels_.dispatch_map(s, intensity, MapElement::f32, size.pixels(), gpu::writes(gradient), p, size.width,
+  kernels_.dispatch_map(s, intensity, gpu::MapElement::f32, size.pixels(), gpu::writes(gradient), p, size.width,
                         size.height);
 }
 

@@ -6,7 +6,7 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-NormalMap::NormalMap(gpu::Context& ctx, MapReads reads)
+NormalMap::NormalMap(gpu::Context& ctx, gpu::MapReads reads)
     : kernels_(ctx, kernels::slam_normal_map_texels, kernels::slam_normal_map, gpu::image_workgroup(ctx), reads) {}
 
 void NormalMap::record(gpu::CommandStream& s, const gpu::Buffer& vertices, gpu::Buffer& normals,
@@ -18,7 +18,7 @@ void NormalMap::record(gpu::CommandStream& s, const gpu::Buffer& vertices, gpu::
                               .height = size.height,
                               .pad0 = 0u,
                               .pad1 = 0u};
-  kernels_.dispatch_map(s, vertices, MapElement::vec4, size.pixels(), gpu::writes(normals), p, size.width,
+  kernels_.dispatch_map(s, vertices, gpu::MapElement::vec4, size.pixels(), gpu::writes(normals), p, size.width,
                         size.height);
 }
 

@@ -25,8 +25,8 @@ struct PreprocessConfig {
   float pyramid_max_diff_m = 0.03f;  // vertex pyramid: depth-edge test (slam/vertex_pyramid)
   std::uint32_t levels = 3;
   // The kernels read their input maps through texel buffers where they fit the device's texel
-  // limit, else through storage buffers; or always through storage (slam/texel_reads.hpp).
-  MapReads reads = MapReads::automatic;
+  // limit, else through storage buffers; or always through storage (gpu/texel_variants.hpp).
+  gpu::MapReads reads = gpu::MapReads::automatic;
 };
 
 struct FrameLevel {

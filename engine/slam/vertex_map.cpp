@@ -6,7 +6,7 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-VertexMap::VertexMap(gpu::Context& ctx, MapReads reads)
+VertexMap::VertexMap(gpu::Context& ctx, gpu::MapReads reads)
     : kernels_(ctx, kernels::slam_vertex_map_texels, kernels::slam_vertex_map, gpu::image_workgroup(ctx), reads) {}
 
 void VertexMap::record(gpu::CommandStream& s, const gpu::Buffer& depth_m, gpu::Buffer& vertices, ImageSize size,
@@ -18,7 +18,7 @@ void VertexMap::record(gpu::CommandStream& s, const gpu::Buffer& depth_m, gpu::B
                               .height = size.height,
                               .pad0 = 0u,
                               .pad1 = 0u};
-  kernels_.dispatch_map(s, depth_m, MapElement::f32, size.pixels(), gpu::writes(vertices), p, size.width,
+  kernels_.dispatch_map(s, depth_m, gpu::MapElement::f32, size.pixels(), gpu::writes(vertices), p, size.width,
                         size.height);
 }
 

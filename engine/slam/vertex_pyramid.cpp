@@ -6,7 +6,7 @@ namespace semap::shader {
 
 namespace semap::slam {
 
-VertexPyramid::VertexPyramid(gpu::Context& ctx, float max_diff_m, MapReads reads)
+VertexPyramid::VertexPyramid(gpu::Context& ctx, float max_diff_m, gpu::MapReads reads)
     : kernels_(ctx, kernels::slam_vertex_pyramid_texels, kernels::slam_vertex_pyramid, gpu::image_workgroup(ctx), reads), max_diff_(max_diff_m) {}
 
 void VertexPyramid::record(gpu::CommandStream& s, const gpu::Buffer& vertices_in, gpu::Buffer& vertices_out,
@@ -23,7 +23,7 @@ void VertexPyramid::record(gpu::CommandStream& s, const gpu::Buffer& vertices_in
                                 .pad0 = 0u,
                                 .pad1 = 0u,
                                 .pad2 = 0u};
-  kernels_.dispatch_map(s, vertices_in, MapElement::vec4, in.pixels(), gpu::writes(vertices_out), p, out.width,
+  kernels_.dispatch_map(s, vertices_in, gpu::MapElement::vec4, in.pixels(), gpu::writes(vertices_out), p, out.width,
                         out.height);
 }
 

@@ -5,7 +5,7 @@
 #include "gpu/command_stream.hpp"
 #include "base/image_size.hpp"
 #include "slam/preprocess_params.hpp"
-#include "slam/texel_reads.hpp"
+#include "gpu/texel_variants.hpp"
 
 #include <span>
 #include <vector>
@@ -16,16 +16,16 @@ class VertexPyramid {
 public:
   // max_diff_m: block points farther in depth than this (scaled by the depth beyond 1 m) from
   // the block's median depth are left out.
-  explicit VertexPyramid(gpu::Context& ctx, float max_diff_m = 0.03f, MapReads reads = MapReads::automatic);
+  explicit VertexPyramid(gpu::Context& ctx, float max_diff_m = 0.03f, gpu::MapReads reads = gpu::MapReads::automatic);
   // Output size is in.half() (floor for odd sizes).
   void record(gpu::CommandStream& s, const gpu::Buffer& vertices_in, gpu::Buffer& vertices_out, ImageSize in) const;
 
   // The variant of the last dispatch: "slam/vertex_pyramid_texels" (its input through a texel buffer, where
-  // it fits the device's texel limit) or "slam/vertex_pyramid" (storage buffers; slam/texel_reads.hpp).
+  // it fits the device's texel limit) or "slam/vertex_pyramid" (storage buffers; gpu/texel_variants.hpp).
   std::string last_kernel() const { return kernels_.last_kernel(); }
 
 private:
-  TexelVariants<shader::PyramidParams> kernels_;
+  gpu::TexelVariants<shader::PyramidParams> kernels_;
   float max_diff_;
 };
 

@@ -68,6 +68,8 @@ TEST_P(LabelWriteTest, LabelWriteAndHistogramMatchReference) {
     k_write.record_write(s, sb, count, db, fl, identity, k, size, capacity);
     k_write.record_histogram(s, sb, count, rb, holders, capacity);
     s.submit();
+    // lavapipe's texel views span these buffers, so the variant asked for is the one dispatched.
+    EXPECT_EQ(k_write.last_write_kernel(), GetParam() ? "segment/label_write_texels" : "segment/label_write");
     s.wait();
     label_write_cpu(surfels, depth, labels, identity, k, size, capacity, 5);
     const auto expected_holders = label_histogram_cpu(surfels, resolve, capacity);

@@ -62,6 +62,8 @@ TEST_F(GpuTest, LabelAndClassMapsMatchReference) {
     render.record_class_map(s, lb, table, cb, pb, size);
     s.submit();
     s.wait();
+    // lavapipe's texel views span these buffers, so the variant asked for is the one dispatched.
+    EXPECT_EQ(render.last_label_map_kernel(), texels ? "semantic/label_map_texels" : "semantic/label_map");
     EXPECT_TRUE(test::all_equal<std::uint32_t>(lb.download(), L));
     EXPECT_TRUE(test::all_equal<std::uint32_t>(cb.download(), cls));
     EXPECT_TRUE(test::all_close(pb.download(), prob, 0.0f));

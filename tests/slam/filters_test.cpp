@@ -19,11 +19,11 @@ using gpu::TypedBuffer;
 using test::GpuTest;
 
 constexpr ImageSize kOdd{127, 61};
-constexpr MapReads kBothReads[] = {MapReads::automatic, MapReads::storage};
+constexpr gpu::MapReads kBothReads[] = {gpu::MapReads::automatic, gpu::MapReads::storage};
 
 // The variant a kernel must have dispatched: its input through a texel buffer unless forced to storage.
-std::string variant(const std::string& kernel, MapReads reads) {
-  return reads == MapReads::storage ? kernel : kernel + "_texels";
+std::string variant(const std::string& kernel, gpu::MapReads reads) {
+  return reads == gpu::MapReads::storage ? kernel : kernel + "_texels";
 }
 
 std::vector<float> noisy_steps(ImageSize size, std::uint32_t seed) {
@@ -50,7 +50,7 @@ std::vector<std::uint32_t> random_rgba(std::size_t n, std::uint32_t seed) {
 TEST_F(GpuTest, BilateralMatchesReferenceAndKeepsEdges) {
   // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
   // storage-buffer reads (forced), each against the reference.
-  for (const MapReads reads : kBothReads) {
+  for (const gpu::MapReads reads : kBothReads) {
     SCOPED_TRACE(variant("slam/bilateral", reads));
     const auto d = noisy_steps(kOdd, 5);
     TypedBuffer<float> in(ctx(), d.size(), "in"), out(ctx(), d.size(), "out");
@@ -85,7 +85,7 @@ TEST_F(GpuTest, BilateralMatchesReferenceAndKeepsEdges) {
 TEST_F(GpuTest, BilateralMatchesReferenceAtEveryRadiusAndOnARealFrame) {
   // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
   // storage-buffer reads (forced), each against the reference.
-  for (const MapReads reads : kBothReads) {
+  for (const gpu::MapReads reads : kBothReads) {
     SCOPED_TRACE(variant("slam/bilateral", reads));
     std::vector<std::pair<std::vector<float>, ImageSize>> images{{noisy_steps(kOdd, 7), kOdd}};
     if (test::have_data("tum-pairs/pair1")) {
@@ -116,7 +116,7 @@ TEST_F(GpuTest, BilateralMatchesReferenceAtEveryRadiusAndOnARealFrame) {
 TEST_F(GpuTest, IntensityMatchesReferenceAndOpenCv) {
   // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
   // storage-buffer reads (forced), each against the reference.
-  for (const MapReads reads : kBothReads) {
+  for (const gpu::MapReads reads : kBothReads) {
     SCOPED_TRACE(variant("slam/intensity", reads));
     const auto c = random_rgba(kOdd.pixels(), 9);
     TypedBuffer<std::uint32_t> color(ctx(), c.size(), "colour");
@@ -142,7 +142,7 @@ TEST_F(GpuTest, IntensityMatchesReferenceAndOpenCv) {
 TEST_F(GpuTest, IntensityGradientMatchesReferenceAndSobel) {
   // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
   // storage-buffer reads (forced), each against the reference.
-  for (const MapReads reads : kBothReads) {
+  for (const gpu::MapReads reads : kBothReads) {
     SCOPED_TRACE(variant("slam/intensity_gradient", reads));
     auto in = test::random_floats(kOdd.pixels(), 0.0f, 1.0f, 4);
     in[5 * kOdd.width + 7] = -1.0f;  // a hole, as in rendered maps

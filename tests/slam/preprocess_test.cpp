@@ -21,11 +21,11 @@ using gpu::TypedBuffer;
 using test::GpuTest;
 
 constexpr ImageSize kOdd{127, 61};
-constexpr MapReads kBothReads[] = {MapReads::automatic, MapReads::storage};
+constexpr gpu::MapReads kBothReads[] = {gpu::MapReads::automatic, gpu::MapReads::storage};
 
 // The variant a kernel must have dispatched: its input through a texel buffer unless forced to storage.
-std::string variant(const std::string& kernel, MapReads reads) {
-  return reads == MapReads::storage ? kernel : kernel + "_texels";
+std::string variant(const std::string& kernel, gpu::MapReads reads) {
+  return reads == gpu::MapReads::storage ? kernel : kernel + "_texels";
 }
 const glm::vec4 kIntrinsics{262.5f, 262.5f, 63.2f, 30.1f};
 
@@ -48,7 +48,7 @@ std::vector<float> random_depth(ImageSize size, std::uint32_t seed) {
 TEST_F(GpuTest, DepthMetricFromRawMatchesReference) {
   // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
   // storage-buffer reads (forced), each against the reference.
-  for (const MapReads reads : kBothReads) {
+  for (const gpu::MapReads reads : kBothReads) {
     SCOPED_TRACE(variant("slam/depth_metric", reads));
     std::mt19937 rng(7);
     std::vector<std::uint16_t> raw(kOdd.pixels());
@@ -76,7 +76,7 @@ TEST_F(GpuTest, DepthMetricFromRawMatchesReference) {
 TEST_F(GpuTest, DepthMetricFromFloatMapsNanInfAndRangeToInvalid) {
   // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
   // storage-buffer reads (forced), each against the reference.
-  for (const MapReads reads : kBothReads) {
+  for (const gpu::MapReads reads : kBothReads) {
     SCOPED_TRACE(variant("slam/depth_metric", reads));
     auto d = test::random_floats(kOdd.pixels(), -1.0f, 12.0f, 3);
     d[0] = std::numeric_limits<float>::quiet_NaN();
@@ -100,8 +100,8 @@ TEST_F(GpuTest, DepthMetricFromFloatMapsNanInfAndRangeToInvalid) {
 TEST_F(GpuTest, VertexAndNormalMapsMatchReference) {
   // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
   // storage-buffer reads (forced), each against the reference.
-  for (const MapReads reads : kBothReads) {
-    SCOPED_TRACE(reads == MapReads::storage ? "storage reads" : "texel reads");
+  for (const gpu::MapReads reads : kBothReads) {
+    SCOPED_TRACE(reads == gpu::MapReads::storage ? "storage reads" : "texel reads");
     const auto d = random_depth(kOdd, 11);
     TypedBuffer<float> depth(ctx(), d.size(), "depth");
     TypedBuffer<glm::vec4> vertices(ctx(), d.size(), "vertices"), normals(ctx(), d.size(), "normals");
@@ -158,7 +158,7 @@ TEST_F(GpuTest, PlaneGivesItsAnalyticNormal) {
 TEST_F(GpuTest, VertexPyramidMatchesReferenceOnOddSizes) {
   // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
   // storage-buffer reads (forced), each against the reference.
-  for (const MapReads reads : kBothReads) {
+  for (const gpu::MapReads reads : kBothReads) {
     SCOPED_TRACE(variant("slam/vertex_pyramid", reads));
     for (const ImageSize in : {kOdd, ImageSize{320, 240}, ImageSize{3, 5}}) {
       const auto v = vertex_map_cpu(random_depth(in, in.width), in, kIntrinsics);
@@ -232,8 +232,8 @@ TEST(VertexPyramidRule, CoarsePointsLieOnASteepPlane) {
 TEST_F(GpuTest, RealTumFrameMatchesReference) {
   // Both variants: texel-buffer reads (chosen: the maps fit the device's texel limit) and
   // storage-buffer reads (forced), each against the reference.
-  for (const MapReads reads : kBothReads) {
-    SCOPED_TRACE(reads == MapReads::storage ? "storage reads" : "texel reads");
+  for (const gpu::MapReads reads : kBothReads) {
+    SCOPED_TRACE(reads == gpu::MapReads::storage ? "storage reads" : "texel reads");
     SEMAP_NEEDS_DATA("tum-pairs/pair1/dep_prev.png");
     const auto file = test::data_dir() / "tum-pairs" / "pair1" / "dep_prev.png";
     const cv::Mat raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);

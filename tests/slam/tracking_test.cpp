@@ -93,11 +93,11 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
                                          {0.0f, 0.0f, 0.2f, glm::vec4(5.0f, 0.02f, 3.0f, 0.0f)}}};
   // Each case through both variants: texel-buffer reads (chosen here: every map fits the
   // device's texel limit) and storage-buffer reads (forced), each against the same reference.
-  for (const MapReads reads : {MapReads::automatic, MapReads::storage}) {
+  for (const gpu::MapReads reads : {gpu::MapReads::automatic, gpu::MapReads::storage}) {
   for (std::size_t v = 0; v < variants.size(); ++v) {
     const auto [conf_full, dist_ref_depth, max_dist, robust] = variants[v];
     IcpReduce reduce(ctx(), 0.1f, conf_full, dist_ref_depth, 64, reads);
-    const std::string variant = reads == MapReads::storage ? "slam/icp_reduce" : "slam/icp_reduce_texels";
+    const std::string variant = reads == gpu::MapReads::storage ? "slam/icp_reduce" : "slam/icp_reduce_texels";
     for (std::uint32_t level = 0; level < 2; ++level) {
       const FrameLevel& fl = pre.level(level);
       shader::IcpParams p{.frame_to_model = to_glm(test::synthetic_pose(0.02, 0, 0.01, 1, 0)),
@@ -742,7 +742,7 @@ TEST_F(GpuTest, IcpReduceMatchesReferenceOnRealFrames) {
   const FrameLevel& fl = pre.level(0);
   const shader::IcpParams p = real_pair_params(rel, k, fl.size, size);
   // Both variants (640×480 fits lavapipe's texel limit, 2^27; Vulkan guarantees only 65,536).
-  for (const MapReads reads : {MapReads::automatic, MapReads::storage}) {
+  for (const gpu::MapReads reads : {gpu::MapReads::automatic, gpu::MapReads::storage}) {
     IcpReduce reduce(ctx(), 0.1f, 0.0f, 0.0f, 64, reads);
     sums.poison();
     gpu::CommandStream s(ctx());
@@ -752,7 +752,7 @@ TEST_F(GpuTest, IcpReduceMatchesReferenceOnRealFrames) {
                   {model.vertices, model.normals, model.gradient, model.colors, size}, p, sums);
     s.submit();
     s.wait();
-    EXPECT_EQ(reduce.last_kernel(), reads == MapReads::storage ? "slam/icp_reduce" : "slam/icp_reduce_texels");
+    EXPECT_EQ(reduce.last_kernel(), reads == gpu::MapReads::storage ? "slam/icp_reduce" : "slam/icp_reduce_texels");
     const auto fv = fl.vertices.download(), fn = fl.normals.download();
     const auto fi = fl.intensity.download();
     const auto expected = icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, {}, size}, p, 0.1f);
@@ -771,7 +771,7 @@ TEST_F(GpuTest, IcpReduceMatchesReferenceOnRealFrames) {
 TEST_F(GpuTest, IcpReduceChoosesStorageReadsPastTheTexelLimit) {
   const std::uint32_t limit = ctx().limits().maxTexelBufferElements;
   ASSERT_GE(limit, 65536u);
-  IcpReduce automatic(ctx()), storage(ctx(), 0.1f, 0.0f, 0.0f, 64, MapReads::storage);
+  IcpReduce automatic(ctx()), storage(ctx(), 0.1f, 0.0f, 0.0f, 64, gpu::MapReads::storage);
   const ImageSize fits{limit, 1}, past{limit, 2}, small{320, 240};
   EXPECT_TRUE(automatic.reads_texels(fits, fits));
   EXPECT_TRUE(automatic.reads_texels(small, small));
@@ -801,7 +801,7 @@ TEST_F(GpuTest, TexelAndStorageReadsAgreeBitForBit) {
     std::vector<float> intensity, sums;
   };
   std::vector<Run> runs;
-  for (const MapReads reads : {MapReads::automatic, MapReads::storage}) {
+  for (const gpu::MapReads reads : {gpu::MapReads::automatic, gpu::MapReads::storage}) {
     PreprocessConfig pc;
     pc.reads = reads;
     Preprocess pre(ctx(), size, k, pc);

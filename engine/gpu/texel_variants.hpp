@@ -18,7 +18,7 @@
 #include <string>
 #include <utility>
 
-namespace semap::slam {
+namespace semap::gpu {
 
 enum class MapReads {
   automatic,  // texel buffers where every input view fits the device's texel limit, else storage
@@ -30,12 +30,12 @@ enum class MapElement { vec4, f32, u32 };
 
 // One map bound from its buffer's start: `count` elements as a texel view, or the same bytes as
 // a storage binding.
-inline gpu::BufferUse map_input(const gpu::Buffer& b, MapElement e, std::size_t count, bool texels) {
+inline BufferUse map_input(const Buffer& b, MapElement e, std::size_t count, bool texels) {
   const std::size_t bytes = count * (e == MapElement::vec4 ? 16 : 4);
   const VkFormat format = e == MapElement::vec4 ? VK_FORMAT_R32G32B32A32_SFLOAT
                           : e == MapElement::f32 ? VK_FORMAT_R32_SFLOAT
                                                  : VK_FORMAT_R32_UINT;
-  return texels ? gpu::reads_texels(b, format, 0, bytes) : gpu::reads(b, 0, bytes);
+  return texels ? reads_texels(b, format, 0, bytes) : reads(b, 0, bytes);
 }
 
 template <typename Push>
@@ -43,8 +43,8 @@ class TexelVariants {
 public:
   // texels / storage: the two builds of one source; each made on its first dispatch (a pipeline
   // each), with its own specialization constants (a constant names the kernel it belongs to).
-  TexelVariants(gpu::Context& ctx, gpu::KernelId texels, gpu::KernelId storage, gpu::Workgroup workgroup,
-                MapReads reads, gpu::SpecConstants texel_constants = {}, gpu::SpecConstants storage_constants = {})
+  TexelVariants(Context& ctx, KernelId texels, KernelId storage, Workgroup workgroup,
+                MapReads reads, SpecConstants texel_constants = {}, SpecConstants storage_constants = {})
       : ctx_(&ctx),
         ids_{storage, texels},
         constants_{std::move(storage_constants), std::move(texel_constants)},
@@ -56,7 +56,7 @@ public:
     return reads_ == MapReads::automatic && count <= ctx_->limits().maxTexelBufferElements;
   }
   // The variant for that choice.
-  gpu::TypedKernel<Push>& kernel(bool texels) const {
+  TypedKernel<Push>& kernel(bool texels) const {
     auto& k = kernels_[texels ? 1 : 0];
     if (!k) k.emplace(*ctx_, ids_[texels ? 1 : 0], workgroup_, constants_[texels ? 1 : 0]);
     last_ = texels ? 1 : 0;
@@ -64,24 +64,24 @@ public:
   }
   // A kernel of one input map (binding 0, `count` elements) and one output (binding 1) over an
   // nx × ny grid of invocations: the variant that fits.
-  void dispatch_map(gpu::CommandStream& s, const gpu::Buffer& input, MapElement element, std::size_t count,
-                    gpu::BufferUse output, const Push& push, std::uint32_t nx, std::uint32_t ny) const {
+  void dispatch_map(CommandStream& s, const Buffer& input, MapElement element, std::size_t count,
+                    BufferUse output, const Push& push, std::uint32_t nx, std::uint32_t ny) const {
     const bool texels = reads_texels(count);
-    const gpu::TypedKernel<Push>& k = kernel(texels);
+    const TypedKernel<Push>& k = kernel(texels);
     s.dispatch(k, {map_input(input, element, count, texels), output}, push, k.groups_for(nx, ny));
   }
-  const gpu::Workgroup& workgroup() const { return workgroup_; }
+  const Workgroup& workgroup() const { return workgroup_; }
   // The variant of the last kernel() call ("" before any).
   std::string last_kernel() const { return last_ < 0 ? std::string() : std::string(ids_[last_].name); }
 
 private:
-  gpu::Context* ctx_;
-  gpu::KernelId ids_[2];
-  gpu::SpecConstants constants_[2];
-  gpu::Workgroup workgroup_;
+  Context* ctx_;
+  KernelId ids_[2];
+  SpecConstants constants_[2];
+  Workgroup workgroup_;
   MapReads reads_;
-  mutable std::optional<gpu::TypedKernel<Push>> kernels_[2];
+  mutable std::optional<TypedKernel<Push>> kernels_[2];
   mutable int last_ = -1;
 };
 
-}  // namespace semap::slam
+}  // namespace semap::gpu
