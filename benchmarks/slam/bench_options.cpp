@@ -123,6 +123,14 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
                                     "end a level's iterations when the step |xi| falls below this", 0.0, 1.0);
   c.tracker.min_normal_cos = float(args.real("normal-cos", c.tracker.min_normal_cos,
                                              "least normal agreement (cosine) of an ICP association", -1.0, 1.0));
+  c.tracker.rolling_shutter_readout_s =
+      1e-3f * float(args.real("rolling-shutter-ms", 1e3 * c.tracker.rolling_shutter_readout_s,
+                              "correct each frame row for the sensor's rolling-shutter readout of this many ms (0: global shutter; negative: bottom row first)",
+                              -1000.0, 1000.0));
+  c.deskew_fused_frame = args.flag("rolling-shutter-deskew", "with --rolling-shutter-ms: fuse the frame's points moved to its pose's time");
+  c.tracker.rolling_shutter_reference = float(args.real("rolling-shutter-reference", c.tracker.rolling_shutter_reference,
+                                                        "where in the readout the frame's time lies (0 first row, 0.5 middle, 1 last)",
+                                                        0.0, 1.0));
   c.time_scaled_velocity = !args.flag("no-time-scaled-velocity", "extrapolate the last motion as it was, not to the frame interval");
   c.recover = !args.flag("no-recover", "count a failed frame as failed without a second attempt");
   return c;
@@ -132,6 +140,12 @@ SlamBenchOptions read_slam_bench_options(cli::Args& args) {
   SlamBenchOptions o;
   o.sequence = read_sequence_options(args);
   o.sequence.noise = !args.flag("no-noise", "the synthetic handheld sequence without its depth noise and dropouts");
+  o.sequence.synthetic_speed = args.real("synthetic-speed", o.sequence.synthetic_speed,
+                                         "the synthetic handheld sequence's motion this many times faster", 0.01, 100.0);
+  o.sequence.synthetic_readout_s =
+      1e-3 * args.real("synthetic-rolling-shutter-ms", 1e3 * o.sequence.synthetic_readout_s,
+                       "render the synthetic handheld sequence with a rolling shutter of this readout (each row at its own pose; the frame's time at the middle row)",
+                       0.0, 1000.0);
   o.slam = read_slam_config(args);
   o.frames = std::size_t(args.integer("frames", 0, "frames of each sequence (0: 300 synthetic, 600 of 7scenes-a)", 0, kMany));
   if (const auto json = args.optional_text("json", "write the figures to this file instead of stdout")) o.json = *json;

@@ -77,8 +77,9 @@ private:
 
 class SyntheticHandheld final : public Sequence {
 public:
-  SyntheticHandheld(std::size_t frames, std::uint32_t seed, bool noise, std::optional<bool> registered)
-      : frames_(frames), seed_(seed), noise_(noise) {
+  SyntheticHandheld(std::size_t frames, std::uint32_t seed, bool noise, std::optional<bool> registered,
+                    double speed = 1.0, double readout_s = 0.0)
+      : frames_(frames), seed_(seed), noise_(noise), speed_(speed), readout_s_(readout_s) {
     name = "synthetic-handheld";
     depth_registered = registered.value_or(true);  // one camera renders both
     intrinsics = glm::vec4(262.5f, 262.5f, 159.5f, 119.5f);
@@ -96,8 +97,12 @@ public:
   BenchFrame frame(std::size_t i) const override {
     BenchFrame f;
     f.timestamp = i / 30.0;
-    f.gt = pose(f.timestamp);
-    auto s = test::render_synthetic(image_size.width, image_size.height, intrinsics, *f.gt);
+    f.gt = pose(speed_ * f.timestamp);
+    // A rolling shutter: row y seen at the frame's time + ((y + 0.5) / height - 0.5) · readout.
+    auto s = readout_s_ > 0.0
+                 ? test::render_synthetic_rows(image_size.width, image_size.height, intrinsics,
+                                               [&](double row) { return pose(speed_ * (f.timestamp + (row - 0.5) * readout_s_)); })
+                 : test::render_synthetic(image_size.width, image_size.height, intrinsics, *f.gt);
     std::mt19937 rng(seed_ * 7919u + static_cast<std::uint32_t>(i));
     std::normal_distribution<float> n01(0.0f, 1.0f);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
@@ -118,6 +123,7 @@ private:
   std::size_t frames_;
   std::uint32_t seed_;
   bool noise_;
+  double speed_, readout_s_;
 };
 
 // A project room (engine/io synth: furniture, materials, the Kinect-like noise model with 2x2
@@ -161,7 +167,8 @@ std::unique_ptr<Sequence> open_tum_layout(const std::filesystem::path& dir, std:
 }
 
 std::unique_ptr<Sequence> synthetic_handheld(std::size_t frames, const SequenceOptions& options, std::uint32_t seed) {
-  return std::make_unique<SyntheticHandheld>(frames, seed, options.noise, options.depth_registered);
+  return std::make_unique<SyntheticHandheld>(frames, seed, options.noise, options.depth_registered,
+                                             options.synthetic_speed, options.synthetic_readout_s);
 }
 
 }  // namespace semap::bench

@@ -36,6 +36,8 @@ struct SequenceOptions {
   double focal_scale = 1.0;  // TUM layout: multiplies the focal lengths
   double depth_scale = 1.0;  // TUM layout: multiplies the depths
   bool noise = true;         // synthetic handheld: the depth noise and dropouts below
+  double synthetic_speed = 1.0;      // synthetic handheld: the motion this many times faster
+  double synthetic_readout_s = 0.0;  // synthetic handheld: a rolling shutter of this readout (0: global)
   std::optional<bool> depth_registered;  // overrides what a sequence says (Sequence::depth_registered)
 };
 

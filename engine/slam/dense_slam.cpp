@@ -5,8 +5,22 @@
 #include <string>
 #include <vector>
 
+namespace semap::shader {
+#include "common/tracking.glsl"
+}
+
 namespace semap::slam {
 namespace {
+
+// Level-0 points and normals moved to the pose's time (common/tracking.glsl rolling_shutter_point).
+void deskew(std::vector<glm::vec4>& v, std::vector<glm::vec4>& n, ImageSize size, const shader::IcpMotion& m) {
+  const glm::vec3 w(m.omega), vel(m.velocity);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const float d = shader::rolling_shutter_offset(std::uint32_t(i / size.width), size.height, m.omega.w);
+    if (v[i].w != 0.0f) v[i] = glm::vec4(shader::rolling_shutter_point(glm::vec3(v[i]), d, w, vel), v[i].w);
+    if (n[i].w != 0.0f) n[i] = glm::vec4(shader::rolling_shutter_normal(glm::vec3(n[i]), d, w), n[i].w);
+  }
+}
 
 // The motion m continued for s times its duration (rotation angle and translation scaled).
 Eigen::Isometry3d scaled_motion(const Eigen::Isometry3d& m, double s) {
@@ -28,6 +42,9 @@ TrackerConfig recovery_tracker() {
 }
 
 SlamConfig effective_config(SlamConfig config) {
+  // The rolling shutter is the sensor's, so the recovery tracker corrects it too.
+  config.recovery.rolling_shutter_readout_s = config.tracker.rolling_shutter_readout_s;
+  config.recovery.rolling_shutter_reference = config.tracker.rolling_shutter_reference;
   if (!config.depth_registered) config.tracker.rgb_weight = config.recovery.rgb_weight = 0.0f;
   // The degeneracy-aware solve holds a direction that neither term constrains; with geometry
   // alone a weak direction is not known to be free (TrackerConfig::degenerate_info).
@@ -55,6 +72,10 @@ DenseSlam::DenseSlam(gpu::Context& ctx, ImageSize size, glm::vec4 intrinsics, Sl
                                 std::to_string(config.map.far_m) + "] m must contain the valid depth range [" +
                                 std::to_string(range.min_m) + ", " + std::to_string(range.max_m) + "] m");
   if (config.label_view_footprint_px >= 0.0f) label_target_.emplace(ctx, size, intrinsics);
+  if (config_.deskew_fused_frame && config_.tracker.rolling_shutter_readout_s != 0.0f) {
+    deskewed_vertices_.emplace(ctx, size.pixels(), "deskewed vertices");
+    deskewed_normals_.emplace(ctx, size.pixels(), "deskewed normals");
+  }
 }
 
 void DenseSlam::submit_and_collect() {
@@ -96,11 +117,21 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
   stream_.begin_stage("preprocess");
   preprocess_.record(stream_);
   stream_.end_stage();
+  double dt = 0;
   if (frame_ == 0) {
     r.pose = known_pose.value_or(initial_);
     r.tracked = true;
   } else {
     const Eigen::Isometry3d guess = last_good_ * (motion_guess_ ? *motion_guess_ : predicted_motion(timestamp));
+    // The rolling-shutter correction's velocity: from the last good pose to the estimate, over
+    // the stamps' interval (unstamped frames: SlamConfig::frame_interval_s).
+    dt = timestamp && last_good_time_ ? *timestamp - *last_good_time_ : config_.frame_interval_s;
+    // The second frame is tracked against the first as recorded (its skew unknown: no velocity
+    // yet), so without the correction; from the third on, against frames fused at their pose's
+    // time where SlamConfig::deskew_fused_frame.
+    const double tracking_dt = frame_ == 1 && config_.deskew_fused_frame ? 0.0 : dt;
+    tracker_.set_motion_reference(last_good_, tracking_dt);
+    recovery_tracker_.set_motion_reference(last_good_, tracking_dt);
     r.tracking = track_frame(tracker_, stream_, preprocess_, model_, model_pose_, guess, valid, &frame_times_);
     if (!r.tracking.ok && config_.recover) {
       r.tracking = recover(r.tracking, guess, valid);
@@ -144,7 +175,18 @@ FrameResult DenseSlam::process(std::span<const float> depth_m, std::span<const s
     if (config_.map.cleanup_interval > 0 && frame_ > 0 && frame_ % config_.map.cleanup_interval == 0)
       map_.record_cleanup(stream_, frame_);
     const auto& l0 = preprocess_.level(0);
-    map_.record_fuse(stream_, l0.vertices, l0.normals, preprocess_.color(), c2w, frame_);
+    if (deskewed_vertices_ && frame_ > 0) {
+      // The maps were computed in the tracking submissions, which have completed.
+      auto v = l0.vertices.download(), n = l0.normals.download();
+      deskew(v, n, l0.size,
+             rolling_shutter_motion(last_good_, r.pose, dt, config_.tracker.rolling_shutter_readout_s,
+                                    config_.tracker.rolling_shutter_reference));
+      deskewed_vertices_->upload(v);
+      deskewed_normals_->upload(n);
+      map_.record_fuse(stream_, *deskewed_vertices_, *deskewed_normals_, preprocess_.color(), c2w, frame_);
+    } else {
+      map_.record_fuse(stream_, l0.vertices, l0.normals, preprocess_.color(), c2w, frame_);
+    }
     stream_.end_stage();
     stream_.begin_stage("rendering");
     const float min_conf = frame_ < config_.bootstrap_frames ? 0.0f : config_.track_min_conf;

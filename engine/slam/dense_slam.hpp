@@ -44,6 +44,14 @@ struct SlamConfig {
   // With frame timestamps, the constant-velocity guess is the last motion scaled to this frame's
   // interval (TUM's frames are 32–40 ms apart, with drops); without, the last motion as it was.
   bool time_scaled_velocity = true;
+  // The interval between unstamped frames (the rolling-shutter correction's velocity,
+  // TrackerConfig::rolling_shutter_readout_s).
+  double frame_interval_s = 1.0 / 30.0;
+  // With a rolling-shutter readout (TrackerConfig::rolling_shutter_readout_s), the frame's points
+  // and normals given to fusion are moved to its pose's time first, with the tracked velocity
+  // (the same first-order correction as tracking's; on the host, a probe: the surfel fusion
+  // kernels are unchanged). Off: the map is fused from the frames as recorded.
+  bool deskew_fused_frame = false;
   // A frame whose tracking fails is tried again before it counts as a failure: from the last good
   // pose without the velocity guess, then from the guess, with `recovery` (more iterations, a
   // rotation phase and a wider association at the coarse levels). A frame recovered so is
@@ -155,6 +163,8 @@ private:
   SurfelMap map_;
   RenderTarget model_;
   std::optional<RenderTarget> label_target_;
+  // The fused frame's level-0 maps moved to its pose's time (SlamConfig::deskew_fused_frame).
+  std::optional<gpu::TypedBuffer<glm::vec4>> deskewed_vertices_, deskewed_normals_;
   std::optional<RenderedView> label_view_;
   gpu::CommandStream stream_;
   gpu::StageStatistics stats_;

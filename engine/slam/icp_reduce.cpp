@@ -46,32 +46,44 @@ glm::vec4 sample_gradient(const IcpModelCpu& m, glm::vec2 uv) {
   return glm::mix(glm::mix(g00, g10, f.x), glm::mix(g01, g11, f.x), f.y);
 }
 
+// One motion slot per reduction, each at an offset a storage binding may start at.
+std::size_t motion_stride(const gpu::Context& ctx) {
+  const std::size_t align = std::max<std::size_t>(1, ctx.limits().minStorageBufferOffsetAlignment);
+  return (sizeof(shader::IcpMotion) + align - 1) / align * align;
+}
+
 }  // namespace
 
 IcpSystem unpack_icp_system(std::span<const float> sums) { return unpack(sums); }
 IcpSystem unpack_icp_system(std::span<const double> sums) { return unpack(sums); }
 
 IcpReduce::IcpReduce(gpu::Context& ctx, float photometric_huber, float conf_full, float dist_ref_depth,
-                     std::uint32_t max_groups, MapReads reads)
+                     std::uint32_t max_groups, MapReads reads, bool rolling_shutter)
     : kernels_(ctx, kernels::slam_icp_reduce_texels, kernels::slam_icp_reduce, gpu::linear_workgroup(ctx), reads,
                gpu::SpecConstants()
                    .set(kernels::slam_icp_reduce_texels.PHOTO_HUBER, photometric_huber)
                    .set(kernels::slam_icp_reduce_texels.CONF_FULL, conf_full)
-                   .set(kernels::slam_icp_reduce_texels.DIST_REF_DEPTH, dist_ref_depth),
+                   .set(kernels::slam_icp_reduce_texels.DIST_REF_DEPTH, dist_ref_depth)
+                   .set(kernels::slam_icp_reduce_texels.ROLLING_SHUTTER, rolling_shutter ? 1u : 0u),
                gpu::SpecConstants()
                    .set(kernels::slam_icp_reduce.PHOTO_HUBER, photometric_huber)
                    .set(kernels::slam_icp_reduce.CONF_FULL, conf_full)
-                   .set(kernels::slam_icp_reduce.DIST_REF_DEPTH, dist_ref_depth)),
+                   .set(kernels::slam_icp_reduce.DIST_REF_DEPTH, dist_ref_depth)
+                   .set(kernels::slam_icp_reduce.ROLLING_SHUTTER, rolling_shutter ? 1u : 0u)),
       // One row per subgroup; sized for subgroups of one lane, whatever the device reports.
       partials_(ctx, std::size_t{max_groups} * kernels_.workgroup().x * kIcpRowFloats * sizeof(float),
                 "icp partials"),
       groups_done_(ctx, 4, "icp finished subgroups"),
+      motion_(ctx, std::size_t{kMotionSlots} * motion_stride(ctx), "icp rolling-shutter motion", gpu::MemoryUse::readback),
+      motion_stride_(motion_stride(ctx)),
+      rolling_shutter_(rolling_shutter),
       max_groups_(max_groups),
       subgroup_size_(ctx.info().subgroup_size),
       photometric_huber_(photometric_huber),
       conf_full_(conf_full),
       dist_ref_depth_(dist_ref_depth) {
   groups_done_.fill_bytes(0);
+  motion_.fill_bytes(0);
 }
 
 // The largest view is one texel per pixel of the larger map (RGBA32F; the intensity is R32F).
@@ -80,7 +92,8 @@ bool IcpReduce::reads_texels(ImageSize frame, ImageSize model) const {
 }
 
 void IcpReduce::record(gpu::CommandStream& s, const IcpFrame& frame, const IcpModel& model,
-                       const shader::IcpParams& params, gpu::Buffer& out, std::size_t out_offset_floats) {
+                       const shader::IcpParams& params, gpu::Buffer& out, std::size_t out_offset_floats,
+                       const shader::IcpMotion& motion) {
   frame.vertices.check_range(0, frame.size.pixels() * 16, "slam/icp_reduce frame vertices");
   frame.normals.check_range(0, frame.size.pixels() * 16, "slam/icp_reduce frame normals");
   frame.intensity.check_range(0, frame.size.pixels() * 4, "slam/icp_reduce frame intensity");
@@ -106,19 +119,22 @@ void IcpReduce::record(gpu::CommandStream& s, const IcpFrame& frame, const IcpMo
               .flops_known = true});
   // Each map bound as exactly its pixels (a texel view, or a storage range of the same bytes).
   const std::size_t fp = frame.size.pixels(), mp = model.size.pixels();
+  const std::size_t slot = std::size_t{motion_slot_} * motion_stride_;
+  motion_slot_ = (motion_slot_ + 1) % kMotionSlots;
+  if (rolling_shutter_) motion_.write(std::as_bytes(std::span(&motion, 1)), slot);
   const auto vec4s = [&](const gpu::Buffer& b, std::size_t n) { return map_input(b, MapElement::vec4, n, texels); };
   s.dispatch(k,
              {vec4s(frame.vertices, fp), vec4s(frame.normals, fp), map_input(frame.intensity, MapElement::f32, fp, texels),
               vec4s(model.vertices, mp), vec4s(model.normals, mp), vec4s(model.gradient, mp),
               gpu::reads_writes(partials_, 0, std::size_t{groups} * wg * kIcpRowFloats * 4),
               gpu::writes(out, out_offset_floats * 4, kIcpRowFloats * 4), gpu::reads_writes(groups_done_),
-              vec4s(model.colors, mp)},
+              vec4s(model.colors, mp), gpu::reads(motion_, slot, sizeof(shader::IcpMotion))},
              params, {groups, 1, 1});
 }
 
 std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const IcpModelCpu& model,
                                                  const shader::IcpParams& p, float photometric_huber,
-                                                 float conf_full, float dist_ref_depth) {
+                                                 float conf_full, float dist_ref_depth, const shader::IcpMotion* motion) {
   if (conf_full > 0.0f && model.colors.size() != model.size.pixels())
     throw std::invalid_argument("icp_reduce_cpu: confidence weights need the model's colour map (" +
                                 std::to_string(model.colors.size()) + " of " +
@@ -128,9 +144,16 @@ std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const
   for (std::size_t i = 0; i < frame.size.pixels(); ++i) {
     const glm::vec4 v = frame.vertices[i], n = frame.normals[i];
     if (v.w == 0.0f || n.w == 0.0f) continue;
-    const glm::vec3 q = glm::vec3(p.frame_to_model * glm::vec4(glm::vec3(v), 1.0f));
+    glm::vec3 vf(v), nf(n);
+    if (motion) {
+      const float d = shader::rolling_shutter_offset(std::uint32_t(i / frame.size.width), frame.size.height,
+                                                     motion->omega.w);
+      vf = shader::rolling_shutter_point(vf, d, glm::vec3(motion->omega), glm::vec3(motion->velocity));
+      nf = shader::rolling_shutter_normal(nf, d, glm::vec3(motion->omega));
+    }
+    const glm::vec3 q = glm::vec3(p.frame_to_model * glm::vec4(vf, 1.0f));
     if (q.z <= 0.0f) continue;
-    const glm::vec3 nq = rot * glm::vec3(n);
+    const glm::vec3 nq = rot * nf;
     const glm::vec2 uv = shader::project(p.model_intrinsics, q);
     const int px = int(std::floor(uv.x + 0.5f)), py = int(std::floor(uv.y + 0.5f));
     if (px < 0 || py < 0 || px >= int(model.size.width) || py >= int(model.size.height)) continue;

@@ -54,12 +54,19 @@ public:
   // reads: the frame and model maps through texel buffers where they fit the device's texel
   // limit (slam/icp_reduce_texels), else through storage buffers (slam/icp_reduce); or storage
   // buffers always (slam/texel_reads.hpp).
+  // rolling_shutter: each frame point is moved to its pose's time with the camera's motion given
+  // to record() (common/tracking.glsl rolling_shutter_point); false: a global shutter, the
+  // kernel as without the option.
   explicit IcpReduce(gpu::Context& ctx, float photometric_huber = 0.1f, float conf_full = 0.0f,
                      float dist_ref_depth = 0.0f, std::uint32_t max_groups = 64,
-                     MapReads reads = MapReads::automatic);
+                     MapReads reads = MapReads::automatic, bool rolling_shutter = false);
   // Records the reduction (one dispatch); the 31 sums land in out[out_offset_floats ...].
+  // motion: the camera's twist over one readout (read only with rolling_shutter), written to a
+  // host-visible slot at record time; up to kMotionSlots reductions per submission.
   void record(gpu::CommandStream& s, const IcpFrame& frame, const IcpModel& model, const shader::IcpParams& params,
-              gpu::Buffer& out, std::size_t out_offset_floats = 0);
+              gpu::Buffer& out, std::size_t out_offset_floats = 0, const shader::IcpMotion& motion = {});
+  static constexpr std::uint32_t kMotionSlots = 16;
+  bool rolling_shutter() const { return rolling_shutter_; }
   float photometric_huber() const { return photometric_huber_; }
   float conf_full() const { return conf_full_; }
   float dist_ref_depth() const { return dist_ref_depth_; }
@@ -72,6 +79,10 @@ private:
   TexelVariants<shader::IcpParams> kernels_;
   gpu::Buffer partials_;
   gpu::Buffer groups_done_;  // the kernel's count of finished subgroups (0 between dispatches)
+  gpu::Buffer motion_;       // kMotionSlots IcpMotion slots, motion_stride_ bytes apart
+  std::size_t motion_stride_ = 0;
+  std::uint32_t motion_slot_ = 0;
+  bool rolling_shutter_ = false;
   std::uint32_t max_groups_;
   std::uint32_t subgroup_size_;
   float photometric_huber_;
@@ -90,8 +101,10 @@ struct IcpModelCpu {
   std::span<const glm::vec4> colors;  // may be empty when conf_full <= 0
   ImageSize size;
 };
+// motion: the rolling-shutter correction (IcpReduce's rolling_shutter with that motion); null: none.
 std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const IcpModelCpu& model,
                                                  const shader::IcpParams& params, float photometric_huber = 0.1f,
-                                                 float conf_full = 0.0f, float dist_ref_depth = 0.0f);
+                                                 float conf_full = 0.0f, float dist_ref_depth = 0.0f,
+                                                 const shader::IcpMotion* motion = nullptr);
 
 }  // namespace semap::slam

@@ -14,6 +14,7 @@ SEMAP_STD430_SIZE(semap::shader::IcpParams, 128);
 SEMAP_STD430_OFFSET(semap::shader::IcpParams, robust, 64);
 SEMAP_STD430_OFFSET(semap::shader::IcpParams, width, 96);
 SEMAP_STD430_OFFSET(semap::shader::IcpParams, rgb_weight, 124);
+SEMAP_STD430_SIZE(semap::shader::IcpMotion, 32);
 SEMAP_STD430_SIZE(semap::shader::SurfelRenderParams, 128);
 SEMAP_STD430_OFFSET(semap::shader::SurfelRenderParams, width, 80);
 SEMAP_STD430_OFFSET(semap::shader::SurfelRenderParams, max_footprint, 112);

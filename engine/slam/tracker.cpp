@@ -101,9 +101,31 @@ Eigen::Isometry3d to_eigen(const glm::mat4& m) {
   return t;
 }
 
+shader::IcpMotion rolling_shutter_motion(const Eigen::Isometry3d& previous, const Eigen::Isometry3d& current, double dt,
+                                         float readout_s, float reference) {
+  shader::IcpMotion m{};
+  m.omega.w = reference;
+  if (!(dt > 0.0)) return m;
+  // The body-frame motion over dt: previous⁻¹ · current maps the current camera into the
+  // previous one; to first order its rotation vector and translation are the twist · dt.
+  const Eigen::Isometry3d d = previous.inverse() * current;
+  const Eigen::AngleAxisd aa(d.linear());
+  const double s = readout_s / dt;
+  const Eigen::Vector3d w = aa.angle() * aa.axis() * s, v = d.translation() * s;
+  m.omega = glm::vec4(float(w.x()), float(w.y()), float(w.z()), reference);
+  m.velocity = glm::vec4(float(v.x()), float(v.y()), float(v.z()), 0.0f);
+  return m;
+}
+
+void Tracker::set_motion_reference(const Eigen::Isometry3d& previous_pose, double dt) {
+  motion_from_ = previous_pose;
+  motion_dt_ = dt;
+}
+
 Tracker::Tracker(gpu::Context& ctx, TrackerConfig config)
     : config_(config),
-      reduce_(ctx, config.photometric_huber, config.conf_full, config.max_dist_ref_depth_m),
+      reduce_(ctx, config.photometric_huber, config.conf_full, config.max_dist_ref_depth_m, 64, MapReads::automatic,
+              config.rolling_shutter_readout_s != 0.0f),
       sums_(ctx, kIcpRowFloats, "icp sums", gpu::MemoryUse::readback) {
   icp_scale_.fill(config.huber_m);
   photometric_scale_.fill(config.photometric_huber);
@@ -177,7 +199,12 @@ bool Tracker::record_iteration(gpu::CommandStream& s) {
                             .rgb_weight = level_ < config_.photometric_levels ? config_.rgb_weight : 0.0f};
   rotation_phase_ = iteration_ < config_.rotation_iterations[level_];
   s.begin_stage("tracking");
-  reduce_.record(s, f, m, p, sums_);
+  const shader::IcpMotion motion =
+      config_.rolling_shutter_readout_s != 0.0f
+          ? rolling_shutter_motion(motion_from_, model_pose_ * rel_, motion_dt_, config_.rolling_shutter_readout_s,
+                                   config_.rolling_shutter_reference)
+          : shader::IcpMotion{};
+  reduce_.record(s, f, m, p, sums_, 0, motion);
   s.end_stage();
   return true;
 }

@@ -107,6 +107,17 @@ struct TrackerConfig {
   double degenerate_prediction_m = 0.0;
   int prediction_window = 10;      // frames of the prediction error's running average (1/α)
   int prediction_min_frames = 5;
+  // Rolling shutter (issue 14, round seven). A sensor that reads its rows one after another over
+  // rolling_shutter_readout_s (Kinect v1's IR camera) sees each row from its own pose: at
+  // 100°/s over ~30 ms, rows degrees apart. With a readout > 0 each frame point of row y is moved
+  // to the time of the frame's pose with the camera's current velocity (common/tracking.glsl
+  // rolling_shutter_point, the row's offset (y + 0.5) / height - rolling_shutter_reference
+  // readouts), the velocity re-estimated every iteration from the current estimate and the
+  // previous frame's pose (Tracker::set_motion_reference). 0: a global shutter (the kernel
+  // without the correction); negative: rows read from the bottom up.
+  float rolling_shutter_readout_s = 0.0f;
+  // Where in the readout the frame's time (its pose) lies: 0 the first row, 0.5 the middle, 1 the last.
+  float rolling_shutter_reference = 0.5f;
   // Failure tests on the final (finest) iteration.
   float min_inlier_ratio = 0.1f;            // inliers / valid frame pixels
   float max_rms_m = 0.03f;                  // √(Σ w r² / inliers)
@@ -156,6 +167,11 @@ public:
   // (camera-to-world). frame and model must outlive the solve.
   void start(const Preprocess& frame, const RenderTarget& model, const Eigen::Isometry3d& model_pose,
              const Eigen::Isometry3d& guess);
+  // The previous frame's pose (camera-to-world) and the time from it to the frame being solved
+  // (seconds): the camera's velocity for the rolling-shutter correction is the motion between it
+  // and the current estimate over dt (TrackerConfig::rolling_shutter_readout_s). Kept until
+  // changed; without one (or dt <= 0) the correction is off.
+  void set_motion_reference(const Eigen::Isometry3d& previous_pose, double dt);
   // Records the next iteration into s; false when the solve has finished (nothing recorded).
   bool record_iteration(gpu::CommandStream& s);
   // After the recorded iteration completed: solves the normal equations and updates the estimate.
@@ -195,6 +211,9 @@ private:
   double prediction_weight_ = 0;
   int predictions_observed_ = 0;
   IcpSystem last_;
+  // The rolling-shutter motion reference (set_motion_reference).
+  Eigen::Isometry3d motion_from_ = Eigen::Isometry3d::Identity();
+  double motion_dt_ = 0;
   int level_ = -1, iteration_ = 0, iterations_ = 0;
   bool rotation_phase_ = false;  // the recorded iteration solves for the rotation alone
   bool level_done_ = false;
@@ -237,6 +256,12 @@ GaussNewtonStep solve_step(const Eigen::Matrix<double, 6, 6>& H, const Eigen::Ma
                            double prediction_max = 0.0);
 // δ of TrackerConfig::motion_prior: the twist (t, ω) with twist_exp(δ) · from = to.
 Eigen::Matrix<double, 6, 1> twist_between(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to);
+
+// The rolling-shutter kernel input for a camera that moved from `previous` to `current`
+// (camera-to-world) in dt seconds: that motion's twist per second times the readout, and the
+// reference row fraction; zero motion for dt <= 0.
+shader::IcpMotion rolling_shutter_motion(const Eigen::Isometry3d& previous, const Eigen::Isometry3d& current, double dt,
+                                         float readout_s, float reference);
 
 // Left-multiplied increment exp(ξ) for ξ = (t, ω) (rotation by the axis-angle ω).
 Eigen::Isometry3d twist_exp(const Eigen::Matrix<double, 6, 1>& xi);

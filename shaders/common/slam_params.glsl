@@ -45,6 +45,14 @@ struct IcpParams {  // slam/icp_reduce: one Gauss-Newton iteration at one pyrami
   float rgb_weight;      // relative weight λ of the photometric term (0 disables it)
 };
 
+// slam/icp_reduce's rolling-shutter input (binding 10, read with ROLLING_SHUTTER): the camera's
+// twist over one readout in the frame camera, ω (rad) and v (m), and where in the readout the
+// frame's pose lies (omega.w: 0 first row, 0.5 middle, 1 last row).
+struct IcpMotion {
+  vec4 omega;     // xyz = ω · readout, w = the reference row fraction
+  vec4 velocity;  // xyz = v · readout, w = 0
+};
+
 struct SurfelRenderParams {  // slam/surfel_splat, slam/surfel_resolve
   mat4 world_to_camera;
   vec4 intrinsics;   // of the target image (already scaled for the 4× index map)

@@ -44,6 +44,23 @@ SEMAP_FN JacobianRow photometric_row(vec3 p, vec4 k, float i_frame, vec3 g) {
   return JacobianRow(-grad, -cross(p, grad), i_frame - g.x, 1.0f);
 }
 
+// Rolling shutter (issue 14, round seven): a frame point p measured `d` readouts after the time
+// the frame's pose refers to, by a camera moving with the twist (v, ω) per readout (its own
+// camera frame), lies at p + d (ω × p + v) in the camera at that time (first order); a normal n
+// turns to n + d ω × n. d = (row fraction - reference), the reference being where in the readout
+// the pose's time falls (0: first row, 0.5: the middle, 1: last).
+SEMAP_FN vec3 rolling_shutter_point(vec3 p, float d, vec3 w, vec3 v) {
+  return p + d * (cross(w, p) + v);
+}
+SEMAP_FN vec3 rolling_shutter_normal(vec3 n, float d, vec3 w) {
+  return n + d * cross(w, n);
+}
+// The row fraction's offset from the reference for pixel row y of a height-row image (the row's
+// centre).
+SEMAP_FN float rolling_shutter_offset(uint y, uint height, float reference) {
+  return (float(y) + 0.5f) / float(height) - reference;
+}
+
 // Huber weight for iteratively reweighted least squares: 1 inside ±k, k/|r| outside.
 SEMAP_FN float huber_weight(float r, float k) {
   const float a = abs(r);

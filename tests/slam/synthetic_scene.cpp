@@ -62,11 +62,17 @@ std::uint32_t pattern(const Eigen::Vector3d& p) {
 
 SyntheticFrame render_synthetic(std::uint32_t width, std::uint32_t height, glm::vec4 k,
                                 const Eigen::Isometry3d& c2w) {
+  return render_synthetic_rows(width, height, k, [&](double) { return c2w; });
+}
+
+SyntheticFrame render_synthetic_rows(std::uint32_t width, std::uint32_t height, glm::vec4 k,
+                                     const std::function<Eigen::Isometry3d(double)>& row_pose) {
   SyntheticFrame f;
   f.depth.assign(std::size_t{width} * height, 0.0f);
   f.rgba.assign(f.depth.size(), 0u);
-  const Eigen::Vector3d o = c2w.translation();
-  for (std::uint32_t y = 0; y < height; ++y)
+  for (std::uint32_t y = 0; y < height; ++y) {
+    const Eigen::Isometry3d c2w = row_pose((y + 0.5) / height);
+    const Eigen::Vector3d o = c2w.translation();
     for (std::uint32_t x = 0; x < width; ++x) {
       const Eigen::Vector3d ray_c((x - k.z) / k.x, (y - k.w) / k.y, 1.0);  // z = 1: t is the depth
       const Eigen::Vector3d d = c2w.linear() * ray_c;
@@ -76,6 +82,7 @@ SyntheticFrame render_synthetic(std::uint32_t width, std::uint32_t height, glm::
       f.depth[i] = static_cast<float>(t);
       f.rgba[i] = pattern(o + t * d);
     }
+  }
   return f;
 }
 

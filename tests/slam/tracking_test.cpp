@@ -17,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -81,22 +82,28 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
   const double fl0_pixels = double(pre.level(0).size.pixels());
   // Plain, confidence-weighted, a tight association distance alone and growing with depth, and
   // Student-t weights on both terms with their own scales (IcpParams::robust).
+  // And the rolling-shutter correction (IcpMotion: a twist of 2.9°, 1.7°, 0.6° and 8, -5, 3 mm
+  // per readout, the pose's time at 30 % of the readout).
   struct Variant {
     float conf_full, dist_ref_depth, max_dist;
     glm::vec4 robust;
+    bool rolling = false;
   };
-  std::array<std::array<double, kIcpRowFloats>, 5> level0{};
-  const std::array<Variant, 5> variants{{{0.0f, 0.0f, 0.2f, glm::vec4(0.0f)},
+  const shader::IcpMotion motion{.omega = glm::vec4(0.05f, -0.03f, 0.01f, 0.3f),
+                                 .velocity = glm::vec4(0.008f, -0.005f, 0.003f, 0.0f)};
+  std::array<std::array<double, kIcpRowFloats>, 6> level0{};
+  const std::array<Variant, 6> variants{{{0.0f, 0.0f, 0.2f, glm::vec4(0.0f)},
                                          {2.0f, 0.0f, 0.2f, glm::vec4(0.0f)},
                                          {0.0f, 0.0f, 0.012f, glm::vec4(0.0f)},
                                          {0.0f, 0.5f, 0.012f, glm::vec4(0.0f)},
-                                         {0.0f, 0.0f, 0.2f, glm::vec4(5.0f, 0.02f, 3.0f, 0.0f)}}};
+                                         {0.0f, 0.0f, 0.2f, glm::vec4(5.0f, 0.02f, 3.0f, 0.0f)},
+                                         {0.0f, 0.0f, 0.2f, glm::vec4(0.0f), true}}};
   // Each case through both variants: texel-buffer reads (chosen here: every map fits the
   // device's texel limit) and storage-buffer reads (forced), each against the same reference.
   for (const MapReads reads : {MapReads::automatic, MapReads::storage}) {
   for (std::size_t v = 0; v < variants.size(); ++v) {
-    const auto [conf_full, dist_ref_depth, max_dist, robust] = variants[v];
-    IcpReduce reduce(ctx(), 0.1f, conf_full, dist_ref_depth, 64, reads);
+    const auto [conf_full, dist_ref_depth, max_dist, robust, rolling] = variants[v];
+    IcpReduce reduce(ctx(), 0.1f, conf_full, dist_ref_depth, 64, reads, rolling);
     const std::string variant = reads == MapReads::storage ? "slam/icp_reduce" : "slam/icp_reduce_texels";
     for (std::uint32_t level = 0; level < 2; ++level) {
       const FrameLevel& fl = pre.level(level);
@@ -117,9 +124,10 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
       s.begin();
       pre.record(s);
       const IcpModel m{model.vertices, model.normals, model.gradient, model.colors, size};
-      reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size}, m, p, sums);
-      // A second dispatch in the same recording: the kernel's count of finished groups was reset.
-      reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size}, m, p, again);
+      reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size}, m, p, sums, 0, motion);
+      // A second dispatch in the same recording: the kernel's count of finished groups was reset
+      // (and the motion is in a slot of its own).
+      reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size}, m, p, again, 0, motion);
       s.submit();
       s.wait();
       ASSERT_EQ(reduce.last_kernel(), variant);
@@ -127,8 +135,8 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
       const auto fv = fl.vertices.download(), fn = fl.normals.download();
       const auto fi = fl.intensity.download();
       const auto mv = model.vertices.download(), mn = model.normals.download(), mg = model.gradient.download();
-      const auto expected =
-          icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, colors, size}, p, 0.1f, conf_full, dist_ref_depth);
+      const auto expected = icp_reduce_cpu({fv, fn, fi, fl.size}, {mv, mn, mg, colors, size}, p, 0.1f, conf_full,
+                                           dist_ref_depth, rolling ? &motion : nullptr);
       const auto got = sums.download();
       const std::vector<double> actual(got.begin(), got.end());
       // (The tight distance leaves few associations at the coarse level; some must remain.)
@@ -159,6 +167,82 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
   EXPECT_LT(level0[4][27], 0.9 * level0[0][27]) << "the ICP term's t weights left Σ w r² as it was";
   EXPECT_LT(level0[4][29], 0.9 * level0[0][29]) << "the photometric term's t weights left Σ w r² as it was";
   EXPECT_NE(level0[4][0], level0[0][0]);
+  // The correction moves the points: other residuals, other rows (Jᵀr), other associations.
+  EXPECT_NE(level0[5][28], level0[0][28]);
+  EXPECT_GT(std::abs(level0[5][21] - level0[0][21]), 1e-3 * std::abs(level0[0][21]));
+  EXPECT_NE(level0[5][27], level0[0][27]);
+}
+
+// The rolling-shutter motion from two poses: the twist of previous⁻¹ · current per second times
+// the readout.
+TEST(RollingShutter, MotionIsTheTwistPerReadout) {
+  const Eigen::Isometry3d a = test::synthetic_pose(0.1, 0.2, 0.3, 10, 5);
+  Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+  step.linear() = Eigen::AngleAxisd(0.06, Eigen::Vector3d(0.0, 0.8, 0.6)).toRotationMatrix();
+  step.translation() = Eigen::Vector3d(0.01, -0.02, 0.004);
+  const shader::IcpMotion m = rolling_shutter_motion(a, a * step, 0.04, 0.03f, 0.5f);
+  EXPECT_NEAR(m.omega.x, 0.0, 1e-7);
+  EXPECT_NEAR(m.omega.y, 0.06 * 0.8 * 0.75, 1e-6);
+  EXPECT_NEAR(m.omega.z, 0.06 * 0.6 * 0.75, 1e-6);
+  EXPECT_EQ(m.omega.w, 0.5f);
+  EXPECT_NEAR(m.velocity.x, 0.0075, 1e-7);
+  EXPECT_NEAR(m.velocity.y, -0.015, 1e-7);
+  EXPECT_NEAR(m.velocity.z, 0.003, 1e-7);
+  const shader::IcpMotion none = rolling_shutter_motion(a, a * step, 0.0, 0.03f, 0.25f);
+  EXPECT_EQ(none.omega, glm::vec4(0.0f, 0.0f, 0.0f, 0.25f));
+  EXPECT_EQ(none.velocity, glm::vec4(0.0f));
+  // A point of the reference row stays; one a readout later moves by the twist.
+  const glm::vec3 p(0.2f, -0.1f, 1.5f);
+  EXPECT_EQ(shader::rolling_shutter_point(p, 0.0f, glm::vec3(m.omega), glm::vec3(m.velocity)), p);
+  const glm::vec3 q = shader::rolling_shutter_point(p, 1.0f, glm::vec3(m.omega), glm::vec3(m.velocity));
+  const glm::vec3 want = p + glm::cross(glm::vec3(m.omega), p) + glm::vec3(m.velocity);
+  EXPECT_NEAR(glm::length(q - want), 0.0f, 1e-6f);
+  EXPECT_FLOAT_EQ(shader::rolling_shutter_offset(0, 240, 0.5f), 0.5f / 240.0f - 0.5f);
+  EXPECT_NEAR(shader::rolling_shutter_offset(239, 240, 1.0f), -0.5f / 240.0f, 1e-6f);
+}
+
+// A frame from a rolling-shutter camera turning at 120°/s (each row ray cast at its own pose over
+// a 30 ms readout, the frame's time at the middle row), tracked against a global-shutter model of
+// the frame before: the correction finds the middle row's pose; without it the skew biases the
+// estimate.
+TEST_F(GpuTest, RollingShutterCorrectionRecoversTheSkewedFramesPose) {
+  const ImageSize size{320, 240};
+  const glm::vec4 k{262.5f, 262.5f, 159.5f, 119.5f};
+  const double dt = 1.0 / 30.0, readout = 0.03;
+  // 120°/s of yaw, 60°/s of pitch and 0.3 m/s sideways.
+  const auto pose = [](double t) { return test::synthetic_pose(0.3 * t, -0.05, 0.1 + 0.1 * t, 120.0 * t, 60.0 * t); };
+  const Eigen::Isometry3d pose_a = pose(0.0), pose_b = pose(dt);
+  const auto a = test::render_synthetic(size.width, size.height, k, pose_a);
+  const auto b = test::render_synthetic_rows(size.width, size.height, k,
+                                             [&](double row) { return pose(dt + (row - 0.5) * readout); });
+  PreprocessConfig pc;
+  pc.bilateral = false;
+  const auto track = [&](float readout_s) {
+    Preprocess pre(ctx(), size, k, pc);
+    RenderTarget model(ctx(), size, k);
+    fill_model(model, a);
+    TrackerConfig tc;
+    tc.rolling_shutter_readout_s = readout_s;
+    Tracker tracker(ctx(), tc);
+    tracker.set_motion_reference(pose_a, dt);
+    pre.upload(b.depth, b.rgba);
+    gpu::CommandStream s(ctx());
+    s.begin();
+    pre.record(s);
+    // From the constant-velocity guess a tracker would have (the true motion).
+    return track_frame(tracker, s, pre, model, pose_a, pose_b, count_valid(b.depth));
+  };
+  const TrackResult corrected = track(float(readout)), plain = track(0.0f);
+  ASSERT_TRUE(corrected.ok) << corrected.failure;
+  ASSERT_TRUE(plain.ok) << plain.failure;
+  const Eigen::Isometry3d err_c = pose_b.inverse() * corrected.pose, err_p = pose_b.inverse() * plain.pose;
+  std::printf("rolling shutter 30 ms at 120 deg/s: corrected %.2f mm %.3f deg, uncorrected %.2f mm %.3f deg\n",
+              1e3 * err_c.translation().norm(), angle_deg(err_c), 1e3 * err_p.translation().norm(), angle_deg(err_p));
+  EXPECT_LT(err_c.translation().norm(), 1.5e-3);
+  EXPECT_LT(angle_deg(err_c), 0.05);
+  EXPECT_GT(err_p.translation().norm() + 0.02 * angle_deg(err_p),
+            3.0 * (err_c.translation().norm() + 0.02 * angle_deg(err_c)))
+      << "the skew did not matter: not a test of the correction";
 }
 
 // The Student-t weight (common/tracking.glsl): 1 at r = 0, ν / (ν + 1) at one scale, falling as
@@ -807,8 +891,10 @@ TEST_F(GpuTest, TexelAndStorageReadsAgreeBitForBit) {
     Preprocess pre(ctx(), size, k, pc);
     pre.upload(curr.depth, curr.rgba);
     IcpReduce reduce(ctx(), 0.1f, 0.0f, 0.0f, 64, reads);
-    gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums");
+    IcpReduce rolling(ctx(), 0.1f, 0.0f, 0.0f, 64, reads, true);
+    gpu::TypedBuffer<float> sums(ctx(), kIcpRowFloats, "sums"), rolling_sums(ctx(), kIcpRowFloats, "rolling sums");
     sums.poison();
+    rolling_sums.poison();
     const FrameLevel& fl = pre.level(0);
     const shader::IcpParams p = real_pair_params(rel, k, fl.size, size);
     gpu::CommandStream s(ctx());
@@ -816,6 +902,9 @@ TEST_F(GpuTest, TexelAndStorageReadsAgreeBitForBit) {
     pre.record(s);
     reduce.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size},
                   {model.vertices, model.normals, model.gradient, model.colors, size}, p, sums);
+    rolling.record(s, {fl.vertices, fl.normals, fl.intensity, fl.size},
+                   {model.vertices, model.normals, model.gradient, model.colors, size}, p, rolling_sums, 0,
+                   {.omega = glm::vec4(0.03f, 0.02f, -0.01f, 0.5f), .velocity = glm::vec4(0.004f, 0.0f, 0.002f, 0.0f)});
     s.submit();
     s.wait();
     Run r;
@@ -827,6 +916,8 @@ TEST_F(GpuTest, TexelAndStorageReadsAgreeBitForBit) {
       r.intensity.insert(r.intensity.end(), i.begin(), i.end());
     }
     r.sums = sums.download();
+    const auto rs = rolling_sums.download();
+    r.sums.insert(r.sums.end(), rs.begin(), rs.end());
     runs.push_back(std::move(r));
   }
   const auto same_bits = [](const auto& a, const auto& b) {
@@ -835,7 +926,8 @@ TEST_F(GpuTest, TexelAndStorageReadsAgreeBitForBit) {
   EXPECT_TRUE(same_bits(runs[0].vertices, runs[1].vertices)) << "vertex maps";
   EXPECT_TRUE(same_bits(runs[0].normals, runs[1].normals)) << "normal maps";
   EXPECT_TRUE(same_bits(runs[0].intensity, runs[1].intensity)) << "intensity";
-  EXPECT_TRUE(same_bits(runs[0].sums, runs[1].sums)) << "the ICP sums";
+  EXPECT_TRUE(same_bits(runs[0].sums, runs[1].sums)) << "the ICP sums (global and rolling shutter)";
+  EXPECT_NE(runs[0].sums[21], runs[0].sums[kIcpRowFloats + 21]) << "the rolling-shutter reduction changed nothing";
   EXPECT_GT(runs[0].sums[28], 1000.0f) << "too few associations to be a meaningful test";
 }
 
