@@ -33,6 +33,10 @@ semap_add_kernel(NAME semantic/label_map_texels SOURCE ${CMAKE_CURRENT_SOURCE_DI
 # slam/icp_reduce reading the frame and model maps through uniform texel buffers (chosen by
 # engine/slam/icp_reduce.cpp while the maps fit the device's maxTexelBufferElements).
 semap_add_kernel(NAME slam/icp_reduce_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/icp_reduce.comp DEFINES TEXELS=1)
+# Both with the rolling-shutter correction (ROLLING_SHUTTER=1: engine/slam/icp_reduce.cpp for a
+# sensor with a readout time); the global-shutter builds above are compiled without its code.
+semap_add_kernel(NAME slam/icp_reduce_rs SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/icp_reduce.comp DEFINES ROLLING_SHUTTER=1)
+semap_add_kernel(NAME slam/icp_reduce_rs_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/icp_reduce.comp DEFINES ROLLING_SHUTTER=1 TEXELS=1)
 
 # The preprocessing kernels reading their input map through a uniform texel buffer (the same
 # choice, engine/slam/texel_reads.hpp).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace semap::shader {
 #include "common/camera.glsl"
@@ -46,6 +47,22 @@ glm::vec4 sample_gradient(const IcpModelCpu& m, glm::vec2 uv) {
   return glm::mix(glm::mix(g00, g10, f.x), glm::mix(g01, g11, f.x), f.y);
 }
 
+// The texel and storage builds (of the global- or the rolling-shutter kernel) with their constants.
+template <typename TexelId, typename StorageId>
+TexelVariants<shader::IcpParams> variants(gpu::Context& ctx, const TexelId& texels, const StorageId& storage,
+                                          MapReads reads, float photometric_huber, float conf_full,
+                                          float dist_ref_depth) {
+  return TexelVariants<shader::IcpParams>(ctx, texels, storage, gpu::linear_workgroup(ctx), reads,
+                                          gpu::SpecConstants()
+                                              .set(texels.PHOTO_HUBER, photometric_huber)
+                                              .set(texels.CONF_FULL, conf_full)
+                                              .set(texels.DIST_REF_DEPTH, dist_ref_depth),
+                                          gpu::SpecConstants()
+                                              .set(storage.PHOTO_HUBER, photometric_huber)
+                                              .set(storage.CONF_FULL, conf_full)
+                                              .set(storage.DIST_REF_DEPTH, dist_ref_depth));
+}
+
 // One motion slot per reduction, each at an offset a storage binding may start at.
 std::size_t motion_stride(const gpu::Context& ctx) {
   const std::size_t align = std::max<std::size_t>(1, ctx.limits().minStorageBufferOffsetAlignment);
@@ -59,17 +76,10 @@ IcpSystem unpack_icp_system(std::span<const double> sums) { return unpack(sums);
 
 IcpReduce::IcpReduce(gpu::Context& ctx, float photometric_huber, float conf_full, float dist_ref_depth,
                      std::uint32_t max_groups, MapReads reads, bool rolling_shutter)
-    : kernels_(ctx, kernels::slam_icp_reduce_texels, kernels::slam_icp_reduce, gpu::linear_workgroup(ctx), reads,
-               gpu::SpecConstants()
-                   .set(kernels::slam_icp_reduce_texels.PHOTO_HUBER, photometric_huber)
-                   .set(kernels::slam_icp_reduce_texels.CONF_FULL, conf_full)
-                   .set(kernels::slam_icp_reduce_texels.DIST_REF_DEPTH, dist_ref_depth)
-                   .set(kernels::slam_icp_reduce_texels.ROLLING_SHUTTER, rolling_shutter ? 1u : 0u),
-               gpu::SpecConstants()
-                   .set(kernels::slam_icp_reduce.PHOTO_HUBER, photometric_huber)
-                   .set(kernels::slam_icp_reduce.CONF_FULL, conf_full)
-                   .set(kernels::slam_icp_reduce.DIST_REF_DEPTH, dist_ref_depth)
-                   .set(kernels::slam_icp_reduce.ROLLING_SHUTTER, rolling_shutter ? 1u : 0u)),
+    : kernels_(rolling_shutter ? variants(ctx, kernels::slam_icp_reduce_rs_texels, kernels::slam_icp_reduce_rs, reads,
+                                          photometric_huber, conf_full, dist_ref_depth)
+                               : variants(ctx, kernels::slam_icp_reduce_texels, kernels::slam_icp_reduce, reads,
+                                          photometric_huber, conf_full, dist_ref_depth)),
       // One row per subgroup; sized for subgroups of one lane, whatever the device reports.
       partials_(ctx, std::size_t{max_groups} * kernels_.workgroup().x * kIcpRowFloats * sizeof(float),
                 "icp partials"),
@@ -123,13 +133,14 @@ void IcpReduce::record(gpu::CommandStream& s, const IcpFrame& frame, const IcpMo
   motion_slot_ = (motion_slot_ + 1) % kMotionSlots;
   if (rolling_shutter_) motion_.write(std::as_bytes(std::span(&motion, 1)), slot);
   const auto vec4s = [&](const gpu::Buffer& b, std::size_t n) { return map_input(b, MapElement::vec4, n, texels); };
-  s.dispatch(k,
-             {vec4s(frame.vertices, fp), vec4s(frame.normals, fp), map_input(frame.intensity, MapElement::f32, fp, texels),
-              vec4s(model.vertices, mp), vec4s(model.normals, mp), vec4s(model.gradient, mp),
-              gpu::reads_writes(partials_, 0, std::size_t{groups} * wg * kIcpRowFloats * 4),
-              gpu::writes(out, out_offset_floats * 4, kIcpRowFloats * 4), gpu::reads_writes(groups_done_),
-              vec4s(model.colors, mp), gpu::reads(motion_, slot, sizeof(shader::IcpMotion))},
-             params, {groups, 1, 1});
+  std::vector<gpu::BufferUse> uses{
+      vec4s(frame.vertices, fp), vec4s(frame.normals, fp), map_input(frame.intensity, MapElement::f32, fp, texels),
+      vec4s(model.vertices, mp), vec4s(model.normals, mp), vec4s(model.gradient, mp),
+      gpu::reads_writes(partials_, 0, std::size_t{groups} * wg * kIcpRowFloats * 4),
+      gpu::writes(out, out_offset_floats * 4, kIcpRowFloats * 4), gpu::reads_writes(groups_done_),
+      vec4s(model.colors, mp)};
+  if (rolling_shutter_) uses.push_back(gpu::reads(motion_, slot, sizeof(shader::IcpMotion)));
+  s.dispatch(k, std::span<const gpu::BufferUse>(uses), &params, sizeof(params), {groups, 1, 1});
 }
 
 std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const IcpModelCpu& model,

@@ -30,9 +30,9 @@ layout(constant_id = 4) const float CONF_FULL = 0.0f;
 // Depth beyond which the association distance grows with z² (common/tracking.glsl
 // association_distance; 0: p.max_dist at every depth).
 layout(constant_id = 5) const float DIST_REF_DEPTH = 0.0f;
-// Rolling shutter (common/tracking.glsl rolling_shutter_point): 1 corrects each frame point for
-// its row's time with the camera's motion in `motion`; 0 (a global shutter) reads nothing of it.
-layout(constant_id = 6) const uint ROLLING_SHUTTER = 0u;
+// ROLLING_SHUTTER defined (the slam/icp_reduce_rs builds, shaders/variants.cmake): each frame
+// point is corrected for its row's time with the camera's motion in `motion` (common/tracking.glsl
+// rolling_shutter_point); without it (a global shutter) the kernel has none of that code.
 
 // The maps, through texel buffers in slam/icp_reduce_texels (common/texel_reads.glsl; chosen by
 // engine/slam/icp_reduce.cpp while every map fits the device's maxTexelBufferElements), through
@@ -48,9 +48,11 @@ layout(std430, binding = 6) coherent buffer Partials { float partials[]; };
 layout(std430, binding = 7) writeonly buffer Sums { float sums[]; };
 layout(std430, binding = 8) coherent buffer Done { uint rows_done; };
 layout(push_constant) uniform Push { IcpParams p; };
-// The camera's motion over one readout, for ROLLING_SHUTTER (IcpMotion in common/slam_params.glsl;
-// written by the host per iteration: the push constants are full).
+#ifdef ROLLING_SHUTTER
+// The camera's motion over one readout (IcpMotion in common/slam_params.glsl; written by the host
+// per iteration: the push constants are full).
 layout(std430, binding = 10) readonly buffer Motion { IcpMotion motion; };
+#endif
 
 
 float acc[ROW];
@@ -90,12 +92,13 @@ void accumulate(uint i) {
   const vec4 v = LOAD4(frame_vertices, i);
   const vec4 n = LOAD4(frame_normals, i);
   if (v.w == 0.0f || n.w == 0.0f) return;
-  vec3 vf = v.xyz, nf = n.xyz;
-  if (ROLLING_SHUTTER != 0u) {
-    const float d = rolling_shutter_offset(i / p.width, p.height, motion.omega.w);
-    vf = rolling_shutter_point(vf, d, motion.omega.xyz, motion.velocity.xyz);
-    nf = rolling_shutter_normal(nf, d, motion.omega.xyz);
-  }
+#ifdef ROLLING_SHUTTER
+  const float d = rolling_shutter_offset(i / p.width, p.height, motion.omega.w);
+  const vec3 vf = rolling_shutter_point(v.xyz, d, motion.omega.xyz, motion.velocity.xyz);
+  const vec3 nf = rolling_shutter_normal(n.xyz, d, motion.omega.xyz);
+#else
+  const vec3 vf = v.xyz, nf = n.xyz;
+#endif
   const vec3 q = vec3(p.frame_to_model * vec4(vf, 1.0f));
   if (q.z <= 0.0f) return;
   const vec3 nq = mat3(p.frame_to_model) * nf;

@@ -104,7 +104,8 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
   for (std::size_t v = 0; v < variants.size(); ++v) {
     const auto [conf_full, dist_ref_depth, max_dist, robust, rolling] = variants[v];
     IcpReduce reduce(ctx(), 0.1f, conf_full, dist_ref_depth, 64, reads, rolling);
-    const std::string variant = reads == MapReads::storage ? "slam/icp_reduce" : "slam/icp_reduce_texels";
+    const std::string variant = std::string(rolling ? "slam/icp_reduce_rs" : "slam/icp_reduce") +
+                                (reads == MapReads::storage ? "" : "_texels");
     for (std::uint32_t level = 0; level < 2; ++level) {
       const FrameLevel& fl = pre.level(level);
       shader::IcpParams p{.frame_to_model = to_glm(test::synthetic_pose(0.02, 0, 0.01, 1, 0)),
