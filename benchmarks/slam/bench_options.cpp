@@ -127,6 +127,8 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
       1e-3f * float(args.real("rolling-shutter-ms", 1e3 * c.tracker.rolling_shutter_readout_s,
                               "correct each frame row for the sensor's rolling-shutter readout of this many ms (0: global shutter; negative: bottom row first)",
                               -1000.0, 1000.0));
+  c.tracker.rolling_shutter_velocity_from_guess =
+      args.flag("rolling-shutter-guess-velocity", "with --rolling-shutter-ms: the velocity of the constant-velocity guess, not re-estimated per iteration");
   c.deskew_fused_frame = args.flag("rolling-shutter-deskew", "with --rolling-shutter-ms: fuse the frame's points moved to its pose's time");
   c.tracker.rolling_shutter_reference = float(args.real("rolling-shutter-reference", c.tracker.rolling_shutter_reference,
                                                         "where in the readout the frame's time lies (0 first row, 0.5 middle, 1 last)",

@@ -45,6 +45,7 @@ SlamConfig effective_config(SlamConfig config) {
   // The rolling shutter is the sensor's, so the recovery tracker corrects it too.
   config.recovery.rolling_shutter_readout_s = config.tracker.rolling_shutter_readout_s;
   config.recovery.rolling_shutter_reference = config.tracker.rolling_shutter_reference;
+  config.recovery.rolling_shutter_velocity_from_guess = config.tracker.rolling_shutter_velocity_from_guess;
   if (!config.depth_registered) config.tracker.rgb_weight = config.recovery.rgb_weight = 0.0f;
   // The degeneracy-aware solve holds a direction that neither term constrains; with geometry
   // alone a weak direction is not known to be free (TrackerConfig::degenerate_info).

@@ -201,7 +201,9 @@ bool Tracker::record_iteration(gpu::CommandStream& s) {
   s.begin_stage("tracking");
   const shader::IcpMotion motion =
       config_.rolling_shutter_readout_s != 0.0f
-          ? rolling_shutter_motion(motion_from_, model_pose_ * rel_, motion_dt_, config_.rolling_shutter_readout_s,
+          ? rolling_shutter_motion(motion_from_,
+                                   config_.rolling_shutter_velocity_from_guess ? guess_ : model_pose_ * rel_, motion_dt_,
+                                   config_.rolling_shutter_readout_s,
                                    config_.rolling_shutter_reference)
           : shader::IcpMotion{};
   reduce_.record(s, f, m, p, sums_, 0, motion);

@@ -118,6 +118,9 @@ struct TrackerConfig {
   float rolling_shutter_readout_s = 0.0f;
   // Where in the readout the frame's time (its pose) lies: 0 the first row, 0.5 the middle, 1 the last.
   float rolling_shutter_reference = 0.5f;
+  // The correction's velocity from the frame's initial guess (the constant-velocity prediction:
+  // the previous frame's motion) instead of re-estimated from the current estimate each iteration.
+  bool rolling_shutter_velocity_from_guess = false;
   // Failure tests on the final (finest) iteration.
   float min_inlier_ratio = 0.1f;            // inliers / valid frame pixels
   float max_rms_m = 0.03f;                  // √(Σ w r² / inliers)
