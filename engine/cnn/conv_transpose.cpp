@@ -11,16 +11,10 @@ namespace {
 // Same-phase outputs per invocation of cnn/conv_transpose.
 constexpr std::uint32_t kTransposePixels = 4;
 
-// Workgroups of whole subgroups, small enough that a phase's invocations fill them: the
-// network's 128→64 up-sampling has 75 invocations per phase, which 64-wide groups ran in two
-// groups 59 % full (a workgroup runs on one CPU thread in lavapipe, its idle lanes too).
+// Workgroups fitted to one phase's invocations (layer_support.hpp): the network's 128→64
+// up-sampling has 75 invocations per phase, which 64-wide groups ran in two groups 59 % full.
 std::uint32_t transpose_workgroup(const gpu::Context& ctx, TensorShape out, std::uint32_t stride) {
-  const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
-  const std::uint32_t invocations = div_up(div_up(out.w, stride), kTransposePixels) * div_up(out.h, stride);
-  const std::uint32_t full = gpu::linear_workgroup(ctx).x;
-  // The fewest groups that hold a phase, then their width rounded up to whole subgroups.
-  const std::uint32_t groups = div_up(invocations, full);
-  return std::clamp(div_up(div_up(invocations, groups), sub) * sub, sub, full);
+  return fitted_workgroup(ctx, std::size_t{div_up(div_up(out.w, stride), kTransposePixels)} * div_up(out.h, stride));
 }
 
 gpu::SpecConstants transpose_constants(const Layer& l, TensorShape in, bool uniform, bool texels) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace semap::cnn {
 
@@ -74,6 +75,22 @@ std::vector<float> pack_uniform(const std::vector<float>& packed, std::size_t bl
 std::size_t uniform_stride(const gpu::Context& ctx, std::uint32_t vecs) {
   const std::size_t a = std::max<std::size_t>(16, ctx.limits().minUniformBufferOffsetAlignment);
   return (std::size_t{vecs} * 16 + a - 1) / a * a;
+}
+
+std::uint32_t fitted_workgroup(const gpu::Context& ctx, std::size_t invocations) {
+  const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
+  const std::uint32_t full = gpu::linear_workgroup(ctx).x;
+  const std::size_t groups = std::max<std::size_t>(1, (invocations + full - 1) / full);
+  return std::clamp(div_up(div_up(invocations, groups), sub) * sub, sub, full);
+}
+
+std::array<std::uint32_t, 3> flat_groups(const gpu::Context& ctx, std::size_t invocations, std::uint32_t width) {
+  const std::size_t groups = std::max<std::size_t>(1, (invocations + width - 1) / width);
+  const std::size_t x = std::min<std::size_t>(groups, ctx.limits().maxComputeWorkGroupCount[0]);
+  const std::size_t y = (groups + x - 1) / x;
+  if (y > ctx.limits().maxComputeWorkGroupCount[1])
+    throw std::invalid_argument("cnn: " + std::to_string(invocations) + " invocations exceed the device's workgroup counts");
+  return {static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y), 1};
 }
 
 }  // namespace semap::cnn

@@ -6,6 +6,7 @@
 #include "gpu/buffer.hpp"
 #include "gpu/command_stream.hpp"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -56,6 +57,16 @@ std::vector<float> pack_uniform(const std::vector<float>& packed, std::size_t bl
 // Bytes from one block's weights to the next when a block of `vecs` vec4s is bound as a uniform
 // buffer at its own offset (the device's minimum uniform offset alignment, at least 16).
 std::size_t uniform_stride(const gpu::Context& ctx, std::uint32_t vecs);
+
+// A workgroup width for `invocations` independent invocations along x: the fewest groups of at
+// most the device's linear width (gpu::linear_workgroup) that hold them, each then narrowed to
+// whole subgroups. On lavapipe a workgroup runs on one CPU thread and its idle lanes cost as much
+// as busy ones: 20 invocations in one 64-wide group leave 69 % of it idle, in a 24-wide one 17 %.
+std::uint32_t fitted_workgroup(const gpu::Context& ctx, std::size_t invocations);
+// Workgroups for `invocations` invocations of a kernel that numbers them
+// gl_GlobalInvocationID.x + gl_GlobalInvocationID.y · gl_NumWorkGroups.x · width (and checks
+// the bound): x up to the device's maxComputeWorkGroupCount, the rest in y.
+std::array<std::uint32_t, 3> flat_groups(const gpu::Context& ctx, std::size_t invocations, std::uint32_t width);
 
 // The push constants of a dispatch of the uniform-weight kernels: its first output-channel
 // block, and the vec4s between consecutive blocks' weights in its uniform range.

@@ -176,6 +176,21 @@ WinogradConv::Plan WinogradConv::plan(const gpu::Context& ctx, const Layer& laye
   // Workgroups of the products: one row of tile blocks of one chunk, in whole subgroups.
   const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
   pl.gemm_workgroup = std::min(gpu::linear_workgroup(ctx).x, div_up(tiles_pad / blocking.tiles, sub) * sub);
+  if (pl.uniform_tiles) {
+    // Or x over (output block, tile block) pairs, where that leaves fewer lanes idle (the layers
+    // with few tiles: 5 blocks of tiles in 8-lane groups ran 62 % full).
+    const std::size_t tile_blocks = tiles_pad / blocking.tiles;
+    const std::size_t rows_lanes = std::size_t{oc_blocks} * div_up(tile_blocks, pl.gemm_workgroup) * pl.gemm_workgroup;
+    const std::uint32_t flat_wg = fitted_workgroup(ctx, tile_blocks * oc_blocks);
+    if (std::size_t{div_up(tile_blocks * oc_blocks, flat_wg)} * flat_wg < rows_lanes) {
+      pl.gemm_flat = true;
+      pl.gemm_workgroup = flat_wg;
+    }
+  }
+  pl.input_workgroup = fitted_workgroup(ctx, std::size_t{tiles_pad} * in.c);
+  pl.output_workgroup = fitted_workgroup(ctx, std::size_t{tiles} * out.c);
+  pl.input_groups = flat_groups(ctx, std::size_t{tiles_pad} * in.c, pl.input_workgroup);
+  pl.output_groups = flat_groups(ctx, std::size_t{tiles} * out.c, pl.output_workgroup);
   pl.params = {in.c, in.h, in.w, layer.pad, out.c, out.h, out.w, tiles_x, tiles, tiles_pad,
                oc_blocks * kChannels, oc_blocks, 0u, chunk_vecs, 0u, 0u};
   pl.tiles_bytes = std::size_t{tt} * in.c * tiles_pad * 4;
@@ -196,7 +211,7 @@ WinogradConv::WinogradConv(gpu::Context& ctx, const Layer& layer, TensorShape in
       input_(ctx,
              plan_.input_texels ? gpu::KernelId(kernels::cnn_winograd_input_texels)
                                 : gpu::KernelId(kernels::cnn_winograd_input),
-             gpu::linear_workgroup(ctx),
+             {plan_.input_workgroup, 1, 1},
              plan_.input_texels ? gpu::SpecConstants().set(kernels::cnn_winograd_input_texels.M, blocking.m)
                                 : gpu::SpecConstants().set(kernels::cnn_winograd_input.M, blocking.m)),
       gemm_(ctx, plan_.uniform_tiles ? gpu::KernelId(kernels::cnn_winograd_gemm_uniform) : gpu::KernelId(kernels::cnn_winograd_gemm),
@@ -206,6 +221,7 @@ WinogradConv::WinogradConv(gpu::Context& ctx, const Layer& layer, TensorShape in
                       .set(kernels::cnn_winograd_gemm_uniform.PX, blocking.tiles)
                       .set(kernels::cnn_winograd_gemm_uniform.WEIGHT_VECS, plan_.params.oc_blocks * plan_.params.chunk_vecs)
                       .set(kernels::cnn_winograd_gemm_uniform.TILE_VECS, in.c * plan_.params.tiles_pad / 4)
+                      .set(kernels::cnn_winograd_gemm_uniform.FLAT, plan_.gemm_flat ? 1u : 0u)
                 : gpu::SpecConstants()
                       .set(kernels::cnn_winograd_gemm.PX, blocking.tiles)
                       .set(kernels::cnn_winograd_gemm.WEIGHT_VECS, plan_.chunks_per_range * plan_.params.chunk_vecs)
@@ -213,7 +229,7 @@ WinogradConv::WinogradConv(gpu::Context& ctx, const Layer& layer, TensorShape in
       output_(ctx,
               plan_.output_texels ? gpu::KernelId(kernels::cnn_winograd_output_texels)
                                   : gpu::KernelId(kernels::cnn_winograd_output),
-              gpu::linear_workgroup(ctx), output_constants(plan_.output_texels, blocking.m, layer.relu, residual_)) {
+              {plan_.output_workgroup, 1, 1}, output_constants(plan_.output_texels, blocking.m, layer.relu, residual_)) {
   // Weights: chunk (ξ, block) holds [input channel][8 output channels], every chunk at an aligned
   // offset, zero chunks after the last so that every binding is a whole range.
   const std::uint32_t tt = tile_side(blocking.m) * tile_side(blocking.m);
@@ -257,7 +273,8 @@ void WinogradConv::record(gpu::CommandStream& s, TensorView in, TensorView out, 
               .written_bytes = double(plan_.tiles_bytes),
               .flops = 4.0 * t * nonzeros(bt, m, t) * p.tiles * p.in_c,
               .flops_known = true});
-  s.dispatch(input_, {read_floats(in, plan_.input_texels), tiles_w}, p, input_.groups_for(p.tiles_pad, p.in_c));
+  s.dispatch(input_, {read_floats(in, plan_.input_texels), tiles_w}, p,
+             plan_.input_groups);
 
   // 2. The products.
   const std::uint32_t chunks = tt * p.oc_blocks;
@@ -282,7 +299,10 @@ void WinogradConv::record(gpu::CommandStream& s, TensorView in, TensorView out, 
         uses[kSlots + r] = gpu::reads(sb, scratch.offset + pos * slice, slice);
       }
       uses[2 * kSlots] = prods_w;
-      s.dispatch(gemm_, uses, &q, sizeof(q), {div_up(p.tiles_pad / blocking_.tiles, gemm_.workgroup().x), n * p.oc_blocks, 1});
+      const std::uint32_t tile_blocks = p.tiles_pad / blocking_.tiles;
+      s.dispatch(gemm_, uses, &q, sizeof(q),
+                 plan_.gemm_flat ? std::array<std::uint32_t, 3>{div_up(std::size_t{tile_blocks} * p.oc_blocks, gemm_.workgroup().x), n, 1}
+                                 : std::array<std::uint32_t, 3>{div_up(tile_blocks, gemm_.workgroup().x), n * p.oc_blocks, 1});
     }
   } else {
     // chunks_per_dispatch chunks per dispatch, in up to kRanges uniform ranges of weights
@@ -324,7 +344,7 @@ void WinogradConv::record(gpu::CommandStream& s, TensorView in, TensorView out, 
                             : TensorView{in.buffer, in.offset, 4},
                   tex),
       out.write()};
-  s.dispatch(output_, uses, &p, sizeof(p), output_.groups_for(p.tiles, p.out_c));
+  s.dispatch(output_, uses, &p, sizeof(p), plan_.output_groups);
 }
 
 }  // namespace semap::cnn

@@ -12,6 +12,7 @@
 #include "gpu/command_stream.hpp"
 #include "gpu/shader_math.hpp"
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -60,6 +61,9 @@ private:
     std::size_t chunk_bytes = 0;  // one chunk's weights in the uniform buffer, aligned
     std::size_t tiles_bytes = 0, products_offset = 0, products_bytes = 0;
     std::uint32_t gemm_workgroup = 64;
+    bool gemm_flat = false;  // cnn/winograd_gemm_uniform FLAT: x numbers (output block, tile block)
+    std::uint32_t input_workgroup = 64, output_workgroup = 64;  // the transforms' (fitted_workgroup)
+    std::array<std::uint32_t, 3> input_groups{}, output_groups{};  // their dispatches (flat_groups)
     bool uniform_tiles = false;  // cnn/winograd_gemm_uniform: kSlots positions per dispatch
     std::size_t uniform_align = 16;  // the device's minUniformBufferOffsetAlignment (at least 16)
     bool input_texels = false, output_texels = false;  // the transforms' texel variants

@@ -31,11 +31,27 @@ layout(std140, binding = 11) uniform Tiles5 { vec4 v[TILE_VECS]; } v5;
 layout(std430, binding = 12) writeonly buffer Products { vec4 products4[]; };
 layout(push_constant) uniform Push { WinogradParams p; };  // chunk_base: the first position
 
+layout(constant_id = 6) const uint FLAT = 0;  // 1: x numbers (output block, tile block) pairs
+
 void main() {
-  const uint t0 = gl_GlobalInvocationID.x * PX;
-  if (t0 >= p.tiles_pad) return;
-  const uint slot = gl_WorkGroupID.y / p.oc_blocks;
-  const uint block = gl_WorkGroupID.y - slot * p.oc_blocks;
+  // FLAT = 0: workgroup row y = (slot, output block), x = tile blocks. FLAT = 1: y = slot, x =
+  // (output block, tile block), tile blocks fastest: for layers with few tiles (the 1/8 and
+  // 1/16 stages: 5 blocks of tiles) workgroups then fill whole subgroups; the host picks the
+  // mapping with fewer idle lanes.
+  const uint tile_blocks = p.tiles_pad / PX;
+  uint slot, block, tb;
+  if (FLAT != 0u) {
+    slot = gl_WorkGroupID.y;
+    block = gl_GlobalInvocationID.x / tile_blocks;
+    tb = gl_GlobalInvocationID.x - block * tile_blocks;
+    if (block >= p.oc_blocks) return;
+  } else {
+    slot = gl_WorkGroupID.y / p.oc_blocks;
+    block = gl_WorkGroupID.y - slot * p.oc_blocks;
+    tb = gl_GlobalInvocationID.x;
+    if (tb >= tile_blocks) return;
+  }
+  const uint t0 = tb * PX;
   const uint xi = p.chunk_base + slot;
 
   vec4 acc[PX][2];

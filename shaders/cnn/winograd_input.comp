@@ -17,9 +17,12 @@ layout(std430, binding = 1) writeonly buffer Tiles { float tiles_out[]; };
 layout(push_constant) uniform Push { WinogradParams p; };
 
 void main() {
-  const uint t = gl_GlobalInvocationID.x;
-  const uint c = gl_GlobalInvocationID.y;
-  if (t >= p.tiles_pad || c >= p.in_c) return;
+  // (channel, tile) numbered in one range, tiles fastest, so that workgroups fit the layer
+  // (engine/cnn flat_groups: x, then y past the device's group count).
+  const uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
+  const uint c = i / p.tiles_pad;
+  const uint t = i - c * p.tiles_pad;
+  if (c >= p.in_c) return;
   float d[T][T];
   for (uint i = 0u; i < T; ++i)
     for (uint j = 0u; j < T; ++j) d[i][j] = 0.0f;

@@ -32,9 +32,11 @@ layout(std430, binding = 3) writeonly buffer ActOut { float act_out[]; };
 layout(push_constant) uniform Push { WinogradParams p; };
 
 void main() {
-  const uint t = gl_GlobalInvocationID.x;
-  const uint o = gl_GlobalInvocationID.y;
-  if (t >= p.tiles || o >= p.out_c) return;
+  // (output channel, tile) numbered in one range, tiles fastest (as cnn/winograd_input).
+  const uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
+  const uint o = i / p.tiles;
+  const uint t = i - o * p.tiles;
+  if (o >= p.out_c) return;
   const uint position_stride = p.out_cp * p.tiles_pad;
   const uint base = o * p.tiles_pad + t;
   float m[T][T];
