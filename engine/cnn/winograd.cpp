@@ -173,13 +173,12 @@ WinogradConv::Plan WinogradConv::plan(const gpu::Context& ctx, const Layer& laye
                      ctx.limits().maxPerStageDescriptorUniformBuffers >= 2 * kSlots;
   if (pl.uniform_tiles) pl.gemm_dispatches = div_up(tt, kSlots);
   pl.uniform_align = ubo_align;
-  // Workgroups of the products: one row of tile blocks of one chunk, in whole subgroups.
-  const std::uint32_t sub = std::max(1u, ctx.info().subgroup_size);
-  pl.gemm_workgroup = std::min(gpu::linear_workgroup(ctx).x, div_up(tiles_pad / blocking.tiles, sub) * sub);
+  // Workgroups of the products: one row of tile blocks of one chunk, fitted (whole subgroups).
+  const std::size_t tile_blocks = tiles_pad / blocking.tiles;
+  pl.gemm_workgroup = fitted_workgroup(ctx, tile_blocks);
   if (pl.uniform_tiles) {
     // Or x over (output block, tile block) pairs, where that leaves fewer lanes idle (the layers
     // with few tiles: 5 blocks of tiles in 8-lane groups ran 62 % full).
-    const std::size_t tile_blocks = tiles_pad / blocking.tiles;
     const std::size_t rows_lanes = std::size_t{oc_blocks} * div_up(tile_blocks, pl.gemm_workgroup) * pl.gemm_workgroup;
     const std::uint32_t flat_wg = fitted_workgroup(ctx, tile_blocks * oc_blocks);
     if (std::size_t{div_up(tile_blocks * oc_blocks, flat_wg)} * flat_wg < rows_lanes) {

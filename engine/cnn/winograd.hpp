@@ -50,6 +50,7 @@ public:
   const WinogradBlocking& blocking() const { return blocking_; }
   std::uint32_t gemm_dispatches() const { return plan_.gemm_dispatches; }
   bool uniform_tiles() const { return plan_.uniform_tiles; }  // which products kernel runs
+  bool gemm_flat() const { return plan_.gemm_flat; }  // cnn/winograd_gemm_uniform's mapping (FLAT)
   bool input_texels() const { return plan_.input_texels; }    // which transform kernels run
   bool output_texels() const { return plan_.output_texels; }
 

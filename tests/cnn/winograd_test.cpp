@@ -122,6 +122,31 @@ INSTANTIATE_TEST_SUITE_P(Shapes, WinogradTest,
                                            // dispatches of 8 ranges, the second partial
                                            WinoCase{130, 30, 1, 7, 9, true, true}));
 
+// The products' two mappings of invocations (cnn/winograd_gemm_uniform FLAT): workgroup rows of
+// (position, output block) over many tiles, and (output block, tile block) pairs for few tiles
+// and many output blocks; each against the reference, outputs and scratch poisoned.
+TEST_F(GpuTest, WinogradProductsMapTilesOrOutputBlocks) {
+  for (const auto& [c, flat] : {std::pair{WinoCase{4, 8, 1, 60, 80, true, false}, false},
+                                std::pair{WinoCase{8, 64, 1, 7, 9, true, true}, true},
+                                std::pair{WinoCase{16, 40, 1, 15, 20, false, true}, true}}) {
+    SCOPED_TRACE(::testing::Message() << c.in_c << "->" << c.out_c << " at " << c.h << "x" << c.w);
+    const WinoInputs t(c, 11);
+    TypedBuffer<float> xb(ctx(), t.x.size(), "x"), rb(ctx(), t.r.size(), "r"), yb(ctx(), t.out.count(), "y");
+    xb.upload(t.x);
+    rb.upload(t.r);
+    WinogradConv conv(ctx(), t.l, t.in, t.out, {4, 4, true, true});
+    ASSERT_TRUE(conv.uniform_tiles());
+    EXPECT_EQ(conv.gemm_flat(), flat);
+    gpu::Buffer scratch(ctx(), conv.scratch_bytes(), "scratch");
+    scratch.fill_bytes(0xFF);
+    yb.poison();
+    test::run_once(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb), whole(scratch)); });
+    const float tol = direct_tolerance(4) * std::sqrt(float(c.in_c));
+    EXPECT_TRUE(test::all_close(yb.download(), winograd_conv_cpu(t.x, t.in, t.l, t.out, 4, t.res()), std::max(2e-5f, tol / 10),
+                                std::max(2e-5f, tol / 10)));
+  }
+}
+
 TEST_F(GpuTest, WinogradRefusesOtherConvolutions) {
   Layer l = random_conv3({4, 4, 1, 8, 8, false, false}, 1);
   l.stride = 2;
