@@ -1,20 +1,26 @@
 #include "cnn/eltwise.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace semap::cnn {
 
-Eltwise::Eltwise(gpu::Context& ctx, std::size_t count, bool add, bool relu)
+Eltwise::Eltwise(gpu::Context& ctx, std::size_t count, bool add, bool relu, bool texels)
     : params_{static_cast<std::uint32_t>(count), add ? 1u : 0u, relu ? 1u : 0u, 0u},
-      kernel_(ctx, kernels::cnn_eltwise, gpu::linear_workgroup(ctx)) {}
+      texels_(texels && count % 4 == 0 && texels_fit(ctx, count * 4)),
+      kernel_(ctx, texels_ ? gpu::KernelId(kernels::cnn_eltwise_texels) : gpu::KernelId(kernels::cnn_eltwise),
+              gpu::linear_workgroup(ctx)) {}
 
 void Eltwise::record(gpu::CommandStream& s, TensorView a, TensorView b, TensorView out) const {
   check_view(a, params_.count, "eltwise a");
   check_view(out, params_.count, "eltwise output");
   if (params_.add) check_view(b, params_.count, "eltwise b");
   const TensorView bb = params_.add ? b : a;
-  s.dispatch(kernel_, {a.read(), bb.read(), out.write()}, params_,
-             {std::min(div_up(params_.count, kernel_.workgroup().x), 4096u), 1, 1});
+  if (texels_ && (a.offset % 16 || bb.offset % 16 || out.offset % 16))
+    throw std::invalid_argument("cnn/eltwise_texels: views must be 16-byte aligned");
+  const std::uint32_t steps = texels_ ? params_.count / 4 : params_.count;
+  s.dispatch(kernel_, {read_vec4s(a, texels_), read_vec4s(bb, texels_), out.write()}, params_,
+             {std::min(div_up(steps, kernel_.workgroup().x), 4096u), 1, 1});
 }
 
 std::vector<float> eltwise_cpu(std::span<const float> a, std::span<const float> b, bool add, bool relu) {

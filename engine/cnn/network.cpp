@@ -64,8 +64,10 @@ Network::Network(gpu::Context& ctx, Model model, NetworkOptions options)
         break;
       case LayerOp::add:
       case LayerOp::relu:
-        drivers_.push_back(
-            std::make_unique<Driver>(std::in_place_type<Eltwise>, ctx, out.count(), l.op == LayerOp::add, l.relu));
+        texel_layers_ += std::get<Eltwise>(*drivers_.emplace_back(std::make_unique<Driver>(
+                                               std::in_place_type<Eltwise>, ctx, out.count(), l.op == LayerOp::add,
+                                               l.relu, options_.texel_buffers)))
+                             .texels();
         break;
       case LayerOp::softmax:
         drivers_.push_back(std::make_unique<Driver>(std::in_place_type<Softmax>, ctx, out));

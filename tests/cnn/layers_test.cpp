@@ -178,16 +178,21 @@ TEST_F(GpuTest, MaxPoolMatchesCpu) {
 }
 
 TEST_F(GpuTest, EltwiseAddAndReluMatchCpu) {
-  const std::size_t n = 127 * 61 * 3;
-  const auto a = test::random_floats(n, -1.0f, 1.0f, 1), b = test::random_floats(n, -1.0f, 1.0f, 2);
-  TypedBuffer<float> ab(ctx(), n, "a"), bb(ctx(), n, "b"), yb(ctx(), n, "y");
-  ab.upload(a);
-  bb.upload(b);
-  for (auto [add, relu] : {std::pair{true, true}, std::pair{true, false}, std::pair{false, true}}) {
-    Eltwise e(ctx(), n, add, relu);
-    yb.poison();
-    test::run_once(ctx(), [&](auto& s) { e.record(s, whole(ab), whole(bb), whole(yb)); });
-    EXPECT_TRUE(test::all_equal<float>(yb.download(), eltwise_cpu(a, b, add, relu)));
+  // 127·61·3 values: not a multiple of 4, so the storage kernel; 127·61·4: the texel kernel.
+  for (const std::size_t n : {std::size_t{127} * 61 * 3, std::size_t{127} * 61 * 4}) {
+    const auto a = test::random_floats(n, -1.0f, 1.0f, 1), b = test::random_floats(n, -1.0f, 1.0f, 2);
+    TypedBuffer<float> ab(ctx(), n, "a"), bb(ctx(), n, "b"), yb(ctx(), n, "y");
+    ab.upload(a);
+    bb.upload(b);
+    for (auto [add, relu] : {std::pair{true, true}, std::pair{true, false}, std::pair{false, true}})
+      for (bool texels : {true, false}) {
+        SCOPED_TRACE(::testing::Message() << n << " values, add " << add << ", relu " << relu << ", texels " << texels);
+        Eltwise e(ctx(), n, add, relu, texels);
+        EXPECT_EQ(e.texels(), texels && n % 4 == 0);
+        yb.poison();
+        test::run_once(ctx(), [&](auto& s) { e.record(s, whole(ab), whole(bb), whole(yb)); });
+        EXPECT_TRUE(test::all_equal<float>(yb.download(), eltwise_cpu(a, b, add, relu)));
+      }
   }
 }
 

@@ -263,9 +263,11 @@ TEST_F(GpuTest, ShippedModelMatchesOpenCvDnn) {
   Network storage(ctx(), model, {.texel_buffers = false});
   EXPECT_EQ(storage.texel_layers(), 0u);
   if (ctx().limits().maxTexelBufferElements >= model.input_shape().count()) {
-    // Every convolution, transposed convolution and pool reads through texel buffers here.
-    const auto reads = [](const Layer& l) {
-      return l.op == LayerOp::conv || l.op == LayerOp::conv_transpose || l.op == LayerOp::max_pool;
+    // Every convolution, transposed convolution and pool reads through texel buffers here, and
+    // every add or ReLU layer of 4n values.
+    const auto reads = [&](const Layer& l) {
+      return l.op == LayerOp::conv || l.op == LayerOp::conv_transpose || l.op == LayerOp::max_pool ||
+             ((l.op == LayerOp::add || l.op == LayerOp::relu) && model.shape(l.output).count() % 4 == 0);
     };
     EXPECT_EQ(net.texel_layers(), std::size_t(std::count_if(model.layers.begin(), model.layers.end(), reads)));
   }
