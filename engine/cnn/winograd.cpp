@@ -272,8 +272,7 @@ void WinogradConv::record(gpu::CommandStream& s, TensorView in, TensorView out, 
               .written_bytes = double(plan_.tiles_bytes),
               .flops = 4.0 * t * nonzeros(bt, m, t) * p.tiles * p.in_c,
               .flops_known = true});
-  s.dispatch(input_, {read_floats(in, plan_.input_texels), tiles_w}, p,
-             plan_.input_groups);
+  s.dispatch(input_, {read_floats(in, plan_.input_texels), tiles_w}, p, plan_.input_groups);
 
   // 2. The products.
   const std::uint32_t chunks = tt * p.oc_blocks;
@@ -299,9 +298,10 @@ void WinogradConv::record(gpu::CommandStream& s, TensorView in, TensorView out, 
       }
       uses[2 * kSlots] = prods_w;
       const std::uint32_t tile_blocks = p.tiles_pad / blocking_.tiles;
+      const std::uint32_t wg = gemm_.workgroup().x;
       s.dispatch(gemm_, uses, &q, sizeof(q),
-                 plan_.gemm_flat ? std::array<std::uint32_t, 3>{div_up(std::size_t{tile_blocks} * p.oc_blocks, gemm_.workgroup().x), n, 1}
-                                 : std::array<std::uint32_t, 3>{div_up(tile_blocks, gemm_.workgroup().x), n * p.oc_blocks, 1});
+                 plan_.gemm_flat ? std::array<std::uint32_t, 3>{div_up(std::size_t{tile_blocks} * p.oc_blocks, wg), n, 1}
+                                 : std::array<std::uint32_t, 3>{div_up(tile_blocks, wg), n * p.oc_blocks, 1});
     }
   } else {
     // chunks_per_dispatch chunks per dispatch, in up to kRanges uniform ranges of weights
