@@ -19,6 +19,12 @@ void Eltwise::record(gpu::CommandStream& s, TensorView a, TensorView b, TensorVi
   if (texels_ && (a.offset % 16 || bb.offset % 16 || out.offset % 16))
     throw std::invalid_argument("cnn/eltwise_texels: views must be 16-byte aligned");
   const std::uint32_t steps = texels_ ? params_.count / 4 : params_.count;
+  // Compulsory traffic: a (and b) read once, the output written; an add and a max per value.
+  const double n = params_.count;
+  s.annotate({.read_bytes = n * 4 * (params_.add ? 2 : 1),
+              .written_bytes = n * 4,
+              .flops = n * ((params_.add ? 1 : 0) + (params_.relu ? 1 : 0)),
+              .flops_known = true});
   s.dispatch(kernel_, {read_vec4s(a, texels_), read_vec4s(bb, texels_), out.write()}, params_,
              {std::min(div_up(steps, kernel_.workgroup().x), 4096u), 1, 1});
 }
