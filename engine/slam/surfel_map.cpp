@@ -56,10 +56,11 @@ bool surfel_texels(const gpu::Context& ctx, const SurfelMapConfig& c) {
 }
 
 // Whether slam/surfel_fuse reads through texel views (slam/surfel_fuse_texels): the surfels,
-// and the frame's maps and the index map fit views as well.
+// and the frame's maps, the index map and the claims fit views as well.
 bool fuse_texels(const gpu::Context& ctx, const SurfelMapConfig& c, ImageSize frame) {
   const std::size_t px = frame.pixels(), index_words = px * c.index_scale * c.index_scale * (one_pass(ctx, c) ? 2 : 1);
-  return surfel_texels(ctx, c) && gpu::texels_fit(ctx, kRows, px * 16) && gpu::texels_fit(ctx, kWords, index_words * 4);
+  return surfel_texels(ctx, c) && gpu::texels_fit(ctx, kRows, px * 16) && gpu::texels_fit(ctx, kWords, index_words * 4) &&
+         gpu::texels_fit(ctx, kWords, std::size_t{std::max(1u, c.capacity)} * 4);  // the claims
 }
 
 // slam/surfel_fuse's constants, for whichever of its two variants K is.
@@ -68,6 +69,12 @@ gpu::SpecConstants fuse_constants(const K& kernel, const gpu::Context& ctx, cons
   return gpu::SpecConstants()
       .set(kernel.SEARCH_MARGIN, static_cast<int>(c.search_margin))
       .set(kernel.INDEX_STRIDE, one_pass(ctx, c) ? 2u : 1u);
+}
+
+// slam/surfel_block_ids's constants, for either of its variants.
+template <typename K>
+gpu::SpecConstants block_ids_constants(const K& kernel, const gpu::Context& ctx, const SurfelMapConfig& c) {
+  return gpu::SpecConstants().set(kernel.SCALE, c.index_scale).set(kernel.INDEX_STRIDE, one_pass(ctx, c) ? 2u : 1u);
 }
 
 // slam/surfel_splat64_occupancy's constant, for either of its variants.
@@ -115,6 +122,11 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
             gpu::image_workgroup(ctx),
             fuse_texels_ ? fuse_constants(kernels::slam_surfel_fuse_texels, ctx, config_)
                          : fuse_constants(kernels::slam_surfel_fuse, ctx, config_)),
+      block_ids_(ctx,
+                 fuse_texels_ ? gpu::KernelId(kernels::slam_surfel_block_ids_texels) : gpu::KernelId(kernels::slam_surfel_block_ids),
+                 gpu::image_workgroup(ctx),
+                 fuse_texels_ ? block_ids_constants(kernels::slam_surfel_block_ids_texels, ctx, config_)
+                              : block_ids_constants(kernels::slam_surfel_block_ids, ctx, config_)),
       cleanup_(ctx,
                surfel_texels(ctx, config_) ? gpu::KernelId(kernels::slam_surfel_cleanup_texels)
                                            : gpu::KernelId(kernels::slam_surfel_cleanup),
@@ -130,7 +142,8 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
                    "index map depth"),
       index_map_(ctx, frame_size.pixels() * config.index_scale * config.index_scale * (one_pass(ctx, config) ? 2 : 1),
                  "index map"),
-      index_occupancy_(ctx, frame_size.pixels(), "index map occupancy") {
+      index_occupancy_(ctx, frame_size.pixels(), "index map occupancy"),
+      index_block_ids_(ctx, frame_size.pixels(), "index map block ids") {
   if (one_pass(ctx, config)) {
     const bool texels = surfel_texels(ctx, config_);
     splat64_.emplace(ctx, texels ? gpu::KernelId(kernels::slam_surfel_splat64_texels) : gpu::KernelId(kernels::slam_surfel_splat64),
@@ -162,7 +175,7 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
   cleanup_.set_cost({.read_bytes = sizeof(Surfel), .written_bytes = sizeof(Surfel) + 4.0, .flops = 4, .flops_known = true});
   const std::uint32_t zeros[4] = {0, 0, 0, 0};
   counters_.upload(zeros);
-  claims_.raw().fill_bytes(0xFF);  // every claim released; winners release theirs after merging
+  claims_.raw().fill_bytes(0xFF);  // every claim released (record_fuse releases the live ones before each search)
 }
 
 const gpu::TypedKernel<shader::SurfelRenderParams>& SurfelMap::resolver(ImageSize target) const {
@@ -320,27 +333,39 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
                occupancy_->groups_for(frame_size_.width, frame_size_.height));
   }
 
+  const double px = double(pixels);
+  // The first four candidate ids of every block, for the search. Per pixel: its occupancy word,
+  // about one occupied index pixel's word (one surfel per frame pixel), the four ids out.
+  s.annotate({.read_bytes = px * (4 + 4.0 * (one_pass(ctx_, config_) ? 2 : 1)), .written_bytes = px * 16,
+              .flops = px * 4, .flops_known = true});
+  s.dispatch(block_ids_,
+             {gpu::reads_rows(index_map_, kWords), gpu::reads_rows(index_occupancy_, kWords), gpu::writes(index_block_ids_)}, fp,
+             block_ids_.groups_for(frame_size_.width, frame_size_.height));
+  // Every claim of a live surfel released (ids below the host's bound on the count): mode 1 then
+  // only reads the claims, through a texel view where the variant has one.
+  if (upper_bound_ > 0) s.fill(claims_, kNone, 0, std::size_t{std::min(upper_bound_, config_.capacity)} * 4);
   const auto fgroups = fuse_.groups_for(frame_size_.width, frame_size_.height);
   // Per pixel, each byte once: mode 0 reads the vertex, normal, 9 occupancy words, the ids of its
-  // window's occupied index pixels (about the window's area / index_scale², one surfel each) and
-  // those candidate surfels' position and normal, ~200 flops for the pixel and ~20 per candidate;
-  // mode 1 reads colour, association and claim and rewrites the surfel.
-  const double px = double(pixels), margin = config_.search_margin;
+  // window's occupied index pixels (about the window's area / index_scale², one surfel each; from
+  // their blocks' gathered ids) and those candidate surfels' position and normal, ~200 flops for
+  // the pixel and ~20 per candidate; mode 1 reads colour, association and claim and rewrites the
+  // surfel's three rows.
+  const double margin = config_.search_margin;
   const double candidates = (scale + 2 * margin) * (scale + 2 * margin) / (double(scale) * scale);
   for (std::uint32_t mode = 0; mode < 2; ++mode) {
     fp.mode = mode;
     if (mode == 0)
       s.annotate({.read_bytes = px * (32 + 9 * 4 + candidates * (4 + 32)), .written_bytes = px * 8,
                   .flops = px * (200 + 20 * candidates), .flops_known = true});
-    else
-      s.annotate({.read_bytes = px * (32 + 4 + 8 + sizeof(Surfel)), .written_bytes = px * (sizeof(Surfel) + 4),
-                  .flops = px * 80, .flops_known = true});
+    else  // the merge reads and writes three rows of the surfel (the label row stays)
+      s.annotate({.read_bytes = px * (32 + 4 + 8 + 48), .written_bytes = px * 48, .flops = px * 80, .flops_known = true});
     s.dispatch(fuse_,
                {gpu::reads_rows(vertices, kRows, 0, pixels * 16), gpu::reads_rows(normals, kRows, 0, pixels * 16),
                 gpu::reads_rows(rgba, kWords, 0, pixels * 4), gpu::reads_rows(index_map_, kWords),
                 gpu::reads_writes(current()), gpu::reads_writes(counters_), gpu::reads_writes(claims_),
                 gpu::reads_writes(association_), gpu::reads_rows(index_occupancy_, kWords),
-                gpu::reads_rows(current(), kRows)},
+                gpu::reads_rows(current(), kRows), gpu::reads_rows(association_, kWords), gpu::reads_rows(claims_, kWords),
+                gpu::reads_rows(index_block_ids_, VK_FORMAT_R32G32B32A32_UINT)},
                fp, fgroups);
   }
   upper_bound_ = static_cast<std::uint32_t>(std::min<std::size_t>(config_.capacity, upper_bound_ + pixels));

@@ -1,11 +1,15 @@
 #version 450
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
 // Surfel fusion of one frame (DESIGN.md "Surfel fusion"), two passes over the frame's pixels.
 // Mode 0: search the pixel's index_scale² block of the index map (plus SEARCH_MARGIN; only the index
 // pixels slam/index_occupancy marks as holding a surfel) for the compatible surfel
 // nearest the ray (highest confidence on ties; common/surfel_fuse.glsl), record it and claim it (atomic min of
-// the pixel id, so each surfel takes exactly one measurement per frame). Mode 1: the claim's
-// winner merges (common/surfel.glsl surfel_merge) and releases the claim; a pixel without a
-// surfel appends one through the atomic counter, refused and counted once the capacity is full.
+// the pixel id, so each surfel takes exactly one measurement per frame; the host resets the
+// claims of the live surfels before this pass). Mode 1: the claim's winner merges
+// (common/surfel.glsl surfel_merge: the position, normal and colour rows; the label row stays);
+// the pixels without a surfel append one, each subgroup taking its slots from the atomic counter
+// at once, refused and counted once the capacity is full.
 #include "common/texel_reads.glsl"
 #include "common/filter.glsl"
 #include "common/slam_params.glsl"
@@ -33,6 +37,10 @@ INPUT_UINT(2, FrameColor, frame_color);
 INPUT_UINT(3, Index, index_in);
 INPUT_UINT(8, Occupancy, occupancy);        // slam/index_occupancy
 INPUT_VEC4(9, SurfelRows, surfel_rows_in);  // binding 4's surfels, four vec4 rows each
+// Mode 1 reads what mode 0 wrote into bindings 6 and 7 through these (the same buffers).
+INPUT_UINT(10, AssociationIn, association_in);
+INPUT_UINT(11, ClaimsIn, claims_in);
+INPUT_UVEC4(12, BlockIds, block_ids);  // slam/surfel_block_ids
 layout(std430, binding = 4) buffer Surfels { Surfel surfels[]; };
 layout(std430, binding = 5) buffer Counters { uint counters[]; };
 layout(std430, binding = 6) buffer Claims { uint claims[]; };
@@ -53,9 +61,9 @@ void main() {
       float best_d2 = 0.0f;
       const FuseWindow w = fuse_window(xy, p, SEARCH_MARGIN);
       // The occupancy of the (up to) 3×3 blocks the window spans (the host keeps the margin
-      // within one block), then the occupied index pixels row by row: one loop whose trip count
-      // is this pixel's candidates plus its window rows, so the SIMD lanes run the longest
-      // lane's list instead of every window position that any lane has a surfel at.
+      // within one block), then the occupied index pixels in row-major order: one loop whose trip
+      // count is this pixel's candidates plus its window's words of rows, so the SIMD lanes run
+      // the longest lane's list instead of every window position that any lane has a surfel at.
       const int scale = int(p.index_scale);
       const int bx0 = w.lo.x / scale, by0 = w.lo.y / scale;
       uint m[9];
@@ -64,20 +72,46 @@ void main() {
           const int bx = bx0 + c, by = by0 + r;
           m[r * 3 + c] = bx < int(p.width) && by < int(p.height) ? LOAD1(occupancy, uint(by) * p.width + uint(bx)) : 0u;
         }
-      int iy = w.lo.y;  // in block row by0
-      uint bits = fuse_row_bits(w, iy, scale, m[0], m[1], m[2]);
+      // The window's rows as bits, as many whole rows per word as fit (row r0 + k / ww, column
+      // k % ww at bit k): a word is built when the last one is used up, so the loop runs once per
+      // candidate and once per word (4 for a 10×10 window) rather than once per row.
+      const int ww = w.hi.x - w.lo.x;
+      const int rows_per_word = 32 / ww;
+      const float inv_ww = 1.0f / float(ww), inv_scale = 1.0f / float(scale);  // k / ww, ix / scale exactly
+      int next_row = w.lo.y;  // the first row not yet in a word
+      int r0 = w.lo.y;        // the current word's first row
+      uint bits = 0u;
       while (true) {
         if (bits == 0u) {
-          if (++iy >= w.hi.y) break;
-          const int r = iy / scale - by0;
-          bits = r == 0 ? fuse_row_bits(w, iy, scale, m[0], m[1], m[2])
-                        : (r == 1 ? fuse_row_bits(w, iy, scale, m[3], m[4], m[5])
-                                  : fuse_row_bits(w, iy, scale, m[6], m[7], m[8]));
+          if (next_row >= w.hi.y) break;
+          r0 = next_row;
+          const int last = min(next_row + rows_per_word, w.hi.y);
+          for (int iy = next_row; iy < last; ++iy) {
+            const int r = iy / scale - by0;
+            const uint row = r == 0 ? fuse_row_bits(w, iy, scale, m[0], m[1], m[2])
+                                    : (r == 1 ? fuse_row_bits(w, iy, scale, m[3], m[4], m[5])
+                                              : fuse_row_bits(w, iy, scale, m[6], m[7], m[8]));
+            bits |= row << uint((iy - next_row) * ww);
+          }
+          next_row = last;
           continue;
         }
         const int k = findLSB(bits);
         bits &= bits - 1u;
-        const uint id = LOAD1(index_in, uint(iy * w.width + w.lo.x + k) * INDEX_STRIDE);
+        const int dy = int((float(k) + 0.5f) * inv_ww);  // k / ww, exact for k < 32
+        const int iy = r0 + dy, ix = w.lo.x + k - dy * ww;
+        // The candidate's id: from its block's four gathered ids (slam/surfel_block_ids) where it
+        // is among the block's first four surfels, from the index map otherwise.
+        const int bx = int((float(ix) + 0.5f) * inv_scale), by = int((float(iy) + 0.5f) * inv_scale);
+        const uint mb = fuse_block_word(m, by - by0, bx - bx0);
+        const uint rank = uint(bitCount(mb & ((1u << uint((iy - by * scale) * scale + ix - bx * scale)) - 1u)));
+        uint id;
+        if (rank < 4u) {
+          const uvec4 q = LOAD4(block_ids, uint(by) * p.width + uint(bx));
+          id = rank == 0u ? q.x : (rank == 1u ? q.y : (rank == 2u ? q.z : q.w));
+        } else {
+          id = LOAD1(index_in, uint(iy * w.width + ix) * INDEX_STRIDE);
+        }
         // The search reads a candidate's position and normal rows only.
         const Surfel s = surfel_rows(LOAD4(surfel_rows_in, id * 4u), LOAD4(surfel_rows_in, id * 4u + 1u), vec4(0.0f));
         if (!surfel_compatible(s, f.p, f.n, f.cam, f.max_diff, p.min_normal_cos)) continue;
@@ -94,21 +128,32 @@ void main() {
     return;
   }
   if (!f.valid) return;
-  const uint best = association[i];
+  const uint best = LOAD1(association_in, i);
   const vec3 rgb = fuse_rgb(LOAD1(frame_color, i));
   const float alpha = surfel_alpha(float(xy.x), float(xy.y), float(p.width), float(p.height), p.sigma);
   const float radius = surfel_radius(v.z, p.intrinsics.x, n.z);
   if (best != NONE) {
-    if (claims[best] != i) return;  // another pixel of this frame updates that surfel
-    surfels[best] = surfel_merge(surfels[best], f.p, f.n, rgb, radius, alpha, p.frame, p.coarsen_ratio);
-    claims[best] = NONE;  // released for the next frame (losers compare with their own id, never NONE)
+    if (LOAD1(claims_in, best) != i) return;  // another pixel of this frame updates that surfel
+    const Surfel s = surfel_rows(LOAD4(surfel_rows_in, best * 4u), LOAD4(surfel_rows_in, best * 4u + 1u),
+                                 LOAD4(surfel_rows_in, best * 4u + 2u));
+    const Surfel o = surfel_merge(s, f.p, f.n, rgb, radius, alpha, p.frame, p.coarsen_ratio);
+    surfels[best].pos_conf = o.pos_conf;
+    surfels[best].normal_radius = o.normal_radius;
+    surfels[best].color_time = o.color_time;
     return;
   }
-  const uint slot = atomicAdd(counters[p.count_slot], 1u);
-  if (slot >= p.capacity) {
-    atomicAdd(counters[p.count_slot], NONE);  // undo: the count stays at the capacity
-    atomicAdd(counters[REFUSED], 1u);
-    return;
+  // The appending pixels of this subgroup take consecutive slots with one atomic add (the
+  // elected lane's; subgroupMax hands its result to the others, which hold 0).
+  const uint rank = subgroupExclusiveAdd(1u), appending = subgroupAdd(1u);
+  uint base = 0u;
+  if (subgroupElect()) base = atomicAdd(counters[p.count_slot], appending);
+  base = subgroupMax(base);
+  const uint slot = base + rank;
+  // Past the capacity: undone and counted, so the count stays at the capacity.
+  const uint refused = subgroupAdd(slot >= p.capacity ? 1u : 0u);
+  if (refused > 0u && subgroupElect()) {
+    atomicAdd(counters[p.count_slot], 0u - refused);
+    atomicAdd(counters[REFUSED], refused);
   }
-  surfels[slot] = surfel_new(f.p, f.n, rgb, radius, alpha, p.frame);
+  if (slot < p.capacity) surfels[slot] = surfel_new(f.p, f.n, rgb, radius, alpha, p.frame);
 }
