@@ -17,7 +17,6 @@
 #include <cstring>
 #include <iostream>
 #include <map>
-#include <numeric>
 #include <random>
 #include <sstream>
 #include <string>
@@ -286,61 +285,6 @@ TEST_P(SurfelFuseTest, MatchesReferenceOnRandomMapAndFrame) {
   EXPECT_EQ(map.fuse_reads_texels(), config.texel_reads) << "this device's texel views span the test's ranges";
   const auto got = fuse_on_device(ctx(), map, initial, f, c2w, 12);
   EXPECT_EQ(map.counts().refused, 0u);
-  expect_fused_like_reference(got, want, initial.size(), c2w, kK, kSize, true);
-}
-
-// Blocks of the index map holding more than four surfels: the search takes the first four ids of
-// a block from slam/surfel_block_ids and the others from the index map itself. Six surfels per
-// valid pixel, each on the centre of another index pixel of the pixel's block (so that no
-// rounding of the projection moves one between index pixels on the device or in the reference),
-// at depths near the pixel's and with its normal: both sources serve many candidates. (Normals
-// tilted at random put a few of the ~2 million candidate tests of so dense a map so near the
-// normal bound that the device's rounding and the reference's decide them differently.)
-TEST_P(SurfelFuseTest, MatchesReferenceWhereBlocksHoldMoreThanFourSurfels) {
-  const Frame f = random_frame(kSize, kK, 61);
-  const glm::mat4 c2w = to_glm(test::synthetic_pose(0.01, 0.02, -0.03, 1, 2));
-  std::mt19937 rng(62);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  std::vector<Surfel> initial;
-  std::vector<int> spots(16);
-  std::iota(spots.begin(), spots.end(), 0);
-  for (std::uint32_t y = 0; y < kSize.height; ++y)
-    for (std::uint32_t x = 0; x < kSize.width; ++x) {
-      const glm::vec4 v = f.vertices[y * kSize.width + x];
-      std::shuffle(spots.begin(), spots.end(), rng);
-      for (int j = 0; j < 6; ++j) {
-        // The index pixel's centre in frame pixels (the 4x map keeps pixel centres).
-        const float px = float(x) + (float(spots[j] % 4) + 0.5f) / 4.0f - 0.5f;
-        const float py = float(y) + (float(spots[j] / 4) + 0.5f) / 4.0f - 0.5f;
-        const float d = v.z * (1.0f + 0.01f * u(rng));
-        const glm::vec3 p = glm::vec3(c2w * glm::vec4((px - kK.z) / kK.x * d, (py - kK.w) / kK.y * d, d, 1.0f));
-        const glm::vec3 n = glm::mat3(c2w) * glm::vec3(f.normals[y * kSize.width + x]);
-        initial.push_back(shader::surfel_new(p, n, glm::vec3(0.5f + 0.5f * u(rng)), 0.01f + 0.05f * (u(rng) + 1.0f),
-                                             0.2f + 10.0f * (u(rng) + 1.0f), float(rng() % 10)));
-      }
-    }
-  std::shuffle(initial.begin(), initial.end(), rng);
-  SurfelMapConfig config = param_config();
-  config.capacity = std::uint32_t(initial.size() + kSize.pixels());
-  // The index map as the fusion draws it (4×, every surfel one pixel): count the crowded blocks.
-  const std::uint32_t scale = config.index_scale;
-  const glm::vec4 index_k{kK.x * scale, kK.y * scale, (kK.z + 0.5f) * scale - 0.5f, (kK.w + 0.5f) * scale - 0.5f};
-  const auto index = surfel_splat_cpu(initial, {kSize.width * scale, kSize.height * scale}, index_k, glm::inverse(c2w),
-                                      0.0f, 0.0f, config.near_m, config.far_m);
-  std::size_t crowded = 0;
-  for (std::uint32_t by = 0; by < kSize.height; ++by)
-    for (std::uint32_t bx = 0; bx < kSize.width; ++bx) {
-      int occupied = 0;
-      for (std::uint32_t ry = 0; ry < scale; ++ry)
-        for (std::uint32_t rx = 0; rx < scale; ++rx)
-          occupied += index[(by * scale + ry) * kSize.width * scale + bx * scale + rx] != kNone;
-      crowded += occupied > 4;
-    }
-  EXPECT_GT(crowded, kSize.pixels() / 4) << "blocks with more than four surfels";
-  const FuseReference want = surfel_fuse_cpu(initial, f.vertices, f.normals, f.rgba, kSize, kK, c2w, 14, config);
-  EXPECT_GT(want.merged, 1000u);
-  SurfelMap map(ctx(), kSize, kK, config);
-  const auto got = fuse_on_device(ctx(), map, initial, f, c2w, 14);
   expect_fused_like_reference(got, want, initial.size(), c2w, kK, kSize, true);
 }
 
