@@ -14,8 +14,6 @@ semap_add_kernel(NAME gpu/copy_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/gpu/cop
 # slam/surfel_fuse reading the frame, the index map, its occupancy and the candidate surfels
 # through uniform texel buffers (the storage form stays for devices with small texel views).
 semap_add_kernel(NAME slam/surfel_fuse_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_fuse.comp DEFINES TEXELS=1)
-# ... and the per-block candidate ids it reads, gathered from the index map through texel views.
-semap_add_kernel(NAME slam/surfel_block_ids_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_block_ids.comp DEFINES TEXELS=1)
 
 # segment/geometric_edges reading the vertex and normal maps through uniform texel buffers.
 semap_add_kernel(NAME segment/geometric_edges_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/segment/geometric_edges.comp DEFINES TEXELS=1)

@@ -71,12 +71,6 @@ gpu::SpecConstants fuse_constants(const K& kernel, const gpu::Context& ctx, cons
       .set(kernel.INDEX_STRIDE, one_pass(ctx, c) ? 2u : 1u);
 }
 
-// slam/surfel_block_ids's constants, for either of its variants.
-template <typename K>
-gpu::SpecConstants block_ids_constants(const K& kernel, const gpu::Context& ctx, const SurfelMapConfig& c) {
-  return gpu::SpecConstants().set(kernel.SCALE, c.index_scale).set(kernel.INDEX_STRIDE, one_pass(ctx, c) ? 2u : 1u);
-}
-
 // slam/surfel_splat64_occupancy's constant, for either of its variants.
 template <typename K>
 gpu::SpecConstants occupancy_constants(const K& kernel, const SurfelMapConfig& c) {
@@ -122,11 +116,6 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
             gpu::image_workgroup(ctx),
             fuse_texels_ ? fuse_constants(kernels::slam_surfel_fuse_texels, ctx, config_)
                          : fuse_constants(kernels::slam_surfel_fuse, ctx, config_)),
-      block_ids_(ctx,
-                 fuse_texels_ ? gpu::KernelId(kernels::slam_surfel_block_ids_texels) : gpu::KernelId(kernels::slam_surfel_block_ids),
-                 gpu::image_workgroup(ctx),
-                 fuse_texels_ ? block_ids_constants(kernels::slam_surfel_block_ids_texels, ctx, config_)
-                              : block_ids_constants(kernels::slam_surfel_block_ids, ctx, config_)),
       cleanup_(ctx,
                surfel_texels(ctx, config_) ? gpu::KernelId(kernels::slam_surfel_cleanup_texels)
                                            : gpu::KernelId(kernels::slam_surfel_cleanup),
@@ -142,8 +131,7 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
                    "index map depth"),
       index_map_(ctx, frame_size.pixels() * config.index_scale * config.index_scale * (one_pass(ctx, config) ? 2 : 1),
                  "index map"),
-      index_occupancy_(ctx, frame_size.pixels(), "index map occupancy"),
-      index_block_ids_(ctx, frame_size.pixels(), "index map block ids") {
+      index_occupancy_(ctx, frame_size.pixels(), "index map occupancy") {
   if (one_pass(ctx, config)) {
     const bool texels = surfel_texels(ctx, config_);
     splat64_.emplace(ctx, texels ? gpu::KernelId(kernels::slam_surfel_splat64_texels) : gpu::KernelId(kernels::slam_surfel_splat64),
@@ -334,22 +322,14 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
   }
 
   const double px = double(pixels);
-  // The first four candidate ids of every block, for the search. Per pixel: its occupancy word,
-  // about one occupied index pixel's word (one surfel per frame pixel), the four ids out.
-  s.annotate({.read_bytes = px * (4 + 4.0 * (one_pass(ctx_, config_) ? 2 : 1)), .written_bytes = px * 16,
-              .flops = px * 4, .flops_known = true});
-  s.dispatch(block_ids_,
-             {gpu::reads_rows(index_map_, kWords), gpu::reads_rows(index_occupancy_, kWords), gpu::writes(index_block_ids_)}, fp,
-             block_ids_.groups_for(frame_size_.width, frame_size_.height));
   // Every claim of a live surfel released (ids below the host's bound on the count): mode 1 then
   // only reads the claims, through a texel view where the variant has one.
   if (upper_bound_ > 0) s.fill(claims_, kNone, 0, std::size_t{std::min(upper_bound_, config_.capacity)} * 4);
   const auto fgroups = fuse_.groups_for(frame_size_.width, frame_size_.height);
   // Per pixel, each byte once: mode 0 reads the vertex, normal, 9 occupancy words, the ids of its
-  // window's occupied index pixels (about the window's area / index_scale², one surfel each; from
-  // their blocks' gathered ids) and those candidate surfels' position and normal, ~200 flops for
-  // the pixel and ~20 per candidate; mode 1 reads colour, association and claim and rewrites the
-  // surfel's three rows.
+  // window's occupied index pixels (about the window's area / index_scale², one surfel each) and
+  // those candidate surfels' position and normal, ~200 flops for the pixel and ~20 per candidate;
+  // mode 1 reads colour, association and claim and rewrites the surfel's three rows.
   const double margin = config_.search_margin;
   const double candidates = (scale + 2 * margin) * (scale + 2 * margin) / (double(scale) * scale);
   for (std::uint32_t mode = 0; mode < 2; ++mode) {
@@ -364,8 +344,7 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
                 gpu::reads_rows(rgba, kWords, 0, pixels * 4), gpu::reads_rows(index_map_, kWords),
                 gpu::reads_writes(current()), gpu::reads_writes(counters_), gpu::reads_writes(claims_),
                 gpu::reads_writes(association_), gpu::reads_rows(index_occupancy_, kWords),
-                gpu::reads_rows(current(), kRows), gpu::reads_rows(association_, kWords), gpu::reads_rows(claims_, kWords),
-                gpu::reads_rows(index_block_ids_, VK_FORMAT_R32G32B32A32_UINT)},
+                gpu::reads_rows(current(), kRows), gpu::reads_rows(association_, kWords), gpu::reads_rows(claims_, kWords)},
                fp, fgroups);
   }
   upper_bound_ = static_cast<std::uint32_t>(std::min<std::size_t>(config_.capacity, upper_bound_ + pixels));

@@ -4,7 +4,7 @@
 // (vertex, normal, colour, intensity and its gradient) for tracking and pictures. Kernels:
 // slam/surfel_splat (or slam/surfel_splat64: one pass, where the device has 64-bit buffer
 // atomics), slam/surfel_resolve (slam/surfel_resolve_packed after slam/surfel_splat64),
-// slam/surfel_block_ids and slam/surfel_fuse, slam/surfel_cleanup.
+// slam/surfel_fuse, slam/surfel_cleanup.
 #pragma once
 
 #include "gpu/buffer.hpp"
@@ -162,7 +162,6 @@ private:
   std::optional<gpu::TypedKernel<shader::SurfelRenderParams>> resolve_packed_texels_;   // ... and texel views
   std::optional<gpu::TypedKernel<shader::SurfelRenderParams>> splat64_occupancy_;  // the fusion's index map
   std::optional<gpu::TypedKernel<shader::SurfelFuseParams>> occupancy_;  // slam/index_occupancy, after the two-pass splat
-  gpu::TypedKernel<shader::SurfelFuseParams> block_ids_;  // slam/surfel_block_ids: the search's candidate ids per block
   gpu::TypedKernel<shader::SurfelFuseParams> fuse_;
   gpu::TypedKernel<shader::SurfelCleanupParams> cleanup_;
   IntensityGradient gradient_;
@@ -177,7 +176,6 @@ private:
   gpu::TypedBuffer<std::uint32_t> index_depth_;
   gpu::TypedBuffer<std::uint32_t> index_map_;
   gpu::TypedBuffer<std::uint32_t> index_occupancy_;  // one word per frame pixel
-  gpu::TypedBuffer<glm::uvec4> index_block_ids_;     // the first four ids of each pixel's block
   std::uint64_t version_ = 0;
   std::uint32_t upper_bound_ = 0;  // host bound on the live count while recorded work is pending
   SurfelCounts counts_;

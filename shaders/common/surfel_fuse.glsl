@@ -66,15 +66,6 @@ SEMAP_FN uint fuse_row_bits(FuseWindow w, int iy, int scale, uint m0, uint m1, u
   return bits & ((1u << uint(w.hi.x - w.lo.x)) - 1u);
 }
 
-// The occupancy word of block (r, c) of the 3×3 a window spans (r, c in 0..2), from the nine in
-// row-major order (fuse_row_bits's m0..m2 are a row of them).
-SEMAP_FN uint fuse_block_word(uint m[9], int r, int c) {
-  const uint a = c == 0 ? m[0] : (c == 1 ? m[1] : m[2]);
-  const uint b = c == 0 ? m[3] : (c == 1 ? m[4] : m[5]);
-  const uint d = c == 0 ? m[6] : (c == 1 ? m[7] : m[8]);
-  return r == 0 ? a : (r == 1 ? b : d);
-}
-
 // Whether a compatible candidate at squared ray distance d2 with confidence conf beats the best
 // so far. Nearest the viewing ray first, then the highest confidence: with the search margin a
 // pixel also sees its neighbours' surfels, and preferring confidence there would hand a

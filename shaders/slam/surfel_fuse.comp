@@ -40,7 +40,6 @@ INPUT_VEC4(9, SurfelRows, surfel_rows_in);  // binding 4's surfels, four vec4 ro
 // Mode 1 reads what mode 0 wrote into bindings 6 and 7 through these (the same buffers).
 INPUT_UINT(10, AssociationIn, association_in);
 INPUT_UINT(11, ClaimsIn, claims_in);
-INPUT_UVEC4(12, BlockIds, block_ids);  // slam/surfel_block_ids
 layout(std430, binding = 4) buffer Surfels { Surfel surfels[]; };
 layout(std430, binding = 5) buffer Counters { uint counters[]; };
 layout(std430, binding = 6) buffer Claims { uint claims[]; };
@@ -77,7 +76,7 @@ void main() {
       // candidate and once per word (4 for a 10×10 window) rather than once per row.
       const int ww = w.hi.x - w.lo.x;
       const int rows_per_word = 32 / ww;
-      const float inv_ww = 1.0f / float(ww), inv_scale = 1.0f / float(scale);  // k / ww, ix / scale exactly
+      const float inv_ww = 1.0f / float(ww);
       int next_row = w.lo.y;  // the first row not yet in a word
       int r0 = w.lo.y;        // the current word's first row
       uint bits = 0u;
@@ -100,18 +99,7 @@ void main() {
         bits &= bits - 1u;
         const int dy = int((float(k) + 0.5f) * inv_ww);  // k / ww, exact for k < 32
         const int iy = r0 + dy, ix = w.lo.x + k - dy * ww;
-        // The candidate's id: from its block's four gathered ids (slam/surfel_block_ids) where it
-        // is among the block's first four surfels, from the index map otherwise.
-        const int bx = int((float(ix) + 0.5f) * inv_scale), by = int((float(iy) + 0.5f) * inv_scale);
-        const uint mb = fuse_block_word(m, by - by0, bx - bx0);
-        const uint rank = uint(bitCount(mb & ((1u << uint((iy - by * scale) * scale + ix - bx * scale)) - 1u)));
-        uint id;
-        if (rank < 4u) {
-          const uvec4 q = LOAD4(block_ids, uint(by) * p.width + uint(bx));
-          id = rank == 0u ? q.x : (rank == 1u ? q.y : (rank == 2u ? q.z : q.w));
-        } else {
-          id = LOAD1(index_in, uint(iy * w.width + ix) * INDEX_STRIDE);
-        }
+        const uint id = LOAD1(index_in, uint(iy * w.width + ix) * INDEX_STRIDE);
         // The search reads a candidate's position and normal rows only.
         const Surfel s = surfel_rows(LOAD4(surfel_rows_in, id * 4u), LOAD4(surfel_rows_in, id * 4u + 1u), vec4(0.0f));
         if (!surfel_compatible(s, f.p, f.n, f.cam, f.max_diff, p.min_normal_cos)) continue;
