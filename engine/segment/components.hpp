@@ -1,9 +1,9 @@
 // Kernels segment/components_{local,merge,compress}: connected components of the non-edge
 // pixels of B (4-connectivity), block-based on the device (after Playne & Hawick 2018): 8×8
 // tiles solved as bit masks, then union-find along their borders, then every pixel pointed at
-// its root while the areas are counted, in three dispatches with no host round trip. Each pixel ends with its component's root,
-// the smallest pixel index in the component (deterministic), or kNoLabel on edges; area[root]
-// counts the component's pixels.
+// its root while the areas are counted, in three dispatches with no host round trip. Each pixel
+// ends with its component's root, the smallest pixel index in the component (deterministic), or
+// kNoLabel on edges; area[root] counts the component's pixels.
 #pragma once
 
 #include "gpu/command_stream.hpp"

@@ -6,6 +6,7 @@
 
 #include <map>
 #include <random>
+#include <utility>
 
 namespace semap::segment {
 namespace {
@@ -46,23 +47,30 @@ std::vector<std::uint32_t> random_edges(ImageSize size, std::uint32_t seed, int 
   return ::testing::AssertionSuccess() << to_cv.size() << " components";
 }
 
+// segment::Components on the device over `edges`, its outputs poisoned first: (labels, area).
+std::pair<std::vector<std::uint32_t>, std::vector<std::uint32_t>> run_components(gpu::Context& ctx,
+                                                                                  const std::vector<std::uint32_t>& edges,
+                                                                                  ImageSize size) {
+  TypedBuffer<std::uint32_t> eb(ctx, size.pixels(), "edges"), labels(ctx, size.pixels(), "labels"),
+      area(ctx, size.pixels(), "area");
+  eb.upload(edges);
+  labels.poison();
+  area.poison();
+  Components k(ctx);
+  gpu::CommandStream s(ctx);
+  s.begin();
+  k.record(s, eb, labels, area, size);
+  s.submit();
+  s.wait();
+  return {labels.download(), area.download()};
+}
+
 class ComponentsTest : public GpuTest, public ::testing::WithParamInterface<std::tuple<ImageSize, int>> {};
 
 TEST_P(ComponentsTest, MatchReferenceAndOpenCv) {
   const auto [size, density] = GetParam();
   const auto edges = random_edges(size, size.width + density, density);
-  TypedBuffer<std::uint32_t> eb(ctx(), size.pixels(), "edges"), labels(ctx(), size.pixels(), "labels"),
-      area(ctx(), size.pixels(), "area");
-  eb.upload(edges);
-  labels.poison();
-  area.poison();
-  Components k(ctx());
-  gpu::CommandStream s(ctx());
-  s.begin();
-  k.record(s, eb, labels, area, size);
-  s.submit();
-  s.wait();
-  const auto gpu = labels.download();
+  const auto [gpu, a] = run_components(ctx(), edges, size);
   const auto cpu = components_cpu(edges, size);
   EXPECT_TRUE(test::all_equal<std::uint32_t>(gpu, cpu));
 
@@ -75,7 +83,6 @@ TEST_P(ComponentsTest, MatchReferenceAndOpenCv) {
   EXPECT_TRUE(partition);
 
   // Areas: one count per root, summing to the non-edge pixels.
-  const auto a = area.download();
   std::map<std::uint32_t, std::uint32_t> expected;
   for (auto l : cpu)
     if (l != kNoLabel) ++expected[l];
@@ -98,18 +105,7 @@ TEST_F(GpuTest, ComponentsFollowASerpentineThroughEveryTile) {
       const std::uint32_t gap = (x / 2) % 2 == 0 ? size.height - 1 : 0;
       edges[y * size.width + x] = y != gap;
     }
-  TypedBuffer<std::uint32_t> eb(ctx(), size.pixels(), "edges"), labels(ctx(), size.pixels(), "labels"),
-      area(ctx(), size.pixels(), "area");
-  eb.upload(edges);
-  labels.poison();
-  area.poison();
-  Components k(ctx());
-  gpu::CommandStream s(ctx());
-  s.begin();
-  k.record(s, eb, labels, area, size);
-  s.submit();
-  s.wait();
-  const auto gpu = labels.download();
+  const auto [gpu, a] = run_components(ctx(), edges, size);
   EXPECT_TRUE(test::all_equal<std::uint32_t>(gpu, components_cpu(edges, size)));
   std::uint32_t open = 0;
   for (std::size_t i = 0; i < edges.size(); ++i) {
@@ -117,7 +113,7 @@ TEST_F(GpuTest, ComponentsFollowASerpentineThroughEveryTile) {
     ++open;
     EXPECT_EQ(gpu[i], 0u) << "pixel " << i << " is not on the one path";
   }
-  EXPECT_EQ(area.download()[0], open);
+  EXPECT_EQ(a[0], open);
 }
 
 TEST(ComponentsRule, RootIsTheSmallestIndex) {
