@@ -4,15 +4,12 @@
 semap_add_kernel(NAME slam/surfel_resolve_packed SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_resolve.comp DEFINES PACKED=1)
 
 
-# slam/surfel_splat64 that also marks the fusion's index-map occupancy (one pass instead of
-# slam/index_occupancy over the finished map).
-semap_add_kernel(NAME slam/surfel_splat64_occupancy SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_splat64.comp DEFINES OCCUPANCY=1)
 
 # gpu/copy reading its source through a uniform texel buffer (engine/gpu's texel bindings).
 semap_add_kernel(NAME gpu/copy_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/gpu/copy.comp DEFINES TEXELS=1)
 
-# slam/surfel_fuse reading the frame, the index map, its occupancy and the candidate surfels
-# through uniform texel buffers (the storage form stays for devices with small texel views).
+# slam/surfel_fuse reading the frame, the association and the surfels through uniform texel
+# buffers (the storage form stays for devices with small texel views).
 semap_add_kernel(NAME slam/surfel_fuse_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_fuse.comp DEFINES TEXELS=1)
 
 # segment/geometric_edges reading the vertex and normal maps through uniform texel buffers.
@@ -23,7 +20,6 @@ semap_add_kernel(NAME segment/semantic_edges_texels SOURCE ${CMAKE_CURRENT_SOURC
 # The one-pass splats and their resolve reading the surfels (and the packed words) through
 # uniform texel buffers (slam::SurfelMap picks them where the device's views span the map).
 semap_add_kernel(NAME slam/surfel_splat64_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_splat64.comp DEFINES TEXELS=1)
-semap_add_kernel(NAME slam/surfel_splat64_occupancy_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_splat64.comp DEFINES OCCUPANCY=1 TEXELS=1)
 semap_add_kernel(NAME slam/surfel_resolve_packed_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_resolve.comp DEFINES PACKED=1 TEXELS=1)
 
 # The map's compaction and the labels' write and rendering, reading the surfels (and the frame's
@@ -52,3 +48,8 @@ endforeach()
 foreach(k conv2d_uniform conv_transpose_uniform winograd_input winograd_output max_pool preprocess eltwise)
   semap_add_kernel(NAME cnn/${k}_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/cnn/${k}.comp DEFINES TEXELS=1)
 endforeach()
+
+# slam/surfel_associate in one pass with 64-bit atomics, and both through uniform texel buffers.
+semap_add_kernel(NAME slam/surfel_associate64 SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_associate.comp DEFINES PACKED64=1)
+semap_add_kernel(NAME slam/surfel_associate64_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_associate.comp DEFINES PACKED64=1 TEXELS=1)
+semap_add_kernel(NAME slam/surfel_associate_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/slam/surfel_associate.comp DEFINES TEXELS=1)

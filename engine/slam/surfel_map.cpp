@@ -16,11 +16,12 @@ namespace semap::slam {
 namespace {
 
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-// slam/surfel_resolve_packed and slam/surfel_fuse read slam/surfel_splat64's 64-bit words as
-// (id, depth bits) pairs of 32-bit words: the device stores them as the host does, little-endian.
+// slam/surfel_resolve_packed and slam/surfel_fuse read the 64-bit words of slam/surfel_splat64 and
+// slam/surfel_associate64 as (id, depth or distance bits) pairs of 32-bit words: the device stores
+// them as the host does, little-endian.
 static_assert(std::endian::native == std::endian::little, "the packed splat words assume little-endian memory");
 
-// The index map's intrinsics: the frame's at `scale` times the resolution (pixel centres kept).
+// The association grid's intrinsics: the frame's at `scale` times the resolution (pixel centres kept).
 glm::vec4 index_intrinsics(glm::vec4 k, std::uint32_t scale) {
   return {k.x * scale, k.y * scale, (k.z + 0.5f) * scale - 0.5f, (k.w + 0.5f) * scale - 0.5f};
 }
@@ -46,6 +47,25 @@ shader::SurfelFuseParams fuse_params(const SurfelMapConfig& c, const glm::mat4& 
           .sigma = c.sigma,
           .coarsen_ratio = c.coarsen_ratio};
 }
+// slam/surfel_associate's parameters (mode set per pass without 64-bit atomics), for the kernel
+// and its CPU reference.
+shader::SurfelAssociateParams associate_params(const SurfelMapConfig& c, const glm::mat4& camera_to_world, glm::vec4 k,
+                                               ImageSize size, std::uint32_t count_slot) {
+  return {.world_to_camera = glm::inverse(camera_to_world),
+          .index_intrinsics = index_intrinsics(k, c.index_scale),
+          .width = size.width,
+          .height = size.height,
+          .index_scale = c.index_scale,
+          .capacity = c.capacity,
+          .count_slot = count_slot,
+          .near_m = c.near_m,
+          .far_m = c.far_m,
+          .max_depth_diff = c.max_depth_diff_m,
+          .depth_diff_rel = c.depth_diff_rel,
+          .min_normal_cos = c.min_normal_cos,
+          .mode = 0u,
+          .pad0 = 0u};
+}
 constexpr std::uint32_t kRefused = 2, kRemoved = 3;
 constexpr VkFormat kRows = VK_FORMAT_R32G32B32A32_SFLOAT, kWords = VK_FORMAT_R32_UINT, kPairs = VK_FORMAT_R32G32_UINT;
 
@@ -55,31 +75,41 @@ bool surfel_texels(const gpu::Context& ctx, const SurfelMapConfig& c) {
   return c.texel_reads && gpu::texels_fit(ctx, kRows, std::size_t{std::max(1u, c.capacity)} * sizeof(Surfel));
 }
 
-// Whether slam/surfel_fuse reads through texel views (slam/surfel_fuse_texels): the surfels,
-// and the frame's maps, the index map and the claims fit views as well.
+// Words per frame pixel of the association: packed (id, distance) with 64-bit atomics, else the id.
+std::uint32_t association_stride(const gpu::Context& ctx, const SurfelMapConfig& c) { return one_pass(ctx, c) ? 2u : 1u; }
+
+// Whether slam/surfel_associate and slam/surfel_fuse read through texel views (their _texels
+// variants): the surfels, and the frame's maps, the association and the claims fit views as well.
 bool fuse_texels(const gpu::Context& ctx, const SurfelMapConfig& c, ImageSize frame) {
-  const std::size_t px = frame.pixels(), index_words = px * c.index_scale * c.index_scale * (one_pass(ctx, c) ? 2 : 1);
-  return surfel_texels(ctx, c) && gpu::texels_fit(ctx, kRows, px * 16) && gpu::texels_fit(ctx, kWords, index_words * 4) &&
+  const std::size_t px = frame.pixels();
+  return surfel_texels(ctx, c) && gpu::texels_fit(ctx, kRows, px * 16) &&
+         gpu::texels_fit(ctx, kWords, px * 4 * association_stride(ctx, c)) &&
          gpu::texels_fit(ctx, kWords, std::size_t{std::max(1u, c.capacity)} * 4);  // the claims
 }
 
-// slam/surfel_fuse's constants, for whichever of its two variants K is.
+// slam/surfel_fuse's constant, for whichever of its two variants K is.
 template <typename K>
 gpu::SpecConstants fuse_constants(const K& kernel, const gpu::Context& ctx, const SurfelMapConfig& c) {
-  return gpu::SpecConstants()
-      .set(kernel.SEARCH_MARGIN, static_cast<int>(c.search_margin))
-      .set(kernel.INDEX_STRIDE, one_pass(ctx, c) ? 2u : 1u);
+  return gpu::SpecConstants().set(kernel.INDEX_STRIDE, association_stride(ctx, c));
 }
 
-// slam/surfel_splat64_occupancy's constant, for either of its variants.
-template <typename K>
-gpu::SpecConstants occupancy_constants(const K& kernel, const SurfelMapConfig& c) {
-  return gpu::SpecConstants().set(kernel.OCCUPANCY_SCALE, c.index_scale);
+// slam/surfel_associate's kernel: one pass with 64-bit atomics or two without, through texel views
+// or storage buffers.
+gpu::TypedKernel<shader::SurfelAssociateParams> associate_kernel(gpu::Context& ctx, const SurfelMapConfig& c,
+                                                                 bool texels) {
+  const auto make = [&](const auto& kernel) {
+    return gpu::TypedKernel<shader::SurfelAssociateParams>(
+        ctx, kernel, gpu::linear_workgroup(ctx),
+        gpu::SpecConstants().set(kernel.SEARCH_MARGIN, static_cast<int>(c.search_margin)));
+  };
+  if (one_pass(ctx, c))
+    return texels ? make(kernels::slam_surfel_associate64_texels) : make(kernels::slam_surfel_associate64);
+  return texels ? make(kernels::slam_surfel_associate_texels) : make(kernels::slam_surfel_associate);
 }
 
-// The index map's settings, checked before any buffer is sized from them: the fusion's search
-// reads one occupancy word per index-map block (scale² bits) and at most 3×3 blocks per window.
-const SurfelMapConfig& checked_index_map(const SurfelMapConfig& c) {
+// The association's settings, checked before its kernels are built: a surfel offers itself
+// to at most 3×3 pixels (margin ≤ scale), and the grid stays within the scales the tests cover.
+const SurfelMapConfig& checked_association(const SurfelMapConfig& c) {
   if (c.index_scale == 0 || c.index_scale > 5)
     throw std::invalid_argument("slam::SurfelMap: index scale " + std::to_string(c.index_scale) + " outside [1, 5]");
   if (c.search_margin > c.index_scale)
@@ -105,7 +135,7 @@ RenderTarget::RenderTarget(gpu::Context& ctx, ImageSize s, glm::vec4 k)
 
 SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsics, SurfelMapConfig config)
     : ctx_(ctx),
-      config_(checked_index_map(config)),
+      config_(checked_association(config)),
       frame_size_(frame_size),
       intrinsics_(intrinsics),
       splat_(ctx, kernels::slam_surfel_splat, gpu::linear_workgroup(ctx)),
@@ -116,6 +146,7 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
             gpu::image_workgroup(ctx),
             fuse_texels_ ? fuse_constants(kernels::slam_surfel_fuse_texels, ctx, config_)
                          : fuse_constants(kernels::slam_surfel_fuse, ctx, config_)),
+      associate_(associate_kernel(ctx, config_, fuse_texels_)),
       cleanup_(ctx,
                surfel_texels(ctx, config_) ? gpu::KernelId(kernels::slam_surfel_cleanup_texels)
                                            : gpu::KernelId(kernels::slam_surfel_cleanup),
@@ -126,12 +157,8 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
       counters_(ctx, 4, "surfel counters", gpu::MemoryUse::readback),
       claims_(ctx, std::max(1u, config.capacity), "surfel claims"),
       remap_(ctx, std::max(1u, config.capacity), "surfel remap"),
-      association_(ctx, frame_size.pixels(), "surfel association"),
-      index_depth_(ctx, one_pass(ctx, config) ? 1 : frame_size.pixels() * config.index_scale * config.index_scale,
-                   "index map depth"),
-      index_map_(ctx, frame_size.pixels() * config.index_scale * config.index_scale * (one_pass(ctx, config) ? 2 : 1),
-                 "index map"),
-      index_occupancy_(ctx, frame_size.pixels(), "index map occupancy") {
+      association_(ctx, frame_size.pixels() * association_stride(ctx, config), "surfel association"),
+      association_distance_(ctx, one_pass(ctx, config) ? 1 : frame_size.pixels(), "surfel association distances") {
   if (one_pass(ctx, config)) {
     const bool texels = surfel_texels(ctx, config_);
     splat64_.emplace(ctx, texels ? gpu::KernelId(kernels::slam_surfel_splat64_texels) : gpu::KernelId(kernels::slam_surfel_splat64),
@@ -141,23 +168,17 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
     if (texels) resolve_packed_texels_.emplace(ctx, kernels::slam_surfel_resolve_packed_texels, gpu::image_workgroup(ctx));
     // Per surfel: the surfel and one packed word per covered pixel (a lower bound for discs).
     splat64_->set_cost({.read_bytes = sizeof(Surfel) + 8.0, .written_bytes = 8, .flops = 40, .flops_known = true});
-    if (texels)
-      splat64_occupancy_.emplace(ctx, kernels::slam_surfel_splat64_occupancy_texels, gpu::linear_workgroup(ctx),
-                                 occupancy_constants(kernels::slam_surfel_splat64_occupancy_texels, config_));
-    else
-      splat64_occupancy_.emplace(ctx, kernels::slam_surfel_splat64_occupancy, gpu::linear_workgroup(ctx),
-                                 occupancy_constants(kernels::slam_surfel_splat64_occupancy, config_));
-    // The fusion's index map: one pixel per surfel, its packed word and its occupancy word.
-    splat64_occupancy_->set_cost({.read_bytes = sizeof(Surfel) + 12.0, .written_bytes = 12, .flops = 44, .flops_known = true});
-  } else {
-    occupancy_.emplace(ctx, kernels::slam_index_occupancy, gpu::image_workgroup(ctx),
-                       gpu::SpecConstants().set(kernels::slam_index_occupancy.SCALE, config.index_scale));
   }
   if (std::size_t{config.capacity} * sizeof(Surfel) > ctx.limits().maxStorageBufferRange)
     throw std::invalid_argument("slam::SurfelMap: capacity exceeds the device's storage buffer range");
   // Cost models per invocation for the dispatch profile: a splat reads its surfel and one
-  // depth/index word per covered pixel (the fusion index map: one pixel; the model maps' discs
-  // cover more, so there the figure is a lower bound); the cleanup copies a kept surfel.
+  // depth/index word per covered pixel (the model maps' discs cover more than one, so the figure
+  // is a lower bound); the cleanup copies a kept surfel. The
+  // association reads a surfel's two rows and the vertex and normal of ~6 pixels (the 2.5² pixels on
+  // average whose window holds its grid pixel, at scale 4 and margin 3), ~60 flops for the surfel and
+  // ~40 per pixel, and takes an atomic minimum at the compatible ones (a lower bound: one).
+  const double offered = std::pow((double(config_.index_scale) + 2.0 * config_.search_margin) / config_.index_scale, 2.0);
+  associate_.set_cost({.read_bytes = 32.0 + offered * 32.0, .written_bytes = 8, .flops = 60 + 40 * offered, .flops_known = true});
   splat_.set_cost({.read_bytes = sizeof(Surfel) + 4.0, .written_bytes = 4, .flops = 40, .flops_known = true});
   blend_.set_cost({.read_bytes = sizeof(Surfel) + 8.0, .written_bytes = 8, .flops = 60, .flops_known = true});
   cleanup_.set_cost({.read_bytes = sizeof(Surfel), .written_bytes = sizeof(Surfel) + 4.0, .flops = 4, .flops_known = true});
@@ -282,43 +303,27 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
   vertices.check_range(0, pixels * 16, "slam/surfel_fuse vertices");
   normals.check_range(0, pixels * 16, "slam/surfel_fuse normals");
   rgba.check_range(0, pixels * 4, "slam/surfel_fuse colour");
-  // The 4× index map of the current map at this pose (one pixel per surfel, every confidence).
-  const std::uint32_t scale = config_.index_scale;
-  const ImageSize index_size{frame_size_.width * scale, frame_size_.height * scale};
-  const glm::vec4 k = intrinsics_;
-  const glm::vec4 index_k = index_intrinsics(k, scale);
-  shader::SurfelRenderParams rp{.world_to_camera = glm::inverse(camera_to_world),
-                                .intrinsics = index_k,
-                                .width = index_size.width,
-                                .height = index_size.height,
-                                .capacity = config_.capacity,
-                                .count_slot = current_,
-                                .min_conf = 0.0f,
-                                .near_m = config_.near_m,
-                                .far_m = config_.far_m,
-                                .mode = 0u,
-                                .max_footprint = 0.0f,
-                                .blend_rel = 0.0f,
-                                .second_min_conf = 0.0f,
-                                .second_footprint = -1.0f};
-  const auto groups = splat_.groups_for(std::max(1u, upper_bound_));
-  shader::SurfelFuseParams fp = fuse_params(config_, camera_to_world, k, frame_size_, current_, frame);
-  if (splat64_) {
-    // slam/surfel_fuse reads the ids of the packed words (INDEX_STRIDE 2); the splat marks the
-    // occupancy as it draws.
-    s.fill(index_map_, kNone);
-    s.fill(index_occupancy_, 0u);
-    s.dispatch(*splat64_occupancy_,
-               {gpu::reads_rows(current(), kRows), gpu::reads(counters_), gpu::reads_writes(index_map_), gpu::reads_writes(index_map_),
-                gpu::reads_writes(index_occupancy_)},
-               rp, groups);
+  // Each surfel of the current map offers itself to the pixels near where it lands
+  // (slam/surfel_associate): every confidence, at the frame's pose.
+  const shader::SurfelAssociateParams ap = associate_params(config_, camera_to_world, intrinsics_, frame_size_, current_);
+  const auto groups = associate_.groups_for(std::max(1u, upper_bound_));
+  s.fill(association_, kNone);
+  if (one_pass(ctx_, config_)) {
+    s.dispatch(associate_,
+               {gpu::reads_rows(current(), kRows), gpu::reads_rows(vertices, kRows, 0, pixels * 16),
+                gpu::reads_rows(normals, kRows, 0, pixels * 16), gpu::reads(counters_), gpu::reads_writes(association_)},
+               ap, groups);
   } else {
-    record_splat_two_pass(s, index_depth_, index_map_, rp, groups);
-    // Per pixel: its block of the index map (index_scale² ids), one word out.
-    s.annotate({.read_bytes = double(pixels) * 4 * scale * scale, .written_bytes = double(pixels) * 4,
-                .flops = double(pixels) * scale * scale, .flops_known = true});
-    s.dispatch(*occupancy_, {gpu::reads(index_map_), gpu::writes(index_occupancy_)}, fp,
-               occupancy_->groups_for(frame_size_.width, frame_size_.height));
+    s.fill(association_distance_, kNone);
+    for (const std::uint32_t mode : {0u, 1u}) {
+      shader::SurfelAssociateParams q = ap;
+      q.mode = mode;
+      s.dispatch(associate_,
+                 {gpu::reads_rows(current(), kRows), gpu::reads_rows(vertices, kRows, 0, pixels * 16),
+                  gpu::reads_rows(normals, kRows, 0, pixels * 16), gpu::reads(counters_),
+                  gpu::reads_writes(association_distance_), gpu::reads_writes(association_)},
+                 q, groups);
+    }
   }
 
   const double px = double(pixels);
@@ -326,25 +331,20 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
   // only reads the claims, through a texel view where the variant has one.
   if (upper_bound_ > 0) s.fill(claims_, kNone, 0, std::size_t{std::min(upper_bound_, config_.capacity)} * 4);
   const auto fgroups = fuse_.groups_for(frame_size_.width, frame_size_.height);
-  // Per pixel, each byte once: mode 0 reads the vertex, normal, 9 occupancy words, the ids of its
-  // window's occupied index pixels (about the window's area / index_scale², one surfel each) and
-  // those candidate surfels' position and normal, ~200 flops for the pixel and ~20 per candidate;
-  // mode 1 reads colour, association and claim and rewrites the surfel's three rows.
-  const double margin = config_.search_margin;
-  const double candidates = (scale + 2 * margin) * (scale + 2 * margin) / (double(scale) * scale);
+  shader::SurfelFuseParams fp = fuse_params(config_, camera_to_world, intrinsics_, frame_size_, current_, frame);
   for (std::uint32_t mode = 0; mode < 2; ++mode) {
     fp.mode = mode;
+    // Mode 0 reads the pixel's association and claims its surfel; mode 1 reads the vertex, normal,
+    // colour, association and claim and rewrites the surfel's three rows (the label row stays).
     if (mode == 0)
-      s.annotate({.read_bytes = px * (32 + 9 * 4 + candidates * (4 + 32)), .written_bytes = px * 8,
-                  .flops = px * (200 + 20 * candidates), .flops_known = true});
-    else  // the merge reads and writes three rows of the surfel (the label row stays)
-      s.annotate({.read_bytes = px * (32 + 4 + 8 + 48), .written_bytes = px * 48, .flops = px * 80, .flops_known = true});
+      s.annotate({.read_bytes = px * 4, .written_bytes = px * 4, .flops = px, .flops_known = true});
+    else
+      s.annotate({.read_bytes = px * (32 + 4 + 4 + 4 + 48), .written_bytes = px * 48, .flops = px * 80, .flops_known = true});
     s.dispatch(fuse_,
                {gpu::reads_rows(vertices, kRows, 0, pixels * 16), gpu::reads_rows(normals, kRows, 0, pixels * 16),
-                gpu::reads_rows(rgba, kWords, 0, pixels * 4), gpu::reads_rows(index_map_, kWords),
+                gpu::reads_rows(rgba, kWords, 0, pixels * 4), gpu::reads_rows(association_, kWords),
                 gpu::reads_writes(current()), gpu::reads_writes(counters_), gpu::reads_writes(claims_),
-                gpu::reads_writes(association_), gpu::reads_rows(index_occupancy_, kWords),
-                gpu::reads_rows(current(), kRows), gpu::reads_rows(association_, kWords), gpu::reads_rows(claims_, kWords)},
+                gpu::reads_rows(current(), kRows), gpu::reads_rows(claims_, kWords)},
                fp, fgroups);
   }
   upper_bound_ = static_cast<std::uint32_t>(std::min<std::size_t>(config_.capacity, upper_bound_ + pixels));
@@ -482,39 +482,32 @@ FuseReference surfel_fuse_cpu(std::span<const Surfel> surfels, std::span<const g
                               const SurfelMapConfig& config) {
   if (vertices.size() != size.pixels() || normals.size() != size.pixels() || rgba.size() != size.pixels())
     throw std::invalid_argument("slam::surfel_fuse_cpu: frame buffers do not match the frame size");
-  // The index map as record_fuse draws it: every surfel, one index pixel each, at 4× resolution.
-  const std::uint32_t scale = config.index_scale;
-  const glm::vec4 index_k = index_intrinsics(k, scale);
-  const auto index = surfel_splat_cpu(surfels, {size.width * scale, size.height * scale}, index_k,
-                                      glm::inverse(camera_to_world), 0.0f, 0.0f, config.near_m, config.far_m);
+  // The association: every surfel offers itself to the pixels near where it lands; each pixel
+  // keeps the least (distance, id), the minimum the kernel's atomics take.
+  const shader::SurfelAssociateParams ap = associate_params(config, camera_to_world, k, size, 0u);
   const shader::SurfelFuseParams p = fuse_params(config, camera_to_world, k, size, 0u, frame);
-  // Pass 1: each valid pixel's best compatible surfel in its window; the lowest pixel id claims it
-  // (the kernel's atomicMin).
   std::vector<std::uint32_t> association(size.pixels(), kNone), claims(surfels.size(), kNone);
-  for (std::uint32_t y = 0; y < size.height; ++y)
-    for (std::uint32_t x = 0; x < size.width; ++x) {
-      const std::uint32_t i = y * size.width + x;
-      const shader::FusePixel f = shader::fuse_pixel(vertices[i], normals[i], p);
-      if (!f.valid) continue;
-      const shader::FuseWindow w = shader::fuse_window(glm::uvec2(x, y), p, int(config.search_margin));
-      std::uint32_t best = kNone;
-      float best_conf = -1.0f, best_d2 = 0.0f;
-      for (int iy = w.lo.y; iy < w.hi.y; ++iy)
-        for (int ix = w.lo.x; ix < w.hi.x; ++ix) {
-          const std::uint32_t id = index[std::size_t(iy) * std::size_t(w.width) + std::size_t(ix)];
-          if (id == kNone) continue;
-          const Surfel& s = surfels[id];
-          if (!shader::surfel_compatible(s, f.p, f.n, f.cam, f.max_diff, p.min_normal_cos)) continue;
-          const float d2 = shader::surfel_ray_distance2(s, f.p, f.cam);
-          if (shader::fuse_prefers(best != kNone, d2, s.pos_conf.w, best_d2, best_conf)) {
-            best = id;
-            best_conf = s.pos_conf.w;
-            best_d2 = d2;
-          }
+  std::vector<float> distance(size.pixels(), INFINITY);
+  for (std::uint32_t id = 0; id < surfels.size(); ++id) {
+    const shader::FuseLanding l = shader::fuse_landing(surfels[id], ap);
+    if (!l.drawn) continue;
+    const shader::FuseCandidates c =
+        shader::fuse_candidates(l.q, int(config.index_scale), int(config.search_margin), size.width, size.height);
+    for (int y = c.lo.y; y <= c.hi.y; ++y)
+      for (int x = c.lo.x; x <= c.hi.x; ++x) {
+        const std::size_t i = std::size_t(y) * size.width + std::size_t(x);
+        const float d2 = shader::fuse_claim_distance2(l, surfels[id].pos_conf.w, vertices[i], normals[i],
+                                                      ap.max_depth_diff, ap.depth_diff_rel, ap.min_normal_cos);
+        if (d2 < 0.0f) continue;
+        if (d2 < distance[i] || (d2 == distance[i] && id < association[i])) {
+          distance[i] = d2;
+          association[i] = id;
         }
-      association[i] = best;
-      if (best != kNone) claims[best] = std::min(claims[best], i);
-    }
+      }
+  }
+  // Pass 1: the lowest pixel id claims each associated surfel (the kernel's atomicMin).
+  for (std::uint32_t i = 0; i < size.pixels(); ++i)
+    if (association[i] != kNone) claims[association[i]] = std::min(claims[association[i]], i);
   // Pass 2: claim winners merge, pixels without a surfel make one.
   FuseReference out;
   out.surfels.assign(surfels.begin(), surfels.end());

@@ -1,10 +1,12 @@
 // The surfel map (DESIGN.md "Surfel fusion", Keller et al. 2013): preallocated ping-pong surfel
-// arrays with device-side counters, fusion of a preprocessed frame through a 4× index map,
+// arrays with device-side counters, fusion of a preprocessed frame (each surfel offers itself to
+// the pixels near where it lands at 4× the frame's resolution),
 // removal of stale unstable surfels by compaction, and rendering at any pose into model maps
 // (vertex, normal, colour, intensity and its gradient) for tracking and pictures. Kernels:
 // slam/surfel_splat (or slam/surfel_splat64: one pass, where the device has 64-bit buffer
 // atomics), slam/surfel_resolve (slam/surfel_resolve_packed after slam/surfel_splat64),
-// slam/surfel_fuse, slam/surfel_cleanup.
+// slam/surfel_associate (slam/surfel_associate64 with 64-bit atomics), slam/surfel_fuse,
+// slam/surfel_cleanup.
 #pragma once
 
 #include "gpu/buffer.hpp"
@@ -26,8 +28,11 @@ using Surfel = shader::Surfel;
 
 struct SurfelMapConfig {
   std::uint32_t capacity = 2'000'000;  // 64 bytes each: 2M = 128 MB, within lavapipe's 128 MiB binding limit
-  std::uint32_t index_scale = 4;       // index map resolution factor, 1..5 (its block fits a 32-bit word)
-  std::uint32_t search_margin = 3;     // association: index pixels searched around a pixel's block, <= index_scale
+  // Association: a surfel may take the measurement of a pixel whose index_scale² block of the 4×
+  // grid, widened by search_margin index pixels on each side, holds the grid pixel it lands on
+  // (common/surfel_fuse.glsl). Scale 1..5; margin ≤ scale, so a surfel has at most 3×3 pixels.
+  std::uint32_t index_scale = 4;
+  std::uint32_t search_margin = 3;
   float max_depth_diff_m = 0.01f;      // association: along-ray distance ≤ this + depth_diff_rel · depth
   float depth_diff_rel = 0.01f;
   // cos 37°: with Kinect-like depth noise at 320x240, cos 20° refused ~1 in 8 pixels of a frame
@@ -42,12 +47,12 @@ struct SurfelMapConfig {
   // purpose: a surfel fused at 8 m from one pose is further from the next, and must still render.
   float near_m = 0.1f;
   float far_m = 10.0f;
-  // Splat in one pass with 64-bit atomics (slam/surfel_splat64) where the device has them, for
-  // renderings and the fusion's index map; false: the two-pass slam/surfel_splat (the same
-  // pictures and fusion; tests run both).
+  // Splat in one pass with 64-bit atomics (slam/surfel_splat64) and associate in one pass
+  // (slam/surfel_associate64) where the device has them; false: two passes of slam/surfel_splat
+  // and slam/surfel_associate (the same pictures and fusion; tests run both).
   bool int64_atomics = true;
-  // Read the map's large read-only inputs (the surfels in the one-pass splats, their resolve and
-  // the fusion's search; the frame and the index map in the fusion) through uniform texel
+  // Read the map's large read-only inputs (the surfels in the one-pass splats, their resolve, the
+  // association and the merge; the frame and the association in the fusion) through uniform texel
   // buffers where the device's texel views span them (on llvmpipe a texel fetch gathers, a
   // storage-buffer load loops over the SIMD lanes); false, or views too small: storage buffers,
   // the same results.
@@ -101,7 +106,7 @@ public:
   SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsics, SurfelMapConfig config = {});
 
   // Fuses the frame (level-0 camera-space vertices and normals, RGBA8 colour) seen from
-  // camera_to_world at time `frame`: index map at the map's current state, association, merge, append.
+  // camera_to_world at time `frame`: association against the map's current state, claim, merge, append.
   void record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, const gpu::Buffer& normals,
                    const gpu::Buffer& rgba, const glm::mat4& camera_to_world, std::uint32_t frame);
   // Removes stale unstable surfels (compaction into the other array).
@@ -120,7 +125,7 @@ public:
   // Counts the changes of the surfels' geometry and confidence (fusions, cleanups, uploads): a
   // rendering recorded at one version still shows the map while the version is the same.
   std::uint64_t version() const { return version_; }
-  // Whether renderings and the fusion's index map splat in one pass (slam/surfel_splat64).
+  // Whether renderings splat and the fusion associates in one pass (64-bit atomics).
   bool one_pass_splat() const { return splat64_.has_value(); }
   // The fusion reads its inputs through texel views (SurfelMapConfig::texel_reads, and they fit).
   bool fuse_reads_texels() const { return fuse_texels_; }
@@ -160,8 +165,7 @@ private:
   gpu::TypedKernel<shader::SurfelRenderParams> resolve_;
   std::optional<gpu::TypedKernel<shader::SurfelRenderParams>> splat64_, resolve_packed_;  // with int64 atomics
   std::optional<gpu::TypedKernel<shader::SurfelRenderParams>> resolve_packed_texels_;   // ... and texel views
-  std::optional<gpu::TypedKernel<shader::SurfelRenderParams>> splat64_occupancy_;  // the fusion's index map
-  std::optional<gpu::TypedKernel<shader::SurfelFuseParams>> occupancy_;  // slam/index_occupancy, after the two-pass splat
+  gpu::TypedKernel<shader::SurfelAssociateParams> associate_;  // slam/surfel_associate(64)(_texels)
   gpu::TypedKernel<shader::SurfelFuseParams> fuse_;
   gpu::TypedKernel<shader::SurfelCleanupParams> cleanup_;
   IntensityGradient gradient_;
@@ -172,10 +176,10 @@ private:
   gpu::TypedBuffer<std::uint32_t> remap_;
   std::uint32_t remap_count_ = 0;
   std::uint64_t compactions_ = 0;
+  // Per frame pixel, its surfel: slam/surfel_associate64's packed words (id, distance bits), or the
+  // ids of the two-pass form beside its distances (one word, unused, with 64-bit atomics).
   gpu::TypedBuffer<std::uint32_t> association_;
-  gpu::TypedBuffer<std::uint32_t> index_depth_;
-  gpu::TypedBuffer<std::uint32_t> index_map_;
-  gpu::TypedBuffer<std::uint32_t> index_occupancy_;  // one word per frame pixel
+  gpu::TypedBuffer<std::uint32_t> association_distance_;
   std::uint64_t version_ = 0;
   std::uint32_t upper_bound_ = 0;  // host bound on the live count while recorded work is pending
   SurfelCounts counts_;
@@ -196,8 +200,8 @@ std::vector<std::uint32_t> surfel_splat_cpu(std::span<const Surfel> surfels, Ima
                                             const glm::mat4& world_to_camera, float min_conf, float max_footprint_px,
                                             float near_m, float far_m);
 
-// CPU reference of record_fuse for tests: the index map drawn by surfel_splat_cpu, then the
-// kernel's two passes with the same common/surfel_fuse.glsl steps. The map's surfels keep their
+// CPU reference of record_fuse for tests: the association and the fusion's two passes with the
+// same common/surfel_fuse.glsl steps. The map's surfels keep their
 // slots (merged in place); new surfels are listed in pixel order with their pixel, ignoring the
 // capacity, because the kernel's atomic append gives them slots in no defined order and, once the
 // map is full, refuses an undefined subset of them.

@@ -55,7 +55,7 @@ struct IcpMotion {
 
 struct SurfelRenderParams {  // slam/surfel_splat, slam/surfel_resolve
   mat4 world_to_camera;
-  vec4 intrinsics;   // of the target image (already scaled for the 4× index map)
+  vec4 intrinsics;   // of the target image
   uint width;        // target image
   uint height;
   uint capacity;
@@ -81,10 +81,27 @@ struct SurfelFuseParams {  // slam/surfel_fuse
   float max_depth_diff;   // association: along-ray distance below this (metres) ...
   float depth_diff_rel;   // ... plus this fraction of the depth
   float min_normal_cos;   // association: normals within ~20°
-  uint mode;              // 0: associate and claim, 1: merge or append
-  uint index_scale;       // index map resolution factor (4)
+  uint mode;              // 0: claim the associated surfel, 1: merge or append
+  uint index_scale;       // index grid resolution factor (4): see SurfelAssociateParams
   float sigma;            // confidence α = exp(-γ²/2σ²)
   float coarsen_ratio;    // merges whose radius exceeds this × the surfel's only add confidence
+};
+
+struct SurfelAssociateParams {  // slam/surfel_associate
+  mat4 world_to_camera;    // the frame's pose, inverted
+  vec4 index_intrinsics;   // the frame's at index_scale times its resolution (pixel centres kept)
+  uint width;              // input frame
+  uint height;
+  uint index_scale;        // where a surfel lands is taken at this many index pixels per frame pixel
+  uint capacity;
+  uint count_slot;         // which counter holds the live surfel count
+  float near_m;
+  float far_m;
+  float max_depth_diff;    // as SurfelFuseParams
+  float depth_diff_rel;
+  float min_normal_cos;
+  uint mode;               // without 64-bit atomics: 0 the nearest distance, 1 the lowest id at it
+  uint pad0;
 };
 
 struct SurfelCleanupParams {  // slam/surfel_cleanup

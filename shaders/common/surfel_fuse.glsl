@@ -1,12 +1,14 @@
-// The per-pixel steps of slam/surfel_fuse (DESIGN.md "Surfel fusion"), shared by the kernel and
-// its CPU reference (engine/slam/surfel_map.cpp): the pixel's measurement in world coordinates,
-// the index-map window its association searches, and which of two candidates it prefers. The
-// search loop over the index map and the claims stay in the shader (they read buffers and use
-// atomics); the reference walks the same window with the same functions.
+// The per-surfel and per-pixel steps of the surfel fusion (DESIGN.md "Surfel fusion":
+// slam/surfel_associate, then slam/surfel_fuse), shared by the kernels and their CPU reference
+// (engine/slam/surfel_map.cpp): where a surfel lands, which pixels it may take a measurement from
+// and at what distance, and the pixel's measurement in world coordinates. The atomics that pick
+// each pixel's surfel and each surfel's pixel stay in the shaders; the reference takes the same
+// minima with the same functions.
 #ifndef SEMAP_COMMON_SURFEL_FUSE_GLSL
 #define SEMAP_COMMON_SURFEL_FUSE_GLSL
 #include "common/slam_params.glsl"
 #include "common/surfel.glsl"
+#include "common/surfel_footprint.glsl"
 
 // One input pixel as association and merging see it.
 struct FusePixel {
@@ -27,51 +29,85 @@ SEMAP_FN FusePixel fuse_pixel(vec4 v, vec4 n, SurfelFuseParams p) {
   return f;
 }
 
-// Index-map pixels [lo, hi) searched for pixel xy: its index_scale² block plus `margin` on each
-// side, clipped to the index map, which is `width` pixels wide.
-struct FuseWindow {
-  ivec2 lo;
-  ivec2 hi;
-  int width;
+// Association runs from the surfels to the pixels (slam/surfel_associate): each surfel in view
+// offers itself to the frame pixels whose window holds the index pixel it lands on, where the
+// index grid is the frame at index_scale times its resolution and a pixel's window is its
+// index_scale² block plus a margin. The margin matters: surfels land on one index pixel each, so
+// after the camera moves a pixel's own block is often empty while its surfel sits just across the
+// border (without it ~40% of every frame's pixels appended duplicates instead of merging, measured
+// on a synthetic room at ground-truth poses).
+
+// Where a surfel lands: its camera-space centre and normal, and its index pixel q. Not drawn:
+// outside [near_m, far_m], seen from behind, or off the grid (common/surfel_footprint.glsl, as
+// the map's renderings decide it).
+struct FuseLanding {
+  bool drawn;
+  ivec2 q;
+  vec3 pc;
+  vec3 nc;
 };
 
-SEMAP_FN FuseWindow fuse_window(uvec2 xy, SurfelFuseParams p, int margin) {
-  FuseWindow w;
-  w.width = int(p.width * p.index_scale);
-  const int height = int(p.height * p.index_scale);
-  w.lo = ivec2(max(int(xy.x * p.index_scale) - margin, 0), max(int(xy.y * p.index_scale) - margin, 0));
-  w.hi = ivec2(min(int((xy.x + 1u) * p.index_scale) + margin, w.width),
-               min(int((xy.y + 1u) * p.index_scale) + margin, height));
-  return w;
+SEMAP_FN FuseLanding fuse_landing(Surfel s, SurfelAssociateParams p) {
+  SurfelRenderParams r;
+  r.world_to_camera = p.world_to_camera;
+  r.intrinsics = p.index_intrinsics;
+  r.width = p.width * p.index_scale;
+  r.height = p.height * p.index_scale;
+  r.capacity = p.capacity;
+  r.count_slot = p.count_slot;
+  r.min_conf = 0.0f;  // every surfel, whatever its confidence
+  r.near_m = p.near_m;
+  r.far_m = p.far_m;
+  r.mode = 0u;
+  r.max_footprint = 0.0f;  // its centre alone
+  r.blend_rel = 0.0f;
+  r.second_min_conf = 0.0f;
+  r.second_footprint = -1.0f;
+  const SplatFootprint f = splat_footprint(s, r);
+  FuseLanding l;
+  l.drawn = f.drawn && splat_covers(f, 0, 0, r.width, r.height);
+  l.q = f.centre;
+  l.pc = f.pc;
+  l.nc = f.nc;
+  return l;
 }
 
-// The index-map occupancy slam/index_occupancy writes: one word per frame pixel, bit
-// ry·scale + rx set where index pixel (rx, ry) of the pixel's scale² block holds a surfel. A
-// window (margin ≤ scale) then spans at most 3×3 blocks, and its row iy, as bits (bit k: index
-// column w.lo.x + k), is taken from the three occupancy words m0..m2 of block row iy / scale,
-// block columns bx0 = w.lo.x / scale, bx0 + 1, bx0 + 2 (0 for a block past the frame). The
-// search then visits only the occupied index pixels, in the same row-major order as a walk over
-// the whole window, so it picks the same surfel.
-SEMAP_FN uint fuse_row_bits(FuseWindow w, int iy, int scale, uint m0, uint m1, uint m2) {
-  const int ry = iy - (iy / scale) * scale;
-  const uint row_mask = (1u << uint(scale)) - 1u;
-  const int first = (w.lo.x / scale) * scale - w.lo.x;  // window column of block bx0's first pixel (<= 0)
-  uint bits = 0u;
-  for (int c = 0; c < 3; ++c) {
-    const uint m = c == 0 ? m0 : (c == 1 ? m1 : m2);
-    const uint r = (m >> uint(ry * scale)) & row_mask;
-    const int shift = first + c * scale;
-    bits |= shift >= 0 ? (r << uint(shift)) : (r >> uint(-shift));
-  }
-  return bits & ((1u << uint(w.hi.x - w.lo.x)) - 1u);
+// The frame pixels [lo, hi] (inclusive, clipped to the frame) whose window holds index pixel q:
+// x·scale − margin ≤ q.x < (x + 1)·scale + margin, the same in y; at most 3 per axis since the
+// margin is at most the scale. q − margin ≥ −scale, so the lower bound's division is shifted by
+// one block to keep its numerator non-negative (integer division truncates towards zero).
+struct FuseCandidates {
+  ivec2 lo;
+  ivec2 hi;
+};
+
+SEMAP_FN FuseCandidates fuse_candidates(ivec2 q, int scale, int margin, uint width, uint height) {
+  FuseCandidates c;
+  const ivec2 lo = (q - ivec2(margin - scale)) / scale - ivec2(1);
+  const ivec2 hi = (q + ivec2(margin)) / scale;
+  c.lo = max(lo, ivec2(0));
+  c.hi = min(hi, ivec2(int(width) - 1, int(height) - 1));
+  return c;
 }
 
-// Whether a compatible candidate at squared ray distance d2 with confidence conf beats the best
-// so far. Nearest the viewing ray first, then the highest confidence: with the search margin a
-// pixel also sees its neighbours' surfels, and preferring confidence there would hand a
-// measurement to the neighbour nearer the image centre (larger α) instead of the surfel it lies on.
-SEMAP_FN bool fuse_prefers(bool have_best, float d2, float conf, float best_d2, float best_conf) {
-  return !have_best || d2 < best_d2 || (d2 == best_d2 && conf > best_conf);
+// A surfel's claim on a pixel with camera-space vertex v and normal n (w = 0: none): its squared
+// distance from the pixel's viewing ray where it is compatible (depth along the ray within
+// max_depth_diff + depth_diff_rel · depth, normals within min_normal_cos), −1 where it is not.
+// Everything in the camera's frame (the ray starts at the origin). Each pixel keeps the surfel
+// with the least distance, the lowest id on ties: with the margin a pixel also sees its
+// neighbours' surfels, and the distance hands it the surfel it lies on rather than a neighbour's.
+SEMAP_FN float fuse_claim_distance2(FuseLanding l, float conf, vec4 v, vec4 n, float max_depth_diff,
+                                    float depth_diff_rel, float min_normal_cos) {
+  if (v.w == 0.0f || n.w == 0.0f) return -1.0f;
+  Surfel c;
+  c.pos_conf = vec4(l.pc, conf);
+  c.normal_radius = vec4(l.nc, 0.0f);
+  c.color_time = vec4(0.0f);
+  c.label_created = uvec4(0u);
+  const vec3 origin = vec3(0.0f);
+  if (!surfel_compatible(c, vec3(v), vec3(n), origin, max_depth_diff + depth_diff_rel * v.z, min_normal_cos))
+    return -1.0f;
+  return surfel_ray_distance2(c, vec3(v), origin);
 }
 
 // Colour of an RGBA8 word (r in the low byte) in [0, 1].

@@ -2,9 +2,8 @@
 // Renders the surfel map at a pose into a depth and an index buffer (closest surfel wins), in
 // two passes over the surfels: mode 0 takes the atomic minimum of each covered pixel's depth
 // (positive floats order as their bit patterns), mode 1 writes the surfel's id where its depth
-// won (the lowest id among equal depths). max_footprint = 0 splats one pixel (the 4× index map
-// of fusion); otherwise a disc of the surfel's projected radius, capped in pixels (pictures and
-// the model maps for tracking).
+// won (the lowest id among equal depths). max_footprint = 0 splats one pixel; otherwise a disc of
+// the surfel's projected radius, capped in pixels (pictures and the model maps for tracking).
 #include "common/surfel_footprint.glsl"
 
 layout(local_size_x_id = 0) in;

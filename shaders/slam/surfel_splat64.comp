@@ -5,8 +5,7 @@
 // covers takes the atomic minimum of (depth bits << 32 | surfel id), so the closest surfel wins
 // and the lowest id among equal depths, the same winner as the two passes of slam/surfel_splat
 // (positive floats order as their bit patterns). Empty pixels keep all ones. The packed words
-// are split into a target's depth and index by slam/surfel_resolve_packed; slam/surfel_fuse
-// reads the ids in place (INDEX_STRIDE 2).
+// are split into a target's depth and index by slam/surfel_resolve_packed.
 //
 // A second target of the same size at the same pose (p.second_footprint >= 0) takes the surfels
 // of confidence >= p.second_min_conf as discs capped at p.second_footprint pixels, in the same
@@ -24,28 +23,13 @@ layout(std430, binding = 2) buffer PackedA { uint64_t packed_a[]; };
 layout(std430, binding = 3) buffer PackedB { uint64_t packed_b[]; };
 layout(push_constant) uniform Push { SurfelRenderParams p; };
 
-#ifdef OCCUPANCY
-// The variant slam/surfel_splat64_occupancy, for the fusion's index map: it also marks each
-// pixel it draws in the occupancy word of its OCCUPANCY_SCALE² block (what slam/index_occupancy
-// derives from a finished index map; common/surfel_fuse.glsl fuse_row_bits), zeroed by the host.
-layout(constant_id = 3) const uint OCCUPANCY_SCALE = 4;
-layout(std430, binding = 4) buffer Occupancy { uint occupancy[]; };
-#define MARK_OCCUPIED(x, y)                                                                          \
-  atomicOr(occupancy[((y) / OCCUPANCY_SCALE) * (p.width / OCCUPANCY_SCALE) + (x) / OCCUPANCY_SCALE], \
-           1u << (((y) % OCCUPANCY_SCALE) * OCCUPANCY_SCALE + (x) % OCCUPANCY_SCALE))
-#else
-#define MARK_OCCUPIED(x, y)
-#endif
-
-// The footprint's pixels of a width-wide target take the minimum with key (and, where the
-// variant marks them, their occupancy bit).
-#define SPLAT_INTO(target, f, key, mark)                                                 \
+// The footprint's pixels of a width-wide target take the minimum with key.
+#define SPLAT_INTO(target, f, key)                                                       \
   for (int dy = -f.reach; dy <= f.reach; ++dy)                                           \
     for (int dx = -f.reach; dx <= f.reach; ++dx) {                                       \
       if (!splat_covers(f, dx, dy, p.width, p.height)) continue;                         \
       const uint x = uint(f.centre.x + dx), y = uint(f.centre.y + dy);                   \
       atomicMin(target[y * p.width + x], key);                                           \
-      if (mark) MARK_OCCUPIED(x, y);                                                     \
     }
 
 void main() {
@@ -55,7 +39,7 @@ void main() {
   const SplatFootprint f = splat_footprint(s, p);
   if (f.drawn) {
     const uint64_t key = (uint64_t(floatBitsToUint(f.pc.z)) << 32) | uint64_t(id);
-    SPLAT_INTO(packed_a, f, key, true)
+    SPLAT_INTO(packed_a, f, key)
   }
   if (p.second_footprint >= 0.0f) {
     SurfelRenderParams q = p;
@@ -64,7 +48,7 @@ void main() {
     const SplatFootprint g = splat_footprint(s, q);
     if (g.drawn) {
       const uint64_t key = (uint64_t(floatBitsToUint(g.pc.z)) << 32) | uint64_t(id);
-      SPLAT_INTO(packed_b, g, key, false)
+      SPLAT_INTO(packed_b, g, key)
     }
   }
 }

@@ -11,7 +11,6 @@
 #include "synthetic_scene.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -33,64 +32,36 @@ using test::GpuTest;
 
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 
-// slam/surfel_fuse visits a window's occupied index pixels through fuse_row_bits and the
-// occupancy words of slam/index_occupancy instead of walking the whole window. On random
-// occupancy (sparse to full), every index scale and margin the map accepts and frames whose
-// sides are no multiple of 3: the same pixels in the same row-major order as the walk (so the
-// same surfel wins ties), with the loop the kernel runs.
-TEST(FuseRowBits, VisitTheOccupiedWindowPixelsInWalkOrder) {
-  std::mt19937 rng(7);
-  std::size_t windows = 0, visited = 0;
-  for (std::uint32_t scale = 1; scale <= 5; ++scale)
-    for (std::uint32_t margin = 0; margin <= scale; ++margin)
-      for (const double density : {0.02, 0.07, 0.3, 1.0}) {
-        const ImageSize size{11, 7};
-        const std::uint32_t iw = size.width * scale, ih = size.height * scale;
-        std::bernoulli_distribution occupied(density);
-        std::vector<bool> index(std::size_t(iw) * ih);
-        for (std::size_t j = 0; j < index.size(); ++j) index[j] = occupied(rng);
-        // slam/index_occupancy's words.
-        std::vector<std::uint32_t> occupancy(size.pixels(), 0u);
-        for (std::uint32_t y = 0; y < size.height; ++y)
-          for (std::uint32_t x = 0; x < size.width; ++x)
-            for (std::uint32_t ry = 0; ry < scale; ++ry)
-              for (std::uint32_t rx = 0; rx < scale; ++rx)
-                if (index[std::size_t(y * scale + ry) * iw + x * scale + rx])
-                  occupancy[y * size.width + x] |= 1u << (ry * scale + rx);
-        shader::SurfelFuseParams p{};
-        p.width = size.width;
-        p.height = size.height;
-        p.index_scale = scale;
-        for (std::uint32_t y = 0; y < size.height; ++y)
-          for (std::uint32_t x = 0; x < size.width; ++x) {
-            const shader::FuseWindow w = shader::fuse_window(glm::uvec2(x, y), p, int(margin));
-            std::vector<std::pair<int, int>> walk, bits_order;
-            for (int iy = w.lo.y; iy < w.hi.y; ++iy)
-              for (int ix = w.lo.x; ix < w.hi.x; ++ix)
-                if (index[std::size_t(iy) * iw + std::size_t(ix)]) walk.emplace_back(ix, iy);
-            const int s = int(scale), bx0 = w.lo.x / s, by0 = w.lo.y / s;
-            std::uint32_t m[9];
-            for (int r = 0; r < 3; ++r)
-              for (int c = 0; c < 3; ++c) {
-                const int bx = bx0 + c, by = by0 + r;
-                m[r * 3 + c] = bx < int(size.width) && by < int(size.height) ? occupancy[std::size_t(by) * size.width + std::size_t(bx)] : 0u;
-              }
-            for (int iy = w.lo.y; iy < w.hi.y; ++iy) {
-              const int r = iy / s - by0;
-              ASSERT_LT(r, 3) << "window row beyond three blocks";
-              std::uint32_t bits = shader::fuse_row_bits(w, iy, s, m[r * 3], m[r * 3 + 1], m[r * 3 + 2]);
-              for (; bits != 0u; bits &= bits - 1u) bits_order.emplace_back(w.lo.x + std::countr_zero(bits), iy);
+// slam/surfel_associate offers a surfel to the pixels whose window holds its grid pixel
+// (fuse_candidates) instead of searching each pixel's window: on every grid pixel of a frame whose
+// sides are no multiple of 3, at every index scale and margin the map accepts, exactly the pixels
+// whose window [x·scale − margin, (x + 1)·scale + margin) (clipped to the grid) holds it.
+TEST(FuseCandidates, AreThePixelsWhoseWindowHoldsTheGridPixel) {
+  const ImageSize size{11, 7};
+  std::size_t offers = 0, grid_pixels = 0;
+  for (int scale = 1; scale <= 5; ++scale)
+    for (int margin = 0; margin <= scale; ++margin)
+      for (int qy = 0; qy < int(size.height) * scale; ++qy)
+        for (int qx = 0; qx < int(size.width) * scale; ++qx) {
+          const shader::FuseCandidates c = shader::fuse_candidates(glm::ivec2(qx, qy), scale, margin, size.width, size.height);
+          ++grid_pixels;
+          for (int y = 0; y < int(size.height); ++y)
+            for (int x = 0; x < int(size.width); ++x) {
+              const bool holds = x * scale - margin <= qx && qx < (x + 1) * scale + margin && y * scale - margin <= qy &&
+                                 qy < (y + 1) * scale + margin;
+              const bool offered = c.lo.x <= x && x <= c.hi.x && c.lo.y <= y && y <= c.hi.y;
+              ASSERT_EQ(offered, holds) << "scale " << scale << " margin " << margin << " grid pixel " << qx << "," << qy
+                                        << " frame pixel " << x << "," << y;
+              offers += offered;
             }
-            ASSERT_EQ(bits_order, walk) << "scale " << scale << " margin " << margin << " pixel " << x << "," << y;
-            ++windows;
-            visited += walk.size();
-          }
-      }
-  EXPECT_GT(visited, windows);  // not a test of empty windows only
+          ASSERT_LE(c.hi.x - c.lo.x, 2) << "more than 3 pixels per axis";
+          ASSERT_LE(c.hi.y - c.lo.y, 2);
+        }
+  EXPECT_GT(offers, grid_pixels);  // margins make most grid pixels offer more than one pixel
 }
 
-// The fusion's search needs an index-map block in one occupancy word and a window within 3×3
-// blocks: other settings are refused by name, not searched wrongly.
+// The association offers a surfel to at most 3×3 pixels (margin ≤ scale) on grids of scale 1..5:
+// other settings are refused by name, not associated wrongly.
 TEST_F(GpuTest, IndexScaleAndMarginOutsideTheSearchAreRefused) {
   const ImageSize size{32, 24};
   const glm::vec4 k{30.0f, 30.0f, 16.0f, 12.0f};
@@ -193,7 +164,7 @@ std::vector<Surfel> random_map(const Frame& f, const glm::mat4& c2w, std::uint32
     s.label_created = glm::uvec4(rng() % 50, rng() % 10, 0u, 0u);
     map.push_back(s);
   }
-  // Behind the camera or beyond far_m (10 m): never in the index map.
+  // Behind the camera or beyond far_m (10 m): never associated.
   for (int j = 0; j < 200; ++j)
     map.push_back(shader::surfel_new(glm::vec3(c2w * glm::vec4(u(rng), u(rng), j % 2 ? -1.0f : 30.0f, 1.0f)),
                                      glm::vec3(0, 0, -1), glm::vec3(0.5f), 0.02f, 3.0f, 1.0f));
@@ -258,9 +229,8 @@ void expect_fused_like_reference(const std::vector<Surfel>& got, const FuseRefer
   }
 }
 
-// Every fusion test runs on the index maps of both splats (the packed words of the one-pass
-// splat, 64-bit atomics, where the device has them, and the ids of the two-pass one) and both
-// ways of reading the inputs (texel views, and the storage buffers of devices whose views are small).
+// Every fusion test runs both associations (the packed words of the one-pass form, 64-bit atomics,
+// where the device has them, and the two passes' ids) and both ways of reading the inputs (texel views, and the storage buffers of devices whose views are small).
 class SurfelFuseTest : public SurfelMapWaysTest {};
 
 const ImageSize kSize{127, 61};
@@ -288,8 +258,7 @@ TEST_P(SurfelFuseTest, MatchesReferenceOnRandomMapAndFrame) {
   expect_fused_like_reference(got, want, initial.size(), c2w, kK, kSize, true);
 }
 
-// The occupancy pass and the search at index scales other than 4 (per-id loads instead of the
-// vector rows) and margins up to the scale, the whole window of 3×3 blocks included.
+// The association at index scales other than 4 and margins up to the scale (3×3 pixels offered).
 TEST_P(SurfelFuseTest, MatchesReferenceAtOtherIndexScalesAndMargins) {
   const Frame f = random_frame(kSize, kK, 51);
   const glm::mat4 c2w = to_glm(test::synthetic_pose(0.02, 0.03, -0.05, 1, 2));
@@ -447,8 +416,8 @@ INSTANTIATE_TEST_SUITE_P(Reads, SurfelCleanupTest, ::testing::Bool(),
 namespace semap::slam {
 namespace {
 
-// Not a check: the fusion's time on the packed index map (one-pass splat) and on the ids
-// (two-pass splat), on the same frames, interleaved in one process so that the machine's load
+// Not a check: the fusion's time with the one-pass association (64-bit atomics) and the two-pass one
+// on the same frames, interleaved in one process so that the machine's load
 // hits both alike (wall clock of each submission). Run with --gtest_also_run_disabled_tests
 // --gtest_filter='*FusionTiming*'.
 TEST_F(GpuTest, DISABLED_FusionTiming) {

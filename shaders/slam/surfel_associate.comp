@@ -1,0 +1,68 @@
+#version 450
+// The surfel fusion's association (DESIGN.md "Surfel fusion"), from the map's side: each surfel in
+// view offers itself to the (up to 3×3) frame pixels whose window holds the index pixel it lands
+// on (common/surfel_fuse.glsl), and each pixel keeps the compatible surfel nearest its viewing
+// ray, the lowest id on ties. slam/surfel_fuse then claims and merges.
+//
+// Why from the surfels: searched from the pixels, every pixel walked a 10×10 window of a 4×
+// index map for the few index pixels holding a surfel, loads scattered over 9.8 MB that missed
+// the cache, and the map had to be splatted into that index map first. From the surfels, the
+// rows are read in order and each surfel looks at 4–9 neighbouring pixels of the frame's vertex
+// and normal maps. The candidates are the same surfels the window held, except that two surfels
+// landing on one index pixel are both candidates (the index map kept the nearer in depth).
+//
+// With 64-bit buffer atomics (slam/surfel_associate64): one pass, the minimum of (distance bits
+// << 32 | id) per pixel (non-negative floats order as their bit patterns). Without: two passes of
+// this kernel, mode 0 the minimum distance, mode 1 the least id at exactly that distance (the
+// same arithmetic both times, so the distance matches bit for bit).
+//
+// The _texels variants read the surfels and the frame through uniform texel buffers.
+#ifdef PACKED64
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_shader_atomic_int64 : require
+#endif
+#include "common/texel_reads.glsl"
+#include "common/surfel_fuse.glsl"
+
+#define NONE 0xFFFFFFFFu
+
+layout(local_size_x_id = 0) in;
+// Index pixels a window reaches beyond its pixel's block on each side (SurfelMapConfig::search_margin).
+layout(constant_id = 1) const int SEARCH_MARGIN = 3;
+INPUT_VEC4(0, Rows, rows);  // four vec4 rows per surfel
+INPUT_VEC4(1, FrameVertices, frame_vertices);
+INPUT_VEC4(2, FrameNormals, frame_normals);
+layout(std430, binding = 3) readonly buffer Counters { uint counters[]; };
+#ifdef PACKED64
+layout(std430, binding = 4) buffer Best { uint64_t best[]; };  // all ones: none
+#else
+layout(std430, binding = 4) buffer BestDistance { uint best_d2[]; };  // all ones: none
+layout(std430, binding = 5) buffer BestId { uint best_id[]; };        // all ones: none
+#endif
+layout(push_constant) uniform Push { SurfelAssociateParams p; };
+
+void main() {
+  const uint id = gl_GlobalInvocationID.x;
+  if (id >= min(counters[p.count_slot], p.capacity)) return;
+  const vec4 row0 = LOAD4(rows, id * 4u);
+  const FuseLanding l = fuse_landing(surfel_rows(row0, LOAD4(rows, id * 4u + 1u), vec4(0.0f)), p);
+  if (!l.drawn) return;
+  const FuseCandidates c = fuse_candidates(l.q, int(p.index_scale), SEARCH_MARGIN, p.width, p.height);
+  for (int y = c.lo.y; y <= c.hi.y; ++y)
+    for (int x = c.lo.x; x <= c.hi.x; ++x) {
+      const uint i = uint(y) * p.width + uint(x);
+      const float d2 = fuse_claim_distance2(l, row0.w, LOAD4(frame_vertices, i), LOAD4(frame_normals, i),
+                                            p.max_depth_diff, p.depth_diff_rel, p.min_normal_cos);
+      if (d2 < 0.0f) continue;
+#ifdef PACKED64
+      const uint64_t key = (uint64_t(floatBitsToUint(d2)) << 32) | uint64_t(id);
+      atomicMin(best[i], key);
+#else
+      if (p.mode == 0u) {
+        atomicMin(best_d2[i], floatBitsToUint(d2));
+      } else if (best_d2[i] == floatBitsToUint(d2)) {
+        atomicMin(best_id[i], id);
+      }
+#endif
+    }
+}
