@@ -20,6 +20,7 @@
 #ifdef PACKED64
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_atomic_int64 : require
+#extension GL_KHR_memory_scope_semantics : require
 #endif
 #include "common/texel_reads.glsl"
 #include "common/surfel_fuse.glsl"
@@ -28,7 +29,7 @@
 
 layout(local_size_x_id = 0) in;
 // Index pixels a window reaches beyond its pixel's block on each side (SurfelMapConfig::search_margin).
-layout(constant_id = 1) const int SEARCH_MARGIN = 3;
+layout(constant_id = 3) const int SEARCH_MARGIN = 3;
 INPUT_VEC4(0, Rows, rows);  // four vec4 rows per surfel
 INPUT_VEC4(1, FrameVertices, frame_vertices);
 INPUT_VEC4(2, FrameNormals, frame_normals);
@@ -56,7 +57,10 @@ void main() {
       if (d2 < 0.0f) continue;
 #ifdef PACKED64
       const uint64_t key = (uint64_t(floatBitsToUint(d2)) << 32) | uint64_t(id);
-      atomicMin(best[i], key);
+      // Most offers lose to one already made: a relaxed atomic load skips their atomic minimum. The
+      // words only decrease, so a loaded word at or below the key means the key cannot win.
+      if (key < atomicLoad(best[i], gl_ScopeDevice, gl_StorageSemanticsBuffer, gl_SemanticsRelaxed))
+        atomicMin(best[i], key);
 #else
       if (p.mode == 0u) {
         atomicMin(best_d2[i], floatBitsToUint(d2));
