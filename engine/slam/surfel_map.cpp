@@ -67,6 +67,7 @@ shader::SurfelAssociateParams associate_params(const SurfelMapConfig& c, const g
           .pad0 = 0u};
 }
 constexpr std::uint32_t kRefused = 2, kRemoved = 3;
+constexpr std::uint32_t kFrontPass = 2;  // slam/surfel_associate's mode: each grid pixel's least depth
 constexpr VkFormat kRows = VK_FORMAT_R32G32B32A32_SFLOAT, kWords = VK_FORMAT_R32_UINT, kPairs = VK_FORMAT_R32G32_UINT;
 
 // Whether the map's kernels read the surfels through texel views (the _texels variants): asked
@@ -84,6 +85,7 @@ bool fuse_texels(const gpu::Context& ctx, const SurfelMapConfig& c, ImageSize fr
   const std::size_t px = frame.pixels();
   return surfel_texels(ctx, c) && gpu::texels_fit(ctx, kRows, px * 16) &&
          gpu::texels_fit(ctx, kWords, px * 4 * association_stride(ctx, c)) &&
+         gpu::texels_fit(ctx, kWords, px * 4 * c.index_scale * c.index_scale) &&  // the grid's depths
          gpu::texels_fit(ctx, kWords, std::size_t{std::max(1u, c.capacity)} * 4);  // the claims
 }
 
@@ -158,7 +160,8 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
       claims_(ctx, std::max(1u, config.capacity), "surfel claims"),
       remap_(ctx, std::max(1u, config.capacity), "surfel remap"),
       association_(ctx, frame_size.pixels() * association_stride(ctx, config), "surfel association"),
-      association_distance_(ctx, one_pass(ctx, config) ? 1 : frame_size.pixels(), "surfel association distances") {
+      association_distance_(ctx, one_pass(ctx, config) ? 1 : frame_size.pixels(), "surfel association distances"),
+      front_(ctx, frame_size.pixels() * config.index_scale * config.index_scale, "association grid depth") {
   if (one_pass(ctx, config)) {
     const bool texels = surfel_texels(ctx, config_);
     splat64_.emplace(ctx, texels ? gpu::KernelId(kernels::slam_surfel_splat64_texels) : gpu::KernelId(kernels::slam_surfel_splat64),
@@ -173,12 +176,12 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
     throw std::invalid_argument("slam::SurfelMap: capacity exceeds the device's storage buffer range");
   // Cost models per invocation for the dispatch profile: a splat reads its surfel and one
   // depth/index word per covered pixel (the model maps' discs cover more than one, so the figure
-  // is a lower bound); the cleanup copies a kept surfel. The
-  // association reads a surfel's two rows and the vertex and normal of ~6 pixels (the 2.5² pixels on
-  // average whose window holds its grid pixel, at scale 4 and margin 3), ~60 flops for the surfel and
-  // ~40 per pixel, and takes an atomic minimum at the compatible ones (a lower bound: one).
+  // is a lower bound); the cleanup copies a kept surfel. The association reads a surfel's two
+  // rows, its grid pixel's front depth and the vertex and normal of ~6 pixels (the 2.5² pixels on
+  // average whose window holds its grid pixel, at scale 4 and margin 3), ~60 flops for the surfel
+  // and ~40 per pixel, and takes an atomic minimum at the compatible ones (a lower bound: one).
   const double offered = std::pow((double(config_.index_scale) + 2.0 * config_.search_margin) / config_.index_scale, 2.0);
-  associate_.set_cost({.read_bytes = 32.0 + offered * 32.0, .written_bytes = 8, .flops = 60 + 40 * offered, .flops_known = true});
+  associate_.set_cost({.read_bytes = 36.0 + offered * 32.0, .written_bytes = 8, .flops = 60 + 40 * offered, .flops_known = true});
   splat_.set_cost({.read_bytes = sizeof(Surfel) + 4.0, .written_bytes = 4, .flops = 40, .flops_known = true});
   blend_.set_cost({.read_bytes = sizeof(Surfel) + 8.0, .written_bytes = 8, .flops = 60, .flops_known = true});
   cleanup_.set_cost({.read_bytes = sizeof(Surfel), .written_bytes = sizeof(Surfel) + 4.0, .flops = 4, .flops_known = true});
@@ -308,23 +311,31 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
   const shader::SurfelAssociateParams ap = associate_params(config_, camera_to_world, intrinsics_, frame_size_, current_);
   const auto groups = associate_.groups_for(std::max(1u, upper_bound_));
   s.fill(association_, kNone);
-  if (one_pass(ctx_, config_)) {
-    s.dispatch(associate_,
-               {gpu::reads_rows(current(), kRows), gpu::reads_rows(vertices, kRows, 0, pixels * 16),
-                gpu::reads_rows(normals, kRows, 0, pixels * 16), gpu::reads(counters_), gpu::reads_writes(association_)},
-               ap, groups);
-  } else {
-    s.fill(association_distance_, kNone);
-    for (const std::uint32_t mode : {0u, 1u}) {
-      shader::SurfelAssociateParams q = ap;
-      q.mode = mode;
+  s.fill(front_, kNone);
+  const auto associate = [&](std::uint32_t mode) {
+    shader::SurfelAssociateParams q = ap;
+    q.mode = mode;
+    if (mode == kFrontPass)  // per surfel its two rows and one atomic minimum on the grid
+      s.annotate({.read_bytes = 32.0 * upper_bound_, .written_bytes = 4.0 * upper_bound_,
+                  .flops = 60.0 * upper_bound_, .flops_known = true});
+    const auto rows = gpu::reads_rows(current(), kRows), v = gpu::reads_rows(vertices, kRows, 0, pixels * 16),
+               n = gpu::reads_rows(normals, kRows, 0, pixels * 16);
+    if (one_pass(ctx_, config_))
       s.dispatch(associate_,
-                 {gpu::reads_rows(current(), kRows), gpu::reads_rows(vertices, kRows, 0, pixels * 16),
-                  gpu::reads_rows(normals, kRows, 0, pixels * 16), gpu::reads(counters_),
+                 {rows, v, n, gpu::reads(counters_), gpu::reads_writes(front_), gpu::reads_rows(front_, kWords),
+                  gpu::reads_writes(association_)},
+                 q, groups);
+    else
+      s.dispatch(associate_,
+                 {rows, v, n, gpu::reads(counters_), gpu::reads_writes(front_), gpu::reads_rows(front_, kWords),
                   gpu::reads_writes(association_distance_), gpu::reads_writes(association_)},
                  q, groups);
-    }
-  }
+  };
+  // The grid's front depths, then the offers of the surfels at them (two passes without 64-bit atomics).
+  if (!one_pass(ctx_, config_)) s.fill(association_distance_, kNone);
+  associate(kFrontPass);
+  associate(0u);
+  if (!one_pass(ctx_, config_)) associate(1u);
 
   const double px = double(pixels);
   // Every claim of a live surfel released (ids below the host's bound on the count): mode 1 then
@@ -482,15 +493,23 @@ FuseReference surfel_fuse_cpu(std::span<const Surfel> surfels, std::span<const g
                               const SurfelMapConfig& config) {
   if (vertices.size() != size.pixels() || normals.size() != size.pixels() || rgba.size() != size.pixels())
     throw std::invalid_argument("slam::surfel_fuse_cpu: frame buffers do not match the frame size");
-  // The association: every surfel offers itself to the pixels near where it lands; each pixel
-  // keeps the least (distance, id), the minimum the kernel's atomics take.
+  // The association: every surfel in front on its grid pixel offers itself to the pixels near
+  // where it lands; each pixel keeps the least (distance, id), the minimum the kernel's atomics take.
   const shader::SurfelAssociateParams ap = associate_params(config, camera_to_world, k, size, 0u);
   const shader::SurfelFuseParams p = fuse_params(config, camera_to_world, k, size, 0u, frame);
   std::vector<std::uint32_t> association(size.pixels(), kNone), claims(surfels.size(), kNone);
   std::vector<float> distance(size.pixels(), INFINITY);
+  // Only the nearest in depth of the surfels landing on one grid pixel offer themselves.
+  const std::size_t grid_width = std::size_t(size.width) * config.index_scale;
+  std::vector<float> front(size.pixels() * config.index_scale * config.index_scale, INFINITY);
+  const auto grid = [&](const shader::FuseLanding& l) { return std::size_t(l.q.y) * grid_width + std::size_t(l.q.x); };
+  for (const Surfel& s : surfels) {
+    const shader::FuseLanding l = shader::fuse_landing(s, ap);
+    if (l.drawn) front[grid(l)] = std::min(front[grid(l)], l.pc.z);
+  }
   for (std::uint32_t id = 0; id < surfels.size(); ++id) {
     const shader::FuseLanding l = shader::fuse_landing(surfels[id], ap);
-    if (!l.drawn) continue;
+    if (!l.drawn || l.pc.z != front[grid(l)]) continue;
     const shader::FuseCandidates c =
         shader::fuse_candidates(l.q, int(config.index_scale), int(config.search_margin), size.width, size.height);
     for (int y = c.lo.y; y <= c.hi.y; ++y)

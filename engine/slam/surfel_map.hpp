@@ -180,6 +180,7 @@ private:
   // ids of the two-pass form beside its distances (one word, unused, with 64-bit atomics).
   gpu::TypedBuffer<std::uint32_t> association_;
   gpu::TypedBuffer<std::uint32_t> association_distance_;
+  gpu::TypedBuffer<std::uint32_t> front_;  // the least depth per pixel of the 4× grid (the depth pass)
   std::uint64_t version_ = 0;
   std::uint32_t upper_bound_ = 0;  // host bound on the live count while recorded work is pending
   SurfelCounts counts_;

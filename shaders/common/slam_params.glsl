@@ -100,7 +100,7 @@ struct SurfelAssociateParams {  // slam/surfel_associate
   float max_depth_diff;    // as SurfelFuseParams
   float depth_diff_rel;
   float min_normal_cos;
-  uint mode;               // without 64-bit atomics: 0 the nearest distance, 1 the lowest id at it
+  uint mode;               // 2: each grid pixel's least depth; then 0 (without 64-bit atomics 0 the least distance, 1 the lowest id at it)
   uint pad0;
 };
 

@@ -6,15 +6,17 @@
 //
 // Why from the surfels: searched from the pixels, every pixel walked a 10×10 window of a 4×
 // index map for the few index pixels holding a surfel, loads scattered over 9.8 MB that missed
-// the cache, and the map had to be splatted into that index map first. From the surfels, the
-// rows are read in order and each surfel looks at 4–9 neighbouring pixels of the frame's vertex
-// and normal maps. The candidates are the same surfels the window held, except that two surfels
-// landing on one index pixel are both candidates (the index map kept the nearer in depth).
+// the cache. From the surfels, the rows are read in order and each surfel looks at 4–9
+// neighbouring pixels of the frame's vertex and normal maps. The candidates are the surfels the
+// index map held: a first pass (mode 2) takes each grid pixel's least depth, and only the surfels
+// at that depth offer themselves (the index map kept the nearest in depth of the surfels landing
+// on one grid pixel; offering the hidden ones too merged measurements into a layer behind and
+// cost 0.09 cm of ATE on tum-fr1-rpy).
 //
-// With 64-bit buffer atomics (slam/surfel_associate64): one pass, the minimum of (distance bits
-// << 32 | id) per pixel (non-negative floats order as their bit patterns). Without: two passes of
-// this kernel, mode 0 the minimum distance, mode 1 the least id at exactly that distance (the
-// same arithmetic both times, so the distance matches bit for bit).
+// With 64-bit buffer atomics (slam/surfel_associate64): after the depth pass one pass (mode 0),
+// the minimum of (distance bits << 32 | id) per pixel (non-negative floats order as their bit
+// patterns). Without: two, mode 0 the minimum distance, mode 1 the least id at exactly that
+// distance (the same arithmetic each time, so depths and distances match bit for bit).
 //
 // The _texels variants read the surfels and the frame through uniform texel buffers.
 #ifdef PACKED64
@@ -26,6 +28,7 @@
 #include "common/surfel_fuse.glsl"
 
 #define NONE 0xFFFFFFFFu
+#define DEPTH_PASS 2u
 
 layout(local_size_x_id = 0) in;
 // Index pixels a window reaches beyond its pixel's block on each side (SurfelMapConfig::search_margin).
@@ -34,11 +37,15 @@ INPUT_VEC4(0, Rows, rows);  // four vec4 rows per surfel
 INPUT_VEC4(1, FrameVertices, frame_vertices);
 INPUT_VEC4(2, FrameNormals, frame_normals);
 layout(std430, binding = 3) readonly buffer Counters { uint counters[]; };
+// The grid's least depth bits per grid pixel (the frame at index_scale times its resolution), all
+// ones where nothing lands: written by the depth pass, read through binding 5 by the others.
+layout(std430, binding = 4) buffer Front { uint front[]; };
+INPUT_UINT(5, FrontIn, front_in);
 #ifdef PACKED64
-layout(std430, binding = 4) buffer Best { uint64_t best[]; };  // all ones: none
+layout(std430, binding = 6) buffer Best { uint64_t best[]; };  // all ones: none
 #else
-layout(std430, binding = 4) buffer BestDistance { uint best_d2[]; };  // all ones: none
-layout(std430, binding = 5) buffer BestId { uint best_id[]; };        // all ones: none
+layout(std430, binding = 6) buffer BestDistance { uint best_d2[]; };  // all ones: none
+layout(std430, binding = 7) buffer BestId { uint best_id[]; };        // all ones: none
 #endif
 layout(push_constant) uniform Push { SurfelAssociateParams p; };
 
@@ -48,6 +55,12 @@ void main() {
   const vec4 row0 = LOAD4(rows, id * 4u);
   const FuseLanding l = fuse_landing(surfel_rows(row0, LOAD4(rows, id * 4u + 1u), vec4(0.0f)), p);
   if (!l.drawn) return;
+  const uint g = uint(l.q.y) * (p.width * p.index_scale) + uint(l.q.x);
+  if (p.mode == DEPTH_PASS) {
+    atomicMin(front[g], floatBitsToUint(l.pc.z));
+    return;
+  }
+  if (LOAD1(front_in, g) != floatBitsToUint(l.pc.z)) return;  // hidden behind another on its grid pixel
   const FuseCandidates c = fuse_candidates(l.q, int(p.index_scale), SEARCH_MARGIN, p.width, p.height);
   for (int y = c.lo.y; y <= c.hi.y; ++y)
     for (int x = c.lo.x; x <= c.hi.x; ++x) {
