@@ -14,7 +14,9 @@ namespace semap::slam {
 class NormalMap {
 public:
   explicit NormalMap(gpu::Context& ctx, gpu::MapReads reads = gpu::MapReads::automatic);
-  void record(gpu::CommandStream& s, const gpu::Buffer& vertices, gpu::Buffer& normals, ImageSize size) const;
+  // radius: the central differences' distance in pixels (1: the direct neighbours).
+  void record(gpu::CommandStream& s, const gpu::Buffer& vertices, gpu::Buffer& normals, ImageSize size,
+              std::uint32_t radius = 1) const;
 
   // The variant of the last dispatch: "slam/normal_map_texels" (its input through a texel buffer, where
   // it fits the device's texel limit) or "slam/normal_map" (storage buffers; gpu/texel_variants.hpp).
@@ -24,6 +26,6 @@ private:
   gpu::TexelVariants<shader::ImageParams> kernels_;
 };
 
-std::vector<glm::vec4> normal_map_cpu(std::span<const glm::vec4> vertices, ImageSize size);
+std::vector<glm::vec4> normal_map_cpu(std::span<const glm::vec4> vertices, ImageSize size, std::uint32_t radius = 1);
 
 }  // namespace semap::slam
