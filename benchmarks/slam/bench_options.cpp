@@ -50,8 +50,6 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
   c.constant_velocity = !args.flag("no-constant-velocity", "start tracking at the last pose, not at the extrapolated one");
   c.preprocess.range.max_m = float(args.real("max-depth-m", c.preprocess.range.max_m, "depth beyond this is invalid, metres", 0.2, 100.0));
   c.preprocess.bilateral = !args.flag("no-bilateral", "leave the bilateral depth filter out");
-  c.preprocess.normal_radius0 = std::uint32_t(args.integer("normal-radius", long(c.preprocess.normal_radius0),
-                                                           "finest level's normals from central differences this many pixels apart", 1, 16));
   c.render_footprint_px = float(args.real("render-footprint-px", c.render_footprint_px,
                                           "splat disc radius cap of the tracking model in pixels (0: one pixel each)", 0.0, 64.0));
   c.model_blend_rel = float(args.real("model-blend-rel", c.model_blend_rel,

@@ -14,9 +14,7 @@ namespace semap::slam {
 class NormalMap {
 public:
   explicit NormalMap(gpu::Context& ctx, gpu::MapReads reads = gpu::MapReads::automatic);
-  // radius: the central differences' distance in pixels (1: the direct neighbours).
-  void record(gpu::CommandStream& s, const gpu::Buffer& vertices, gpu::Buffer& normals, ImageSize size,
-              std::uint32_t radius = 1) const;
+  void record(gpu::CommandStream& s, const gpu::Buffer& vertices, gpu::Buffer& normals, ImageSize size) const;
 
   // The variant of the last dispatch: "slam/normal_map_texels" (its input through a texel buffer, where
   // it fits the device's texel limit) or "slam/normal_map" (storage buffers; gpu/texel_variants.hpp).
@@ -26,6 +24,6 @@ private:
   gpu::TexelVariants<shader::ImageParams> kernels_;
 };
 
-std::vector<glm::vec4> normal_map_cpu(std::span<const glm::vec4> vertices, ImageSize size, std::uint32_t radius = 1);
+std::vector<glm::vec4> normal_map_cpu(std::span<const glm::vec4> vertices, ImageSize size);
 
 }  // namespace semap::slam

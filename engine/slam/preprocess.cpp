@@ -55,7 +55,7 @@ void Preprocess::record(gpu::CommandStream& s) {
     pyramid_.record(s, levels_[l - 1].vertices, levels_[l].vertices, levels_[l - 1].size);
   for (std::size_t l = 0; l < levels_.size(); ++l) {
     auto& level = levels_[l];
-    normal_map_.record(s, level.vertices, level.normals, level.size, l == 0 ? config_.normal_radius0 : 1u);
+    normal_map_.record(s, level.vertices, level.normals, level.size);
     intensity_.record(s, color_, level.intensity, size0, 1u << l);
   }
 }

@@ -24,10 +24,6 @@ struct PreprocessConfig {
   BilateralConfig bilateral_config{};
   float pyramid_max_diff_m = 0.03f;  // vertex pyramid: depth-edge test (slam/vertex_pyramid)
   std::uint32_t levels = 3;
-  // The finest level's normals from central differences this many pixels apart (1: the direct
-  // neighbours, as at every coarser level): a wider baseline averages the depth noise of a full-
-  // resolution frame, whose normals feed both the association and the fused surfels.
-  std::uint32_t normal_radius0 = 1;
   // The kernels read their input maps through texel buffers where they fit the device's texel
   // limit, else through storage buffers; or always through storage (gpu/texel_variants.hpp).
   gpu::MapReads reads = gpu::MapReads::automatic;

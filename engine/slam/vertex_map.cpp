@@ -16,7 +16,7 @@ void VertexMap::record(gpu::CommandStream& s, const gpu::Buffer& depth_m, gpu::B
   const shader::ImageParams p{.intrinsics = intrinsics,
                               .width = size.width,
                               .height = size.height,
-                              .radius = 0u,
+                              .pad0 = 0u,
                               .pad1 = 0u};
   kernels_.dispatch_map(s, depth_m, gpu::MapElement::f32, size.pixels(), gpu::writes(vertices), p, size.width,
                         size.height);

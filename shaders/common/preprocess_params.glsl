@@ -19,7 +19,7 @@ struct ImageParams {  // vertex_map, normal_map
   vec4 intrinsics;    // fx, fy, cx, cy
   uint width;
   uint height;
-  uint radius;        // normal_map: the central differences' distance in pixels (0 or 1: neighbours)
+  uint pad0;
   uint pad1;
 };
 

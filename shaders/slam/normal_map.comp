@@ -1,6 +1,5 @@
 #version 450
-// Vertex map -> normal map by central differences over p.radius pixels (common/normal.glsl);
-// pixels within that radius of the border invalid.
+// Vertex map -> normal map by central differences (common/normal.glsl); border pixels invalid.
 #include "common/normal.glsl"
 #include "common/preprocess_params.glsl"
 #include "common/texel_reads.glsl"
@@ -14,11 +13,10 @@ void main() {
   const uvec2 xy = gl_GlobalInvocationID.xy;
   if (xy.x >= p.width || xy.y >= p.height) return;
   const uint i = xy.y * p.width + xy.x;
-  const uint r = max(1u, p.radius);
-  if (xy.x < r || xy.y < r || xy.x + r >= p.width || xy.y + r >= p.height) {
+  if (xy.x == 0u || xy.y == 0u || xy.x + 1u >= p.width || xy.y + 1u >= p.height) {
     normal_out[i] = vec4(0.0f);
     return;
   }
-  normal_out[i] = normal_from_neighbours(LOAD4(vertex_in, i - r), LOAD4(vertex_in, i + r),
-                                         LOAD4(vertex_in, i - r * p.width), LOAD4(vertex_in, i + r * p.width));
+  normal_out[i] = normal_from_neighbours(LOAD4(vertex_in, i - 1u), LOAD4(vertex_in, i + 1u),
+                                         LOAD4(vertex_in, i - p.width), LOAD4(vertex_in, i + p.width));
 }

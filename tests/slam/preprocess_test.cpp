@@ -104,32 +104,21 @@ TEST_F(GpuTest, VertexAndNormalMapsMatchReference) {
     SCOPED_TRACE(reads == gpu::MapReads::storage ? "storage reads" : "texel reads");
     const auto d = random_depth(kOdd, 11);
     TypedBuffer<float> depth(ctx(), d.size(), "depth");
-    TypedBuffer<glm::vec4> vertices(ctx(), d.size(), "vertices"), normals(ctx(), d.size(), "normals"),
-        wide(ctx(), d.size(), "normals over 3 pixels");
+    TypedBuffer<glm::vec4> vertices(ctx(), d.size(), "vertices"), normals(ctx(), d.size(), "normals");
     depth.upload(d);
     vertices.poison();
     normals.poison();
-    wide.poison();
     VertexMap vm(ctx(), reads);
     NormalMap nm(ctx(), reads);
     test::run_once(ctx(), [&](auto& s) {
       vm.record(s, depth, vertices, kOdd, kIntrinsics);
       nm.record(s, vertices, normals, kOdd);
-      nm.record(s, vertices, wide, kOdd, 3);  // PreprocessConfig::normal_radius0
     });
     ASSERT_EQ(vm.last_kernel(), variant("slam/vertex_map", reads));
     ASSERT_EQ(nm.last_kernel(), variant("slam/normal_map", reads));
     const auto v_cpu = vertex_map_cpu(d, kOdd, kIntrinsics);
     EXPECT_TRUE(test::all_close(vertices.download(), v_cpu, 1e-6f, 1e-5f));
     EXPECT_TRUE(test::all_close(normals.download(), normal_map_cpu(v_cpu, kOdd), 1e-4f, 1e-4f));
-    const auto wide_cpu = normal_map_cpu(v_cpu, kOdd, 3);
-    EXPECT_TRUE(test::all_close(wide.download(), wide_cpu, 1e-4f, 1e-4f));
-    // The wider baseline is another normal map, invalid within 3 pixels of the border.
-    EXPECT_FALSE(test::all_close(wide_cpu, normal_map_cpu(v_cpu, kOdd), 1e-4f, 1e-4f));
-    EXPECT_EQ(wide_cpu[2 * kOdd.width + 10].w, 0.0f);
-    std::size_t valid = 0;
-    for (const auto& n : wide_cpu) valid += n.w > 0.0f;
-    EXPECT_GT(valid, kOdd.pixels() / 4) << "too few valid normals to be a meaningful test";
   }
 }
 
