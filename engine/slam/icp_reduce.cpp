@@ -174,8 +174,7 @@ std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const
     if (!shader::icp_compatible(q, nq, glm::vec3(vm), glm::vec3(nm),
                                 shader::association_distance(p.max_dist, q.z, dist_ref_depth), p.min_normal_cos))
       continue;
-    const auto row = p.robust.w > 0.5f ? shader::icp_row_symmetric(q, nq, glm::vec3(vm), glm::vec3(nm))
-                                       : shader::icp_row(q, glm::vec3(vm), glm::vec3(nm));
+    const auto row = shader::icp_row(q, glm::vec3(vm), glm::vec3(nm));
     const double w = shader::robust_weight(row.r, p.huber, p.robust.x);
     const double cw = conf_full > 0.0f ? shader::confidence_weight(model.colors[j].w, conf_full) : 1.0;
     add_row(acc, row, cw * w);

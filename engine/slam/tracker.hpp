@@ -29,9 +29,6 @@ struct TrackerConfig {
   float max_dist_growth = 2.0f;             // ... times this per coarser level ...
   float max_dist_ref_depth_m = 0.0f;        // ... and (z / this)² beyond this depth (0: at any depth)
   float min_normal_cos = 0.8f;              // association: normals within ~37°
-  // The point-to-plane residual along the sum of the frame's and the model's normals (the
-  // symmetric objective, common/tracking.glsl icp_row_symmetric) instead of the model's normal alone.
-  bool symmetric_icp = false;
   // Huber threshold of point-to-plane residuals (with icp_t_nu = 0). 1 cm rather than 2: on 80 frames of TUM fr1/rpy
   // 2.71 against 3.38 cm ATE, the synthetic handheld sequence 0.17 against 0.19 cm, 7scenes-a
   // 0.56 against 0.59 cm (benchmarks/RESULTS.md, issue 14).

@@ -32,8 +32,7 @@ struct IcpParams {  // slam/icp_reduce: one Gauss-Newton iteration at one pyrami
   // Robust weights (common/tracking.glsl robust_weight): x = ν of the ICP term's Student-t weight
   // (0: Huber with threshold `huber`, else `huber` is the t scale σ), y = the photometric
   // residuals' scale (Huber threshold, or t scale; 0: icp_reduce's PHOTO_HUBER), z = ν of the
-  // photometric term (0: Huber), w = 1: the symmetric point-to-plane residual
-  // (common/tracking.glsl icp_row_symmetric) instead of the model normal's (0).
+  // photometric term (0: Huber), w = 0.
   vec4 robust;
   vec4 model_intrinsics; // model maps (full resolution)
   uint width;            // frame level size

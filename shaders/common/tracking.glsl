@@ -34,16 +34,6 @@ SEMAP_FN JacobianRow icp_row(vec3 p, vec3 vm, vec3 nm) {
   return JacobianRow(nm, cross(p, nm), dot(nm, p - vm), 1.0f);
 }
 
-// Symmetric point-to-plane (Rusinkiewicz 2019, "A symmetric objective function for ICP"): the
-// residual along the sum of both surfaces' normals, n = normalise(n_p + n_m), r = n · (p - v_m),
-// n held for the iteration (∂r/∂t = n, ∂r/∂ω = p × n). Where the two surfaces are locally
-// second order the symmetric residual vanishes for points on a common circle, not only a common
-// plane, so a rotation that the model normal alone leaves weak is constrained by the frame's.
-SEMAP_FN JacobianRow icp_row_symmetric(vec3 p, vec3 np, vec3 vm, vec3 nm) {
-  const vec3 n = normalize(np + nm);
-  return JacobianRow(n, cross(p, n), dot(n, p - vm), 1.0f);
-}
-
 // Photometric residual r = I_frame(u) - I_model(π(p)) with the model's intensity and gradient
 // g = (I, dI/dx, dI/dy) at π(p); ∂r/∂p = -∇_p I_model = -(gx fx / z, gy fy / z, -(gx fx x + gy fy y) / z²).
 SEMAP_FN JacobianRow photometric_row(vec3 p, vec4 k, float i_frame, vec3 g) {

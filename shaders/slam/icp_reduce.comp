@@ -111,7 +111,7 @@ void accumulate(uint i) {
   if (vm.w == 0.0f || nm.w == 0.0f) return;
   if (!icp_compatible(q, nq, vm.xyz, nm.xyz, association_distance(p.max_dist, q.z, DIST_REF_DEPTH), p.min_normal_cos))
     return;
-  const JacobianRow row = p.robust.w > 0.5f ? icp_row_symmetric(q, nq, vm.xyz, nm.xyz) : icp_row(q, vm.xyz, nm.xyz);
+  const JacobianRow row = icp_row(q, vm.xyz, nm.xyz);
   const float w = robust_weight(row.r, p.huber, p.robust.x);
   const float cw = CONF_FULL > 0.0f ? confidence_weight(LOAD4(model_colors, j).w, CONF_FULL) : 1.0f;
   add_row(row, cw * w);
