@@ -123,8 +123,6 @@ slam::SlamConfig read_slam_config(cli::Args& args) {
                                     "end a level's iterations when the step |xi| falls below this", 0.0, 1.0);
   c.tracker.min_normal_cos = float(args.real("normal-cos", c.tracker.min_normal_cos,
                                              "least normal agreement (cosine) of an ICP association", -1.0, 1.0));
-  c.tracker.bilinear_model = args.flag("bilinear-model", "ICP against the model's vertex and normal interpolated bilinearly at the projection");
-  c.recovery.bilinear_model = c.tracker.bilinear_model;
   c.tracker.rolling_shutter_readout_s =
       1e-3f * float(args.real("rolling-shutter-ms", 1e3 * c.tracker.rolling_shutter_readout_s,
                               "correct each frame row for the sensor's rolling-shutter readout of this many ms (0: global shutter; negative: bottom row first)",

@@ -47,28 +47,6 @@ glm::vec4 sample_gradient(const IcpModelCpu& m, glm::vec2 uv) {
   return glm::mix(glm::mix(g00, g10, f.x), glm::mix(g01, g11, f.x), f.y);
 }
 
-// The model's vertex and normal bilinearly at uv, as slam/icp_reduce's sample_model.
-void sample_model(const IcpModelCpu& m, glm::vec2 uv, float max_dist, glm::vec4& vm, glm::vec4& nm) {
-  const int x0 = int(std::floor(uv.x)), y0 = int(std::floor(uv.y));
-  if (x0 < 0 || y0 < 0 || x0 + 1 >= int(m.size.width) || y0 + 1 >= int(m.size.height)) return;
-  const glm::vec2 f = uv - glm::vec2(x0, y0);
-  const std::size_t base = std::size_t(y0) * m.size.width + x0;
-  const std::size_t idx[4] = {base, base + 1, base + m.size.width, base + m.size.width + 1};
-  glm::vec4 v[4], n[4];
-  for (int k = 0; k < 4; ++k) {
-    v[k] = m.vertices[idx[k]];
-    n[k] = m.normals[idx[k]];
-    const glm::vec3 d = glm::vec3(v[k]) - glm::vec3(vm);
-    if (v[k].w == 0.0f || n[k].w == 0.0f || glm::dot(d, d) > max_dist * max_dist) return;
-  }
-  const glm::vec3 vb = glm::mix(glm::mix(glm::vec3(v[0]), glm::vec3(v[1]), f.x), glm::mix(glm::vec3(v[2]), glm::vec3(v[3]), f.x), f.y);
-  const glm::vec3 nb = glm::mix(glm::mix(glm::vec3(n[0]), glm::vec3(n[1]), f.x), glm::mix(glm::vec3(n[2]), glm::vec3(n[3]), f.x), f.y);
-  const float len = glm::length(nb);
-  if (!(len > 1e-6f)) return;
-  vm = glm::vec4(vb, 1.0f);
-  nm = glm::vec4(nb / len, 1.0f);
-}
-
 // The texel and storage builds (of the global- or the rolling-shutter kernel) with their constants.
 template <typename TexelId, typename StorageId>
 gpu::TexelVariants<shader::IcpParams> variants(gpu::Context& ctx, const TexelId& texels, const StorageId& storage,
@@ -191,9 +169,8 @@ std::array<double, kIcpRowFloats> icp_reduce_cpu(const IcpFrameCpu& frame, const
     const int px = int(std::floor(uv.x + 0.5f)), py = int(std::floor(uv.y + 0.5f));
     if (px < 0 || py < 0 || px >= int(model.size.width) || py >= int(model.size.height)) continue;
     const std::size_t j = std::size_t(py) * model.size.width + px;
-    glm::vec4 vm = model.vertices[j], nm = model.normals[j];
+    const glm::vec4 vm = model.vertices[j], nm = model.normals[j];
     if (vm.w == 0.0f || nm.w == 0.0f) continue;
-    if (p.robust.w > 0.5f) sample_model(model, uv, p.max_dist, vm, nm);
     if (!shader::icp_compatible(q, nq, glm::vec3(vm), glm::vec3(nm),
                                 shader::association_distance(p.max_dist, q.z, dist_ref_depth), p.min_normal_cos))
       continue;

@@ -29,9 +29,6 @@ struct TrackerConfig {
   float max_dist_growth = 2.0f;             // ... times this per coarser level ...
   float max_dist_ref_depth_m = 0.0f;        // ... and (z / this)² beyond this depth (0: at any depth)
   float min_normal_cos = 0.8f;              // association: normals within ~37°
-  // The model's vertex and normal interpolated bilinearly at the frame point's projection instead
-  // of the nearest texel's (where the four texels are valid and close; slam/icp_reduce sample_model).
-  bool bilinear_model = false;
   // Huber threshold of point-to-plane residuals (with icp_t_nu = 0). 1 cm rather than 2: on 80 frames of TUM fr1/rpy
   // 2.71 against 3.38 cm ATE, the synthetic handheld sequence 0.17 against 0.19 cm, 7scenes-a
   // 0.56 against 0.59 cm (benchmarks/RESULTS.md, issue 14).

@@ -32,9 +32,7 @@ struct IcpParams {  // slam/icp_reduce: one Gauss-Newton iteration at one pyrami
   // Robust weights (common/tracking.glsl robust_weight): x = ν of the ICP term's Student-t weight
   // (0: Huber with threshold `huber`, else `huber` is the t scale σ), y = the photometric
   // residuals' scale (Huber threshold, or t scale; 0: icp_reduce's PHOTO_HUBER), z = ν of the
-  // photometric term (0: Huber), w = 1: the model's vertex and normal interpolated bilinearly at
-  // the frame point's projection where the four texels around it are valid and within max_dist
-  // of the nearest one (0: the nearest texel).
+  // photometric term (0: Huber), w = 0.
   vec4 robust;
   vec4 model_intrinsics; // model maps (full resolution)
   uint width;            // frame level size

@@ -88,29 +88,6 @@ vec4 sample_gradient(vec2 uv) {
   return mix(mix(g00, g10, f.x), mix(g01, g11, f.x), f.y);
 }
 
-// The model's vertex and normal bilinearly at uv (IcpParams robust.w): the nearest texel's where
-// any of the four around uv is invalid or farther than max_dist from it.
-void sample_model(vec2 uv, float max_dist, inout vec4 vm, inout vec4 nm) {
-  const ivec2 i0 = ivec2(floor(uv));
-  if (i0.x < 0 || i0.y < 0 || i0.x + 1 >= int(p.model_width) || i0.y + 1 >= int(p.model_height)) return;
-  const vec2 f = uv - vec2(i0);
-  const uint base = uint(i0.y) * p.model_width + uint(i0.x);
-  const uint idx[4] = uint[4](base, base + 1u, base + p.model_width, base + p.model_width + 1u);
-  vec4 v[4], n[4];
-  [[unroll]] for (uint k = 0u; k < 4u; ++k) {
-    v[k] = LOAD4(model_vertices, idx[k]);
-    n[k] = LOAD4(model_normals, idx[k]);
-    const vec3 d = v[k].xyz - vm.xyz;
-    if (v[k].w == 0.0f || n[k].w == 0.0f || dot(d, d) > max_dist * max_dist) return;
-  }
-  const vec3 vb = mix(mix(v[0].xyz, v[1].xyz, f.x), mix(v[2].xyz, v[3].xyz, f.x), f.y);
-  const vec3 nb = mix(mix(n[0].xyz, n[1].xyz, f.x), mix(n[2].xyz, n[3].xyz, f.x), f.y);
-  const float len = length(nb);
-  if (!(len > 1e-6f)) return;
-  vm = vec4(vb, 1.0f);
-  nm = vec4(nb / len, 1.0f);
-}
-
 void accumulate(uint i) {
   const vec4 v = LOAD4(frame_vertices, i);
   const vec4 n = LOAD4(frame_normals, i);
@@ -129,10 +106,9 @@ void accumulate(uint i) {
   const ivec2 px = ivec2(floor(uv + 0.5f));
   if (px.x < 0 || px.y < 0 || px.x >= int(p.model_width) || px.y >= int(p.model_height)) return;
   const uint j = uint(px.y) * p.model_width + uint(px.x);
-  vec4 vm = LOAD4(model_vertices, j);
-  vec4 nm = LOAD4(model_normals, j);
+  const vec4 vm = LOAD4(model_vertices, j);
+  const vec4 nm = LOAD4(model_normals, j);
   if (vm.w == 0.0f || nm.w == 0.0f) return;
-  if (p.robust.w > 0.5f) sample_model(uv, p.max_dist, vm, nm);
   if (!icp_compatible(q, nq, vm.xyz, nm.xyz, association_distance(p.max_dist, q.z, DIST_REF_DEPTH), p.min_normal_cos))
     return;
   const JacobianRow row = icp_row(q, vm.xyz, nm.xyz);

@@ -83,8 +83,7 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
   // Plain, confidence-weighted, a tight association distance alone and growing with depth, and
   // Student-t weights on both terms with their own scales (IcpParams::robust).
   // And the rolling-shutter correction (IcpMotion: a twist of 2.9°, 1.7°, 0.6° and 8, -5, 3 mm
-  // per readout, the pose's time at 30 % of the readout), and the model's maps interpolated
-  // bilinearly at each projection (IcpParams::robust.w = 1).
+  // per readout, the pose's time at 30 % of the readout).
   struct Variant {
     float conf_full, dist_ref_depth, max_dist;
     glm::vec4 robust;
@@ -92,14 +91,13 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
   };
   const shader::IcpMotion motion{.omega = glm::vec4(0.05f, -0.03f, 0.01f, 0.3f),
                                  .velocity = glm::vec4(0.008f, -0.005f, 0.003f, 0.0f)};
-  std::array<std::array<double, kIcpRowFloats>, 7> level0{};
-  const std::array<Variant, 7> variants{{{0.0f, 0.0f, 0.2f, glm::vec4(0.0f)},
+  std::array<std::array<double, kIcpRowFloats>, 6> level0{};
+  const std::array<Variant, 6> variants{{{0.0f, 0.0f, 0.2f, glm::vec4(0.0f)},
                                          {2.0f, 0.0f, 0.2f, glm::vec4(0.0f)},
                                          {0.0f, 0.0f, 0.012f, glm::vec4(0.0f)},
                                          {0.0f, 0.5f, 0.012f, glm::vec4(0.0f)},
                                          {0.0f, 0.0f, 0.2f, glm::vec4(5.0f, 0.02f, 3.0f, 0.0f)},
-                                         {0.0f, 0.0f, 0.2f, glm::vec4(0.0f), true},
-                                         {0.0f, 0.0f, 0.2f, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f)}}};
+                                         {0.0f, 0.0f, 0.2f, glm::vec4(0.0f), true}}};
   // Each case through both variants: texel-buffer reads (chosen here: every map fits the
   // device's texel limit) and storage-buffer reads (forced), each against the same reference.
   for (const gpu::MapReads reads : {gpu::MapReads::automatic, gpu::MapReads::storage}) {
@@ -174,12 +172,6 @@ TEST_F(GpuTest, IcpReduceMatchesReference) {
   EXPECT_NE(level0[5][28], level0[0][28]);
   EXPECT_GT(std::abs(level0[5][21] - level0[0][21]), 1e-3 * std::abs(level0[0][21]));
   EXPECT_NE(level0[5][27], level0[0][27]);
-  // Bilinear model maps: nearly the same associations (the interpolated point and normal pass or
-  // fail the gates a little differently), other ICP residuals.
-  EXPECT_NEAR(level0[6][28], level0[0][28], 0.05 * level0[0][28]);
-  EXPECT_NE(level0[6][27], level0[0][27]);
-  EXPECT_GT(std::abs(level0[6][21] - level0[0][21]), 1e-3 * std::abs(level0[0][21]))
-      << "the bilinear model left Jᵀr as it was";
 }
 
 // The rolling-shutter motion from two poses: the twist of previous⁻¹ · current per second times
@@ -315,19 +307,16 @@ TEST_F(GpuTest, TrackerRecoversKnownRigidMotion) {
   const Eigen::Isometry3d pose_b = pose_a * motion;
   const auto a = test::render_synthetic(size.width, size.height, k, pose_a);
   const auto b = test::render_synthetic(size.width, size.height, k, pose_b);
-  // With the nearest model texel and with bilinear model maps (TrackerConfig::bilinear_model).
-  for (const bool bilinear : {false, true})
   for (const float rgb_weight : {0.0f, 0.05f}) {
     PreprocessConfig pc;
     pc.bilateral = false;  // exact depth: the filter would only blur it
     TrackerConfig tc;
     tc.rgb_weight = rgb_weight;
-    tc.bilinear_model = bilinear;
     const auto r = track_once(ctx(), size, k, a, b, pc, tc, pose_a, pose_a);
     EXPECT_TRUE(r.ok) << r.failure;
     const Eigen::Isometry3d err = pose_b.inverse() * r.pose;
-    EXPECT_LT(err.translation().norm(), 1e-3) << "rgb weight " << rgb_weight << ", bilinear " << bilinear;
-    EXPECT_LT(angle_deg(err), 0.1) << "rgb weight " << rgb_weight << ", bilinear " << bilinear;
+    EXPECT_LT(err.translation().norm(), 1e-3) << "rgb weight " << rgb_weight;
+    EXPECT_LT(angle_deg(err), 0.1) << "rgb weight " << rgb_weight;
   }
   // Student-t weights with scales from the residuals, the association distance from the ICP scale
   // (TrackerConfig::icp_t_nu, photometric_t_nu, gate_sigmas): exact depth, so the ICP scale
