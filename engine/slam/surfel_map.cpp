@@ -161,7 +161,8 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
       remap_(ctx, std::max(1u, config.capacity), "surfel remap"),
       association_(ctx, frame_size.pixels() * association_stride(ctx, config), "surfel association"),
       association_distance_(ctx, one_pass(ctx, config) ? 1 : frame_size.pixels(), "surfel association distances"),
-      front_(ctx, frame_size.pixels() * config.index_scale * config.index_scale, "association grid depth") {
+      front_(ctx, frame_size.pixels() * config.index_scale * config.index_scale, "association grid depth"),
+      grid_ids_(ctx, frame_size.pixels() * config.index_scale * config.index_scale, "association grid ids") {
   if (one_pass(ctx, config)) {
     const bool texels = surfel_texels(ctx, config_);
     splat64_.emplace(ctx, texels ? gpu::KernelId(kernels::slam_surfel_splat64_texels) : gpu::KernelId(kernels::slam_surfel_splat64),
@@ -323,12 +324,12 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
     if (one_pass(ctx_, config_))
       s.dispatch(associate_,
                  {rows, v, n, gpu::reads(counters_), gpu::reads_writes(front_), gpu::reads_rows(front_, kWords),
-                  gpu::reads_writes(association_)},
+                  gpu::reads_writes(grid_ids_), gpu::reads_writes(association_)},
                  q, groups);
     else
       s.dispatch(associate_,
                  {rows, v, n, gpu::reads(counters_), gpu::reads_writes(front_), gpu::reads_rows(front_, kWords),
-                  gpu::reads_writes(association_distance_), gpu::reads_writes(association_)},
+                  gpu::reads_writes(grid_ids_), gpu::reads_writes(association_distance_), gpu::reads_writes(association_)},
                  q, groups);
   };
   // The grid's front depths, then the offers of the surfels at them (two passes without 64-bit atomics).
@@ -345,17 +346,18 @@ void SurfelMap::record_fuse(gpu::CommandStream& s, const gpu::Buffer& vertices, 
   shader::SurfelFuseParams fp = fuse_params(config_, camera_to_world, intrinsics_, frame_size_, current_, frame);
   for (std::uint32_t mode = 0; mode < 2; ++mode) {
     fp.mode = mode;
-    // Mode 0 reads the pixel's association and claims its surfel; mode 1 reads the vertex, normal,
-    // colour, association and claim and rewrites the surfel's three rows (the label row stays).
+    // Mode 0 reads the pixel's association and its surfel's id and claims the surfel; mode 1 reads
+    // the vertex, normal, colour, association, id and claim and rewrites the surfel's three rows
+    // (the label row stays).
     if (mode == 0)
-      s.annotate({.read_bytes = px * 4, .written_bytes = px * 4, .flops = px, .flops_known = true});
+      s.annotate({.read_bytes = px * 8, .written_bytes = px * 4, .flops = px, .flops_known = true});
     else
-      s.annotate({.read_bytes = px * (32 + 4 + 4 + 4 + 48), .written_bytes = px * 48, .flops = px * 80, .flops_known = true});
+      s.annotate({.read_bytes = px * (32 + 4 + 4 + 4 + 4 + 48), .written_bytes = px * 48, .flops = px * 80, .flops_known = true});
     s.dispatch(fuse_,
                {gpu::reads_rows(vertices, kRows, 0, pixels * 16), gpu::reads_rows(normals, kRows, 0, pixels * 16),
                 gpu::reads_rows(rgba, kWords, 0, pixels * 4), gpu::reads_rows(association_, kWords),
                 gpu::reads_writes(current()), gpu::reads_writes(counters_), gpu::reads_writes(claims_),
-                gpu::reads_rows(current(), kRows), gpu::reads_rows(claims_, kWords)},
+                gpu::reads_rows(current(), kRows), gpu::reads_rows(claims_, kWords), gpu::reads_rows(grid_ids_, kWords)},
                fp, fgroups);
   }
   upper_bound_ = static_cast<std::uint32_t>(std::min<std::size_t>(config_.capacity, upper_bound_ + pixels));
@@ -494,11 +496,13 @@ FuseReference surfel_fuse_cpu(std::span<const Surfel> surfels, std::span<const g
   if (vertices.size() != size.pixels() || normals.size() != size.pixels() || rgba.size() != size.pixels())
     throw std::invalid_argument("slam::surfel_fuse_cpu: frame buffers do not match the frame size");
   // The association: every surfel in front on its grid pixel offers itself to the pixels near
-  // where it lands; each pixel keeps the least (distance, id), the minimum the kernel's atomics take.
+  // where it lands; each pixel keeps the least (distance, grid pixel), the minimum the kernel's
+  // atomics take.
   const shader::SurfelAssociateParams ap = associate_params(config, camera_to_world, k, size, 0u);
   const shader::SurfelFuseParams p = fuse_params(config, camera_to_world, k, size, 0u, frame);
   std::vector<std::uint32_t> association(size.pixels(), kNone), claims(surfels.size(), kNone);
   std::vector<float> distance(size.pixels(), INFINITY);
+  std::vector<std::size_t> at(size.pixels(), SIZE_MAX);  // the grid pixel of the pixel's surfel
   // Only the nearest in depth of the surfels landing on one grid pixel offer themselves.
   const std::size_t grid_width = std::size_t(size.width) * config.index_scale;
   std::vector<float> front(size.pixels() * config.index_scale * config.index_scale, INFINITY);
@@ -518,8 +522,9 @@ FuseReference surfel_fuse_cpu(std::span<const Surfel> surfels, std::span<const g
         const float d2 = shader::fuse_claim_distance2(l, surfels[id].pos_conf.w, vertices[i], normals[i],
                                                       ap.max_depth_diff, ap.depth_diff_rel, ap.min_normal_cos);
         if (d2 < 0.0f) continue;
-        if (d2 < distance[i] || (d2 == distance[i] && id < association[i])) {
+        if (d2 < distance[i] || (d2 == distance[i] && grid(l) < at[i])) {
           distance[i] = d2;
+          at[i] = grid(l);
           association[i] = id;
         }
       }

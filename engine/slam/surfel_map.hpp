@@ -176,11 +176,13 @@ private:
   gpu::TypedBuffer<std::uint32_t> remap_;
   std::uint32_t remap_count_ = 0;
   std::uint64_t compactions_ = 0;
-  // Per frame pixel, its surfel: slam/surfel_associate64's packed words (id, distance bits), or the
-  // ids of the two-pass form beside its distances (one word, unused, with 64-bit atomics).
+  // Per frame pixel, its surfel's grid pixel: slam/surfel_associate64's packed words (grid pixel,
+  // distance bits), or the grid pixels of the two-pass form beside its distances (one word,
+  // unused, with 64-bit atomics).
   gpu::TypedBuffer<std::uint32_t> association_;
   gpu::TypedBuffer<std::uint32_t> association_distance_;
-  gpu::TypedBuffer<std::uint32_t> front_;  // the least depth per pixel of the 4× grid (the depth pass)
+  gpu::TypedBuffer<std::uint32_t> front_;     // the least depth per pixel of the 4× grid (the depth pass)
+  gpu::TypedBuffer<std::uint32_t> grid_ids_;  // the id of the surfel in front there, where it offered
   std::uint64_t version_ = 0;
   std::uint32_t upper_bound_ = 0;  // host bound on the live count while recorded work is pending
   SurfelCounts counts_;

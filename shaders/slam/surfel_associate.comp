@@ -13,10 +13,15 @@
 // on one grid pixel; offering the hidden ones too merged measurements into a layer behind and
 // cost 0.09 cm of ATE on tum-fr1-rpy).
 //
-// With 64-bit buffer atomics (slam/surfel_associate64): after the depth pass one pass (mode 0),
-// the minimum of (distance bits << 32 | id) per pixel (non-negative floats order as their bit
-// patterns). Without: two, mode 0 the minimum distance, mode 1 the least id at exactly that
-// distance (the same arithmetic each time, so depths and distances match bit for bit).
+// A pixel keeps the least (distance, grid pixel) rather than (distance, id): the front surfel is
+// the only one offering from its grid pixel, which it records in the grid's ids, and the tie on
+// equal distances is then broken by where the surfels lie, not by their slots, which the
+// atomic appends and compactions give in no defined order (with the ids, a rare exact tie made
+// whole runs differ). With 64-bit buffer atomics (slam/surfel_associate64): after the depth pass
+// one pass (mode 0), the minimum of (distance bits << 32 | grid pixel) per pixel (non-negative
+// floats order as their bit patterns). Without: two, mode 0 the least distance, mode 1 the least
+// grid pixel at exactly that distance (the same arithmetic each time, so depths and distances
+// match bit for bit). slam/surfel_fuse reads the surfel's id from the grid's ids.
 //
 // The _texels variants read the surfels and the frame through uniform texel buffers.
 #ifdef PACKED64
@@ -41,11 +46,13 @@ layout(std430, binding = 3) readonly buffer Counters { uint counters[]; };
 // ones where nothing lands: written by the depth pass, read through binding 5 by the others.
 layout(std430, binding = 4) buffer Front { uint front[]; };
 INPUT_UINT(5, FrontIn, front_in);
+// The id of the front surfel of each grid pixel that offered (others are not read: not filled).
+layout(std430, binding = 6) writeonly buffer GridIds { uint grid_ids[]; };
 #ifdef PACKED64
-layout(std430, binding = 6) buffer Best { uint64_t best[]; };  // all ones: none
+layout(std430, binding = 7) buffer Best { uint64_t best[]; };  // all ones: none
 #else
-layout(std430, binding = 6) buffer BestDistance { uint best_d2[]; };  // all ones: none
-layout(std430, binding = 7) buffer BestId { uint best_id[]; };        // all ones: none
+layout(std430, binding = 7) buffer BestDistance { uint best_d2[]; };  // all ones: none
+layout(std430, binding = 8) buffer BestGrid { uint best_g[]; };       // all ones: none
 #endif
 layout(push_constant) uniform Push { SurfelAssociateParams p; };
 
@@ -61,6 +68,7 @@ void main() {
     return;
   }
   if (LOAD1(front_in, g) != floatBitsToUint(l.pc.z)) return;  // hidden behind another on its grid pixel
+  if (p.mode == 0u) grid_ids[g] = id;
   const FuseCandidates c = fuse_candidates(l.q, int(p.index_scale), SEARCH_MARGIN, p.width, p.height);
   for (int y = c.lo.y; y <= c.hi.y; ++y)
     for (int x = c.lo.x; x <= c.hi.x; ++x) {
@@ -69,7 +77,7 @@ void main() {
                                             p.max_depth_diff, p.depth_diff_rel, p.min_normal_cos);
       if (d2 < 0.0f) continue;
 #ifdef PACKED64
-      const uint64_t key = (uint64_t(floatBitsToUint(d2)) << 32) | uint64_t(id);
+      const uint64_t key = (uint64_t(floatBitsToUint(d2)) << 32) | uint64_t(g);
       // Most offers lose to one already made: a relaxed atomic load skips their atomic minimum. The
       // words only decrease, so a loaded word at or below the key means the key cannot win.
       if (key < atomicLoad(best[i], gl_ScopeDevice, gl_StorageSemanticsBuffer, gl_SemanticsRelaxed))
@@ -78,7 +86,7 @@ void main() {
       if (p.mode == 0u) {
         atomicMin(best_d2[i], floatBitsToUint(d2));
       } else if (best_d2[i] == floatBitsToUint(d2)) {
-        atomicMin(best_id[i], id);
+        atomicMin(best_g[i], g);
       }
 #endif
     }

@@ -18,8 +18,8 @@
 #define REFUSED 2u
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
-// Words per pixel of the association: 2 (slam/surfel_associate64's packed words: the id, then the
-// distance bits, as a little-endian 64-bit word) or 1 (the ids of its two-pass form).
+// Words per pixel of the association: 2 (slam/surfel_associate64's packed words: the grid pixel,
+// then the distance bits, as a little-endian 64-bit word) or 1 (the grid pixels of its two-pass form).
 layout(constant_id = 3) const uint INDEX_STRIDE = 1;
 // The read-only inputs: through uniform texel buffers in slam/surfel_fuse_texels (on llvmpipe a
 // texel fetch gathers, a storage-buffer load loops over the SIMD lanes), through storage buffers
@@ -27,7 +27,8 @@ layout(constant_id = 3) const uint INDEX_STRIDE = 1;
 INPUT_VEC4(0, FrameVertices, frame_vertices);
 INPUT_VEC4(1, FrameNormals, frame_normals);
 INPUT_UINT(2, FrameColor, frame_color);
-INPUT_UINT(3, Association, association);  // slam/surfel_associate: the pixel's surfel, NONE if none
+INPUT_UINT(3, Association, association);  // slam/surfel_associate: its surfel's grid pixel, NONE if none
+INPUT_UINT(9, GridIds, grid_ids);         // ... and the id of the surfel there
 INPUT_VEC4(7, SurfelRows, surfel_rows_in);  // binding 4's surfels, four vec4 rows each
 INPUT_UINT(8, ClaimsIn, claims_in);         // mode 1 reads what mode 0 wrote into binding 6
 layout(std430, binding = 4) buffer Surfels { Surfel surfels[]; };
@@ -39,8 +40,9 @@ void main() {
   const uvec2 xy = gl_GlobalInvocationID.xy;
   if (xy.x >= p.width || xy.y >= p.height) return;
   const uint i = xy.y * p.width + xy.x;
+  const uint g = LOAD1(association, i * INDEX_STRIDE);
   if (p.mode == 0u) {
-    const uint best = LOAD1(association, i * INDEX_STRIDE);
+    const uint best = g == NONE ? NONE : LOAD1(grid_ids, g);
     if (best != NONE) atomicMin(claims[best], i);
     return;
   }
@@ -48,7 +50,7 @@ void main() {
   const vec4 n = LOAD4(frame_normals, i);
   const FusePixel f = fuse_pixel(v, n, p);
   if (!f.valid) return;
-  const uint best = LOAD1(association, i * INDEX_STRIDE);
+  const uint best = g == NONE ? NONE : LOAD1(grid_ids, g);
   const vec3 rgb = fuse_rgb(LOAD1(frame_color, i));
   const float alpha = surfel_alpha(float(xy.x), float(xy.y), float(p.width), float(p.height), p.sigma);
   const float radius = surfel_radius(v.z, p.intrinsics.x, n.z);
