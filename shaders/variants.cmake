@@ -49,6 +49,8 @@ endforeach()
 # The Low-Res Net's kernels reading their activation input (and the Winograd output transform its
 # products and residual) through uniform texel buffers (shaders/cnn/act_in.glsl); the plain
 # kernels are the storage-buffer path for ranges over the device's maxTexelBufferElements.
-foreach(k conv2d_uniform conv_transpose_uniform winograd_input winograd_output max_pool preprocess eltwise)
+# conv2d_uniform, conv_transpose_uniform and winograd_gemm_uniform read their weights (and the
+# products their tiles) through texel buffers too.
+foreach(k conv2d_uniform conv_transpose_uniform winograd_input winograd_gemm_uniform winograd_output max_pool preprocess eltwise)
   semap_add_kernel(NAME cnn/${k}_texels SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/cnn/${k}.comp DEFINES TEXELS=1)
 endforeach()

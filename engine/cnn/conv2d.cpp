@@ -169,12 +169,17 @@ ConvBlocking choose_blocking(const gpu::Context& ctx, const Layer& layer, Tensor
 Conv2d::Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking)
     : blocking_(checked(ctx, blocking)),
       residual_(layer.inputs.size() == 2),
-      texels_(blocking.kernel == ConvKernel::uniform && blocking.texels && texels_fit(ctx, in.count() * 4)),
       block_bytes_(blocking.kernel == ConvKernel::uniform
                        ? uniform_stride(ctx, block_vecs(layer, in, blocking) / (blocking.half_weights ? 2 : 1))
                        : 0),
+      // The texel variant reads the input and the weights (all blocks: one view) through texel
+      // buffers; fp16 weights stay in the uniform-buffer kernel.
+      texels_(blocking.kernel == ConvKernel::uniform && blocking.texels && !blocking.half_weights &&
+              texels_fit(ctx, in.count() * 4) &&
+              texels_fit(ctx, block_bytes_ * div_up(out.c, blocking.channels))),
       blocks_per_dispatch_(block_bytes_ ? static_cast<std::uint32_t>(std::clamp<std::size_t>(
-                                              uniform_range(ctx) / block_bytes_, 1, div_up(out.c, blocking.channels)))
+                                              texels_ ? SIZE_MAX : uniform_range(ctx) / block_bytes_, 1,
+                                              div_up(out.c, blocking.channels)))
                                         : 1),
       kernel_(ctx, conv_kernel_id(blocking.kernel, texels_),
               blocking.kernel == ConvKernel::uniform ? sizeof(shader::ConvBlockParams) : sizeof(shader::ConvParams),
@@ -234,9 +239,10 @@ void Conv2d::record(gpu::CommandStream& s, TensorView in, TensorView out, Tensor
     const std::uint32_t n = std::min(blocks_per_dispatch_, params_.oc_blocks - b);
     const shader::ConvBlockParams push = block_params(params_, b, static_cast<std::uint32_t>(block_bytes_ / 16));
     annotate(std::min<double>(double(n) * blocking_.channels, double(params_.out_c) - double(b) * blocking_.channels));
-    const gpu::BufferUse uses[] = {read_floats(in, texels_), gpu::reads(weights_, b * block_bytes_, range),
-                                   gpu::reads(bias_),           res.read(),
-                                   out.write(),                 read_vec4s(in, texels_)};
+    const gpu::BufferUse weights = texels_ ? gpu::reads_texels(weights_, VK_FORMAT_R32G32B32A32_SFLOAT, b * block_bytes_, range)
+                                           : gpu::reads(weights_, b * block_bytes_, range);
+    const gpu::BufferUse uses[] = {read_floats(in, texels_), weights,     gpu::reads(bias_),
+                                   res.read(),               out.write(), read_vec4s(in, texels_)};
     s.dispatch(kernel_, uses, &push, sizeof(push), {groups, n, 1});
   }
 }

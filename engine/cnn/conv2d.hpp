@@ -57,16 +57,16 @@ public:
   Conv2d(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, ConvBlocking blocking);
   void record(gpu::CommandStream& s, TensorView in, TensorView out, TensorView residual = {}) const;
   const ConvBlocking& blocking() const { return blocking_; }
-  bool texels() const { return texels_; }  // whether the input is read through texel buffers
+  bool texels() const { return texels_; }  // whether the input and the weights are read through texel buffers
   std::uint32_t dispatches() const;        // dispatches record() makes
 
 private:
   shader::ConvParams params_{};
   ConvBlocking blocking_;
   bool residual_;
-  bool texels_ = false;
   std::size_t block_bytes_ = 0;  // uniform kernel: bytes between blocks' weights
-  std::uint32_t blocks_per_dispatch_ = 1;  // uniform kernel: blocks in one bound range
+  bool texels_ = false;
+  std::uint32_t blocks_per_dispatch_ = 1;  // uniform kernel: blocks in one bound range (texels: all)
   std::uint32_t kernel_size_ = 1;  // k of the k×k kernel (for the dispatch profile)
   gpu::Kernel kernel_;
   gpu::TypedBuffer<float> weights_, bias_;

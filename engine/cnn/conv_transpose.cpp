@@ -39,7 +39,9 @@ ConvTranspose::ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape 
       block_bytes_(std::size_t{in.c} * layer.kernel * layer.kernel * 8 * 4 <= ctx.limits().maxUniformBufferRange
                        ? uniform_stride(ctx, in.c * layer.kernel * layer.kernel * 2)
                        : 0),
-      texels_(block_bytes_ != 0 && texels && texels_fit(ctx, in.count() * 4)),
+      // Texels: the input and every block's weights (one view) through texel buffers.
+      texels_(block_bytes_ != 0 && texels && texels_fit(ctx, in.count() * 4) &&
+              texels_fit(ctx, block_bytes_ * div_up(out.c, 8))),
       kernel_(ctx,
               !block_bytes_ ? gpu::KernelId(kernels::cnn_conv_transpose)
               : texels_     ? gpu::KernelId(kernels::cnn_conv_transpose_uniform_texels)
@@ -79,6 +81,17 @@ void ConvTranspose::record(gpu::CommandStream& s, TensorView in, TensorView out)
     annotate(params_.out_c);
     const gpu::BufferUse uses[] = {in.read(), gpu::reads(weights_), gpu::reads(bias_), out.write()};
     s.dispatch(kernel_, uses, &params_, sizeof(params_), {groups, params_.oc_blocks, phases});
+    return;
+  }
+  if (texels_) {
+    // Every block in one dispatch, workgroup row y doing block y, its weights from one view.
+    annotate(params_.out_c);
+    const shader::ConvBlockParams push = block_params(params_, 0, static_cast<std::uint32_t>(block_bytes_ / 16));
+    const gpu::BufferUse uses[] = {
+        read_floats(in, true),
+        gpu::reads_texels(weights_, VK_FORMAT_R32G32B32A32_SFLOAT, 0, block_bytes_ * params_.oc_blocks),
+        gpu::reads(bias_), out.write()};
+    s.dispatch(kernel_, uses, &push, sizeof(push), {groups, params_.oc_blocks, phases});
     return;
   }
   for (std::uint32_t b = 0; b < params_.oc_blocks; ++b) {

@@ -14,8 +14,9 @@ namespace semap::cnn {
 
 class ConvTranspose {
 public:
-  // texels: where the uniform-weight kernel runs, read the input through a uniform texel buffer
-  // (cnn/conv_transpose_uniform_texels) if the device's maxTexelBufferElements allows.
+  // texels: where the uniform-weight kernel runs, read the input and the weights through uniform
+  // texel buffers (cnn/conv_transpose_uniform_texels: every output block in one dispatch) if the
+  // device's maxTexelBufferElements allows.
   ConvTranspose(gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, bool texels = true);
   void record(gpu::CommandStream& s, TensorView in, TensorView out) const;
   bool texels() const { return texels_; }

@@ -172,7 +172,13 @@ WinogradConv::Plan WinogradConv::plan(const gpu::Context& ctx, const Layer& laye
                      std::size_t{oc_blocks} * pl.chunk_bytes <= range && slice <= range && slice % ubo_align == 0 &&
                      ctx.limits().maxPerStageDescriptorUniformBuffers >= 2 * kSlots;
   if (pl.uniform_tiles) pl.gemm_dispatches = div_up(tt, kSlots);
-  pl.uniform_align = ubo_align;
+  // The same packing read through two texel views (every position's weights, every position's
+  // tiles): one dispatch.
+  const std::size_t texel_align = std::max<std::size_t>(16, ctx.limits().minTexelBufferOffsetAlignment);
+  pl.gemm_texels = pl.uniform_tiles && blocking.texels && texels_fit(ctx, std::size_t{tt} * oc_blocks * pl.chunk_bytes) &&
+                   texels_fit(ctx, std::size_t{tt} * slice);
+  if (pl.gemm_texels) pl.gemm_dispatches = 1;
+  pl.uniform_align = std::max(ubo_align, pl.gemm_texels ? texel_align : std::size_t{16});
   // Workgroups of the products: one row of tile blocks of one chunk, fitted (whole subgroups).
   const std::size_t tile_blocks = tiles_pad / blocking.tiles;
   pl.gemm_workgroup = fitted_workgroup(ctx, tile_blocks);
@@ -213,9 +219,16 @@ WinogradConv::WinogradConv(gpu::Context& ctx, const Layer& layer, TensorShape in
              {plan_.input_workgroup, 1, 1},
              plan_.input_texels ? gpu::SpecConstants().set(kernels::cnn_winograd_input_texels.M, blocking.m)
                                 : gpu::SpecConstants().set(kernels::cnn_winograd_input.M, blocking.m)),
-      gemm_(ctx, plan_.uniform_tiles ? gpu::KernelId(kernels::cnn_winograd_gemm_uniform) : gpu::KernelId(kernels::cnn_winograd_gemm),
+      gemm_(ctx,
+            plan_.gemm_texels     ? gpu::KernelId(kernels::cnn_winograd_gemm_uniform_texels)
+            : plan_.uniform_tiles ? gpu::KernelId(kernels::cnn_winograd_gemm_uniform)
+                                  : gpu::KernelId(kernels::cnn_winograd_gemm),
             {plan_.gemm_workgroup, 1, 1},
-            plan_.uniform_tiles
+            plan_.gemm_texels
+                ? gpu::SpecConstants()
+                      .set(kernels::cnn_winograd_gemm_uniform_texels.PX, blocking.tiles)
+                      .set(kernels::cnn_winograd_gemm_uniform_texels.FLAT, plan_.gemm_flat ? 1u : 0u)
+            : plan_.uniform_tiles
                 ? gpu::SpecConstants()
                       .set(kernels::cnn_winograd_gemm_uniform.PX, blocking.tiles)
                       .set(kernels::cnn_winograd_gemm_uniform.WEIGHT_VECS, plan_.params.oc_blocks * plan_.params.chunk_vecs)
@@ -258,7 +271,7 @@ void WinogradConv::record(gpu::CommandStream& s, TensorView in, TensorView out, 
   check_view(scratch, scratch_bytes() / 4, "winograd scratch");
   if (plan_.uniform_tiles && scratch.offset % plan_.uniform_align)
     throw std::invalid_argument("cnn/winograd: scratch view offset " + std::to_string(scratch.offset) +
-                                " is not a multiple of the uniform-buffer offset alignment " +
+                                " is not a multiple of the uniform-buffer (and texel) offset alignment " +
                                 std::to_string(plan_.uniform_align));
   const std::uint32_t m = blocking_.m, t = tile_side(m), tt = t * t;
   gpu::Buffer& sb = *scratch.buffer;
@@ -277,7 +290,24 @@ void WinogradConv::record(gpu::CommandStream& s, TensorView in, TensorView out, 
   // 2. The products.
   const std::uint32_t chunks = tt * p.oc_blocks;
   const double row_bytes = double(p.in_c) * p.tiles_pad * 4;  // V of one position
-  if (plan_.uniform_tiles) {
+  const std::uint32_t tile_blocks = p.tiles_pad / blocking_.tiles;
+  const auto gemm_groups = [&](std::uint32_t positions) {
+    const std::uint32_t wg = gemm_.workgroup().x;
+    return plan_.gemm_flat ? std::array<std::uint32_t, 3>{div_up(std::size_t{tile_blocks} * p.oc_blocks, wg), positions, 1}
+                           : std::array<std::uint32_t, 3>{div_up(tile_blocks, wg), positions * p.oc_blocks, 1};
+  };
+  if (plan_.gemm_texels) {
+    // Every position in one dispatch: the weights and the tiles of all of them as two texel views.
+    const std::size_t weights = std::size_t{tt} * p.oc_blocks * plan_.chunk_bytes;
+    s.annotate({.read_bytes = tt * row_bytes + double(weights),
+                .written_bytes = double(tt) * p.out_cp * p.tiles_pad * 4,
+                .flops = 2.0 * tt * p.out_cp * p.in_c * p.tiles_pad,
+                .flops_known = true});
+    const gpu::BufferUse uses[] = {gpu::reads_texels(weights_, VK_FORMAT_R32G32B32A32_SFLOAT, 0, weights),
+                                   gpu::reads_texels(sb, VK_FORMAT_R32G32B32A32_SFLOAT, scratch.offset, plan_.tiles_bytes),
+                                   prods_w};
+    s.dispatch(gemm_, uses, &p, sizeof(p), gemm_groups(tt));
+  } else if (plan_.uniform_tiles) {
     // kSlots positions per dispatch, each its weights and its tiles as two uniform ranges
     // (slots past the last position repeat it; the shader does not read them).
     const std::size_t slice = std::size_t{p.in_c} * p.tiles_pad * 4;
@@ -297,11 +327,7 @@ void WinogradConv::record(gpu::CommandStream& s, TensorView in, TensorView out, 
         uses[kSlots + r] = gpu::reads(sb, scratch.offset + pos * slice, slice);
       }
       uses[2 * kSlots] = prods_w;
-      const std::uint32_t tile_blocks = p.tiles_pad / blocking_.tiles;
-      const std::uint32_t wg = gemm_.workgroup().x;
-      s.dispatch(gemm_, uses, &q, sizeof(q),
-                 plan_.gemm_flat ? std::array<std::uint32_t, 3>{div_up(std::size_t{tile_blocks} * p.oc_blocks, wg), n, 1}
-                                 : std::array<std::uint32_t, 3>{div_up(tile_blocks, wg), n * p.oc_blocks, 1});
+      s.dispatch(gemm_, uses, &q, sizeof(q), gemm_groups(n));
     }
   } else {
     // chunks_per_dispatch chunks per dispatch, in up to kRanges uniform ranges of weights

@@ -32,7 +32,9 @@ struct WinogradBlocking {
   bool uniform_tiles = true;
   // The transforms read the input, the products and the residual through uniform texel buffers
   // (cnn/winograd_input_texels, cnn/winograd_output_texels) where the device's
-  // maxTexelBufferElements allows; false, or over that limit: storage buffers.
+  // maxTexelBufferElements allows; false, or over that limit: storage buffers. With uniform_tiles,
+  // the products read their weights and tiles through texel buffers too (one dispatch for every
+  // position: cnn/winograd_gemm_uniform_texels).
   bool texels = true;
 };
 
@@ -50,6 +52,7 @@ public:
   const WinogradBlocking& blocking() const { return blocking_; }
   std::uint32_t gemm_dispatches() const { return plan_.gemm_dispatches; }
   bool uniform_tiles() const { return plan_.uniform_tiles; }  // which products kernel runs
+  bool gemm_texels() const { return plan_.gemm_texels; }  // ... and whether through texel buffers
   bool gemm_flat() const { return plan_.gemm_flat; }  // cnn/winograd_gemm_uniform's mapping (FLAT)
   bool input_texels() const { return plan_.input_texels; }    // which transform kernels run
   bool output_texels() const { return plan_.output_texels; }
@@ -66,7 +69,9 @@ private:
     std::uint32_t input_workgroup = 64, output_workgroup = 64;  // the transforms' (fitted_workgroup)
     std::array<std::uint32_t, 3> input_groups{}, output_groups{};  // their dispatches (flat_groups)
     bool uniform_tiles = false;  // cnn/winograd_gemm_uniform: kSlots positions per dispatch
-    std::size_t uniform_align = 16;  // the device's minUniformBufferOffsetAlignment (at least 16)
+    // cnn/winograd_gemm_uniform_texels: weights and tiles through texel buffers, one dispatch
+    bool gemm_texels = false;
+    std::size_t uniform_align = 16;  // the scratch offset alignment: uniform (and texel) views, at least 16
     bool input_texels = false, output_texels = false;  // the transforms' texel variants
   };
   static Plan plan(const gpu::Context& ctx, const Layer& layer, TensorShape in, TensorShape out, WinogradBlocking b);

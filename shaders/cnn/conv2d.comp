@@ -24,6 +24,7 @@ layout(std430, binding = 0) readonly buffer ActIn4 { vec4 act_in4[]; };  // the 
 float act_load(uint i) { return act_in[i]; }
 vec4 act_load4(uint i) { return act_in4[i]; }
 layout(std430, binding = 1) readonly buffer Weights { vec4 weights[]; };
+#define WEIGHT(i) weights[i]
 layout(std430, binding = 2) readonly buffer Bias { vec4 bias[]; };
 layout(std430, binding = 3) readonly buffer Residual { float residual[]; };
 layout(std430, binding = 4) writeonly buffer ActOut { float act_out[]; };

@@ -1,12 +1,12 @@
 // The body of cnn/conv2d and cnn/conv2d_uniform (see conv2d.comp): the including shader
-// declares act_load, act_load4, weights, bias, residual, act_out, the push constants p, and
-// defines OUTPUT_BLOCK (this invocation's output-channel block) and WEIGHT_BASE (the vec4 index
-// of that block's weights in `weights`), and VEC4_ROWS (read input rows as vec4s through
-// act_load4, the same tensor as vec4s; the host sets it only where rows and the row segments
-// of a block are 4-aligned, with ROW_PAD equal to p.pad). Inputs are read through act_load and
-// act_load4 (cnn/act_in.glsl: storage or texel buffers). With SEMAP_HALF_WEIGHTS defined, the
-// shader also declares weights_h (the same weights as fp16 pairs) and the constant HALF_WEIGHTS
-// selects them.
+// declares act_load, act_load4, WEIGHT(i) (vec4 i of the weights), bias, residual, act_out, the
+// push constants p, and defines OUTPUT_BLOCK (this invocation's output-channel block) and
+// WEIGHT_BASE (the vec4 index of that block's weights), and VEC4_ROWS (read input rows as vec4s
+// through act_load4, the same tensor as vec4s; the host sets it only where rows and the row
+// segments of a block are 4-aligned, with ROW_PAD equal to p.pad). Inputs are read through
+// act_load and act_load4 (cnn/act_in.glsl: storage or texel buffers). With SEMAP_HALF_WEIGHTS
+// defined, the shader also declares weights_h (the same weights as fp16 pairs) and the constant
+// HALF_WEIGHTS selects them.
 const uint SPAN = (PX - 1u) * STRIDE + K;  // input columns one output row block touches
 const uint ROW_VECS = (SPAN + 4u + 3u) / 4u;  // VEC4_ROWS: vec4s from ox0·STRIDE - 4 covering the span
 
@@ -77,7 +77,7 @@ void main() {
 #endif
       for (uint kx = 0u; kx < K; ++kx)
         for (uint j = 0u; j < OCV; ++j) {
-          const vec4 w = weights[wi + kx * OCV + j];
+          const vec4 w = WEIGHT(wi + kx * OCV + j);
           for (uint x = 0u; x < PX; ++x) acc[x][j] += row[x * STRIDE + kx] * w;
         }
     }

@@ -32,10 +32,21 @@ layout(constant_id = 11) const uint ROW_PAD = 0;
 #include "cnn/act_in.glsl"
 layout(constant_id = 9) const uint WEIGHT_VECS = 4096;  // vec4s of the bound range (<= 64 KiB)
 layout(constant_id = 12) const uint HALF_WEIGHTS = 0;   // weights stored as fp16 (option)
+#ifdef TEXELS
+// The texel variant reads the weights through an RGBA32F texel buffer too, all blocks in one view
+// (one dispatch per layer): llvmpipe loads a uniform buffer at an offset it cannot prove uniform
+// (one from a loop counter) as 8 scalar loads and inserts per component, a texel as one 16-byte
+// load per lane (benchmarks/RESULTS.md, "Eighth round"). No fp16 weights here (the host runs
+// those through cnn/conv2d_uniform).
+layout(binding = 1) uniform samplerBuffer weight_texels;
+#define WEIGHT(i) texelFetch(weight_texels, int(i))
+#else
 layout(std140, binding = 1) uniform Weights { vec4 weights[WEIGHT_VECS]; };
 // The same binding read as fp16: WEIGHT_VECS counts uvec4s of 8 halves then.
 layout(std140, binding = 1) uniform WeightsHalf { uvec4 weights_h[WEIGHT_VECS]; };
 #define SEMAP_HALF_WEIGHTS 1
+#define WEIGHT(i) weights[i]
+#endif
 layout(std430, binding = 2) readonly buffer Bias { vec4 bias[]; };
 layout(std430, binding = 3) readonly buffer Residual { float residual[]; };
 layout(std430, binding = 4) writeonly buffer ActOut { float act_out[]; };
@@ -43,7 +54,7 @@ layout(push_constant) uniform Push { ConvBlockParams q; };
 #define p q.conv
 
 // Workgroup row y does block q.block + y, its weights q.block_vecs · y vec4s into the bound
-// range (in float vec4s: twice that with fp16 weights, whose uvec4s hold 8 weights).
+// range or view (in float vec4s: twice that with fp16 weights, whose uvec4s hold 8 weights).
 #define OUTPUT_BLOCK (q.block + gl_WorkGroupID.y)
 #define WEIGHT_BASE (gl_WorkGroupID.y * q.block_vecs * (HALF_WEIGHTS != 0u ? 2u : 1u))
 #include "cnn/conv2d_body.glsl"

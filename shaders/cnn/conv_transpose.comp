@@ -20,6 +20,7 @@ layout(constant_id = 7) const uint PX = 4;
 layout(std430, binding = 0) readonly buffer ActIn { float act_in[]; };
 float act_load(uint i) { return act_in[i]; }
 layout(std430, binding = 1) readonly buffer Weights { vec4 weights[]; };
+#define WEIGHT(i) weights[i]
 layout(std430, binding = 2) readonly buffer Bias { vec4 bias[]; };
 layout(std430, binding = 3) writeonly buffer ActOut { float act_out[]; };
 layout(push_constant) uniform Push { ConvParams p; };

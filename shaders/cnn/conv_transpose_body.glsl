@@ -1,6 +1,7 @@
 // The body of cnn/conv_transpose and cnn/conv_transpose_uniform (see conv_transpose.comp):
-// the including shader declares act_load (cnn/act_in.glsl), weights, bias, act_out, the push
-// constants p, and defines OUTPUT_BLOCK and WEIGHT_BASE as cnn/conv2d_body.glsl does.
+// the including shader declares act_load (cnn/act_in.glsl), WEIGHT(i) (vec4 i of the weights),
+// bias, act_out, the push constants p, and defines OUTPUT_BLOCK and WEIGHT_BASE as
+// cnn/conv2d_body.glsl does.
 const uint T = (K + STRIDE - 1u) / STRIDE;  // taps per axis within one phase
 const uint SPAN = PX + T - 1u;
 
@@ -52,7 +53,7 @@ void main() {
         const uint kx = kx0 + STRIDE * tx;
         if (kx >= K) continue;
         for (uint j = 0u; j < OCV; ++j) {
-          const vec4 w = weights[wic + (ky * K + kx) * OCV + j];
+          const vec4 w = WEIGHT(wic + (ky * K + kx) * OCV + j);
           for (uint x = 0u; x < PX; ++x) acc[x][j] += row[x + T - 1u - tx] * w;
         }
       }

@@ -24,13 +24,28 @@ layout(constant_id = 7) const uint PX = 4;
 #define ACT_IN 0
 #include "cnn/act_in.glsl"
 layout(constant_id = 8) const uint WEIGHT_VECS = 4096;  // vec4s of one block's weights (<= 64 KiB)
+#ifdef TEXELS
+// The texel variant reads the weights of every block through one RGBA32F texel buffer, workgroup
+// row y doing block q.block + y (one dispatch per layer): llvmpipe loads a uniform buffer at an
+// offset it cannot prove uniform (one from the channel loop) as 8 scalar loads and inserts per
+// component, a texel as one 16-byte load per lane (benchmarks/RESULTS.md, "Eighth round").
+layout(binding = 1) uniform samplerBuffer weight_texels;
+#define WEIGHT(i) texelFetch(weight_texels, int(i))
+#else
 layout(std140, binding = 1) uniform Weights { vec4 weights[WEIGHT_VECS]; };
+#define WEIGHT(i) weights[i]
+#endif
 layout(std430, binding = 2) readonly buffer Bias { vec4 bias[]; };
 layout(std430, binding = 3) writeonly buffer ActOut { float act_out[]; };
 layout(push_constant) uniform Push { ConvBlockParams q; };
 #define p q.conv
 
+#ifdef TEXELS
+#define OUTPUT_BLOCK (q.block + gl_WorkGroupID.y)
+#define WEIGHT_BASE (gl_WorkGroupID.y * q.block_vecs)
+#else
 #define OUTPUT_BLOCK q.block
 #define WEIGHT_BASE 0u
+#endif
 #include "cnn/conv_transpose_body.glsl"
 

@@ -7,7 +7,8 @@
 // each with two bindings: its weights U[ξ] (all 8-channel blocks) and its tiles V[ξ] (all input
 // channels); the host uses this kernel only where both fit (and their offsets are aligned), and
 // cnn/winograd_gemm elsewhere. Workgroup row gl_WorkGroupID.y = (slot, output block): uniform,
-// so the slot switch runs one copy of the loop and the weight loads are scalar.
+// so the slot switch runs one copy of the loop. (llvmpipe 22.3 still loads the weights lane by
+// lane: an offset from the channel loop is not one it proves uniform; see TEXELS below.)
 #include "common/winograd.glsl"
 
 layout(local_size_x_id = 0) in;
@@ -16,6 +17,16 @@ layout(constant_id = 4) const uint WEIGHT_VECS = 4096;  // vec4s of one position
 layout(constant_id = 5) const uint TILE_VECS = 4096;    // vec4s of one position's tiles
 const uint SLOTS = 6u;  // positions per dispatch: 12 uniform bindings, what Vulkan guarantees per stage
 
+#ifdef TEXELS
+// The texel variant (cnn/winograd_gemm_uniform_texels): the weights of every position and the
+// tiles V of every position through two RGBA32F texel buffers, so that one dispatch does all T²
+// positions (workgroup rows: position, or (position, output block)). On llvmpipe a uniform load
+// at an offset it cannot prove uniform (one from the channel loop) is 8 scalar loads and inserts
+// per component, a texel one 16-byte load per lane (benchmarks/RESULTS.md, "Eighth round").
+layout(binding = 0) uniform samplerBuffer weight_texels;  // chunk (ξ, block) at (ξ·oc_blocks + block)·chunk_vecs
+layout(binding = 1) uniform samplerBuffer tile_texels;    // V[ξ][c][tile] as vec4s of 4 tiles
+layout(std430, binding = 2) writeonly buffer Products { vec4 products4[]; };
+#else
 layout(std140, binding = 0) uniform Weights0 { vec4 w[WEIGHT_VECS]; } u0;
 layout(std140, binding = 1) uniform Weights1 { vec4 w[WEIGHT_VECS]; } u1;
 layout(std140, binding = 2) uniform Weights2 { vec4 w[WEIGHT_VECS]; } u2;
@@ -29,6 +40,7 @@ layout(std140, binding = 9) uniform Tiles3 { vec4 v[TILE_VECS]; } v3;
 layout(std140, binding = 10) uniform Tiles4 { vec4 v[TILE_VECS]; } v4;
 layout(std140, binding = 11) uniform Tiles5 { vec4 v[TILE_VECS]; } v5;
 layout(std430, binding = 12) writeonly buffer Products { vec4 products4[]; };
+#endif
 layout(push_constant) uniform Push { WinogradParams p; };  // chunk_base: the first position
 
 layout(constant_id = 6) const uint FLAT = 0;  // 1: x numbers (output block, tile block) pairs
@@ -60,37 +72,63 @@ void main() {
     acc[x][1] = vec4(0.0f);
   }
   const uint row_vecs = p.tiles_pad / 4u;
+#ifdef TEXELS
+  // Every position in one view (chunk_base 0, slot = position).
+  const uint vi0 = xi * p.in_c * row_vecs + t0 / 4u;
+  const uint wi0 = (xi * p.oc_blocks + block) * p.chunk_vecs;
+#else
   const uint vi0 = t0 / 4u;
   const uint wi0 = block * p.chunk_vecs;
-#define SEMAP_WINOGRAD_PRODUCTS(U, V)                                \
+#endif
+  // The products over the input channels; WL(i) and VL(i) load vec4 i of this position's
+  // weights and tiles.
+#define SEMAP_WINOGRAD_PRODUCTS(WL, VL)                              \
   {                                                                  \
     uint vi = vi0;                                                   \
     uint wi = wi0;                                                   \
     for (uint c = 0u; c < p.in_c; ++c, vi += row_vecs, wi += 2u) {   \
       float t[PX];                                                   \
       for (uint q = 0u; q < PX / 4u; ++q) {                          \
-        const vec4 a = V.v[vi + q];                                  \
+        const vec4 a = VL(vi + q);                                   \
         t[4u * q] = a.x;                                             \
         t[4u * q + 1u] = a.y;                                        \
         t[4u * q + 2u] = a.z;                                        \
         t[4u * q + 3u] = a.w;                                        \
       }                                                              \
-      const vec4 w0 = U.w[wi];                                       \
-      const vec4 w1 = U.w[wi + 1u];                                  \
+      const vec4 w0 = WL(wi);                                        \
+      const vec4 w1 = WL(wi + 1u);                                   \
       for (uint x = 0u; x < PX; ++x) {                               \
         acc[x][0] += t[x] * w0;                                      \
         acc[x][1] += t[x] * w1;                                      \
       }                                                              \
     }                                                                \
   }
+#ifdef TEXELS
+#define WT(i) texelFetch(weight_texels, int(i))
+#define VT(i) texelFetch(tile_texels, int(i))
+  SEMAP_WINOGRAD_PRODUCTS(WT, VT)
+#else
+#define W0(i) u0.w[i]
+#define W1(i) u1.w[i]
+#define W2(i) u2.w[i]
+#define W3(i) u3.w[i]
+#define W4(i) u4.w[i]
+#define W5(i) u5.w[i]
+#define V0(i) v0.v[i]
+#define V1(i) v1.v[i]
+#define V2(i) v2.v[i]
+#define V3(i) v3.v[i]
+#define V4(i) v4.v[i]
+#define V5(i) v5.v[i]
   switch (slot) {
-    case 0u: SEMAP_WINOGRAD_PRODUCTS(u0, v0) break;
-    case 1u: SEMAP_WINOGRAD_PRODUCTS(u1, v1) break;
-    case 2u: SEMAP_WINOGRAD_PRODUCTS(u2, v2) break;
-    case 3u: SEMAP_WINOGRAD_PRODUCTS(u3, v3) break;
-    case 4u: SEMAP_WINOGRAD_PRODUCTS(u4, v4) break;
-    default: SEMAP_WINOGRAD_PRODUCTS(u5, v5) break;
+    case 0u: SEMAP_WINOGRAD_PRODUCTS(W0, V0) break;
+    case 1u: SEMAP_WINOGRAD_PRODUCTS(W1, V1) break;
+    case 2u: SEMAP_WINOGRAD_PRODUCTS(W2, V2) break;
+    case 3u: SEMAP_WINOGRAD_PRODUCTS(W3, V3) break;
+    case 4u: SEMAP_WINOGRAD_PRODUCTS(W4, V4) break;
+    default: SEMAP_WINOGRAD_PRODUCTS(W5, V5) break;
   }
+#endif
   const uint first_row = xi * p.out_cp + block * 8u;
   for (uint j = 0u; j < 2u; ++j)
     for (uint cc = 0u; cc < 4u; ++cc) {

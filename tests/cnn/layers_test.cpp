@@ -66,7 +66,10 @@ TEST_P(ConvTest, MatchesCpuForEveryBlocking) {
                                       << (b.texels ? "" : " storage"));
     Conv2d conv(ctx(), l, in, out, b);
     EXPECT_EQ(conv.texels(), b.kernel == uniform && b.texels);
-    if (b.kernel == uniform && b.channels == 8) {
+    if (b.kernel == uniform && b.texels) {
+      // The texel variant reads every block's weights from one texel view: one dispatch.
+      EXPECT_EQ(conv.dispatches(), 1u);
+    } else if (b.kernel == uniform && b.channels == 8) {
       // Blocks of 8 channels bound several to a range: as many as fit 64 KiB (or the device's
       // smaller maxUniformBufferRange), each at an aligned offset.
       const std::size_t align = std::max<std::size_t>(16, ctx().limits().minUniformBufferOffsetAlignment);
@@ -144,6 +147,8 @@ TEST_P(ConvTransposeTest, MatchesScatterReference) {
     ConvTranspose up(ctx(), l, in, out, texels);
     if (!texels) {
       EXPECT_FALSE(up.texels());
+    } else if (std::size_t{c.in_c} * c.k * c.k * 32 <= ctx().limits().maxUniformBufferRange) {
+      EXPECT_TRUE(up.texels());  // the input and every output block's weights through texel views
     }
     test::run_once(ctx(), [&](auto& s) { up.record(s, whole(xb), whole(yb)); });
     EXPECT_TRUE(test::all_close(yb.download(), conv_transpose_cpu(x, in, l, out), 1e-4f, 1e-4f));

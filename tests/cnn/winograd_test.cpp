@@ -92,6 +92,9 @@ TEST_P(WinogradTest, KernelsMatchWinogradAndDirectReferences) {
                                           << (texels ? ", texel buffers" : ", storage buffers"));
         WinogradConv conv(ctx(), l, in, out, {m, tiles, uniform_tiles, texels});
         EXPECT_EQ(conv.uniform_tiles(), uniform_tiles);  // every case's slices fit a uniform range
+        // The uniform-tile products read weights and tiles through texel views with texels on.
+        EXPECT_EQ(conv.gemm_texels(), uniform_tiles && texels);
+        if (conv.gemm_texels()) EXPECT_EQ(conv.gemm_dispatches(), 1u);
         EXPECT_EQ(conv.input_texels(), texels);
         EXPECT_EQ(conv.output_texels(), texels);
         if (c.in_c == 130 && m == 4 && !uniform_tiles) {
@@ -134,16 +137,22 @@ TEST_F(GpuTest, WinogradProductsMapTilesOrOutputBlocks) {
     TypedBuffer<float> xb(ctx(), t.x.size(), "x"), rb(ctx(), t.r.size(), "r"), yb(ctx(), t.out.count(), "y");
     xb.upload(t.x);
     rb.upload(t.r);
-    WinogradConv conv(ctx(), t.l, t.in, t.out, {4, 4, true, true});
-    ASSERT_TRUE(conv.uniform_tiles());
-    EXPECT_EQ(conv.gemm_flat(), flat);
-    gpu::Buffer scratch(ctx(), conv.scratch_bytes(), "scratch");
-    scratch.fill_bytes(0xFF);
-    yb.poison();
-    test::run_once(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb), whole(scratch)); });
-    const float tol = direct_tolerance(4) * std::sqrt(float(c.in_c));
-    EXPECT_TRUE(test::all_close(yb.download(), winograd_conv_cpu(t.x, t.in, t.l, t.out, 4, t.res()), std::max(2e-5f, tol / 10),
-                                std::max(2e-5f, tol / 10)));
+    // Both products kernels: weights and tiles through texel views (texels on) and through
+    // uniform ranges, six positions per dispatch (texels off).
+    for (bool texels : {true, false}) {
+      SCOPED_TRACE(texels ? "texel buffers" : "uniform buffers");
+      WinogradConv conv(ctx(), t.l, t.in, t.out, {4, 4, true, texels});
+      ASSERT_TRUE(conv.uniform_tiles());
+      EXPECT_EQ(conv.gemm_texels(), texels);
+      EXPECT_EQ(conv.gemm_flat(), flat);
+      gpu::Buffer scratch(ctx(), conv.scratch_bytes(), "scratch");
+      scratch.fill_bytes(0xFF);
+      yb.poison();
+      test::run_once(ctx(), [&](auto& s) { conv.record(s, whole(xb), whole(yb), whole(rb), whole(scratch)); });
+      const float tol = direct_tolerance(4) * std::sqrt(float(c.in_c));
+      EXPECT_TRUE(test::all_close(yb.download(), winograd_conv_cpu(t.x, t.in, t.l, t.out, 4, t.res()),
+                                  std::max(2e-5f, tol / 10), std::max(2e-5f, tol / 10)));
+    }
   }
 }
 
