@@ -48,8 +48,9 @@ TEST_P(ConvTest, MatchesCpuForEveryBlocking) {
   xb.upload(x);
   rb.upload(r);
   using enum ConvKernel;
-  // The uniform kernel reads its input through texel buffers by default (cnn/conv2d_uniform_texels,
-  // vec4 rows wherever a block's row segments are 4-aligned); `texels = false` is its storage path.
+  // The uniform kernel reads its input and weights through texel buffers by default
+  // (cnn/conv2d_uniform_texels, vec4 rows wherever a block's row segments are 4-aligned);
+  // `texels = false` is its storage path.
   ConvBlocking storage8{uniform, 8, 8, 64}, storage4{uniform, 4, 8, 32};
   storage8.texels = storage4.texels = false;
   std::vector<ConvBlocking> blockings{{direct, 1, 4, 8},   {direct, 4, 8, 64},  {direct, 8, 4, 32},
