@@ -48,8 +48,9 @@ TEST_P(ConvTest, MatchesCpuForEveryBlocking) {
   xb.upload(x);
   rb.upload(r);
   using enum ConvKernel;
-  // The uniform kernel reads its input through texel buffers by default (cnn/conv2d_uniform_texels,
-  // vec4 rows wherever a block's row segments are 4-aligned); `texels = false` is its storage path.
+  // The uniform kernel reads its input and weights through texel buffers by default
+  // (cnn/conv2d_uniform_texels, vec4 rows wherever a block's row segments are 4-aligned);
+  // `texels = false` is its storage path.
   ConvBlocking storage8{uniform, 8, 8, 64}, storage4{uniform, 4, 8, 32};
   storage8.texels = storage4.texels = false;
   std::vector<ConvBlocking> blockings{{direct, 1, 4, 8},   {direct, 4, 8, 64},  {direct, 8, 4, 32},
@@ -66,7 +67,10 @@ TEST_P(ConvTest, MatchesCpuForEveryBlocking) {
                                       << (b.texels ? "" : " storage"));
     Conv2d conv(ctx(), l, in, out, b);
     EXPECT_EQ(conv.texels(), b.kernel == uniform && b.texels);
-    if (b.kernel == uniform && b.channels == 8) {
+    if (b.kernel == uniform && b.texels) {
+      // The texel variant reads every block's weights from one texel view: one dispatch.
+      EXPECT_EQ(conv.dispatches(), 1u);
+    } else if (b.kernel == uniform && b.channels == 8) {
       // Blocks of 8 channels bound several to a range: as many as fit 64 KiB (or the device's
       // smaller maxUniformBufferRange), each at an aligned offset.
       const std::size_t align = std::max<std::size_t>(16, ctx().limits().minUniformBufferOffsetAlignment);
@@ -144,6 +148,8 @@ TEST_P(ConvTransposeTest, MatchesScatterReference) {
     ConvTranspose up(ctx(), l, in, out, texels);
     if (!texels) {
       EXPECT_FALSE(up.texels());
+    } else if (std::size_t{c.in_c} * c.k * c.k * 32 <= ctx().limits().maxUniformBufferRange) {
+      EXPECT_TRUE(up.texels());  // the input and every output block's weights through texel views
     }
     test::run_once(ctx(), [&](auto& s) { up.record(s, whole(xb), whole(yb)); });
     EXPECT_TRUE(test::all_close(yb.download(), conv_transpose_cpu(x, in, l, out), 1e-4f, 1e-4f));
