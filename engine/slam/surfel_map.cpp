@@ -140,15 +140,15 @@ SurfelMap::SurfelMap(gpu::Context& ctx, ImageSize frame_size, glm::vec4 intrinsi
       config_(checked_association(config)),
       frame_size_(frame_size),
       intrinsics_(intrinsics),
+      fuse_texels_(fuse_texels(ctx, config_, frame_size)),
       splat_(ctx, kernels::slam_surfel_splat, gpu::linear_workgroup(ctx)),
       blend_(ctx, kernels::slam_surfel_blend, gpu::linear_workgroup(ctx)),
       resolve_(ctx, kernels::slam_surfel_resolve, gpu::image_workgroup(ctx)),
-      fuse_texels_(fuse_texels(ctx, config_, frame_size)),
+      associate_(associate_kernel(ctx, config_, fuse_texels_)),
       fuse_(ctx, fuse_texels_ ? gpu::KernelId(kernels::slam_surfel_fuse_texels) : gpu::KernelId(kernels::slam_surfel_fuse),
             gpu::image_workgroup(ctx),
             fuse_texels_ ? fuse_constants(kernels::slam_surfel_fuse_texels, ctx, config_)
                          : fuse_constants(kernels::slam_surfel_fuse, ctx, config_)),
-      associate_(associate_kernel(ctx, config_, fuse_texels_)),
       cleanup_(ctx,
                surfel_texels(ctx, config_) ? gpu::KernelId(kernels::slam_surfel_cleanup_texels)
                                            : gpu::KernelId(kernels::slam_surfel_cleanup),
