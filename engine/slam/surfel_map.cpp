@@ -16,9 +16,9 @@ namespace semap::slam {
 namespace {
 
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-// slam/surfel_resolve_packed and slam/surfel_fuse read the 64-bit words of slam/surfel_splat64 and
-// slam/surfel_associate64 as (id, depth or distance bits) pairs of 32-bit words: the device stores
-// them as the host does, little-endian.
+// slam/surfel_resolve_packed and slam/surfel_fuse read the 64-bit words of slam/surfel_splat64
+// (id, depth bits) and slam/surfel_associate64 (grid pixel, distance bits) as pairs of 32-bit
+// words: the device stores them as the host does, little-endian.
 static_assert(std::endian::native == std::endian::little, "the packed splat words assume little-endian memory");
 
 // The association grid's intrinsics: the frame's at `scale` times the resolution (pixel centres kept).
@@ -76,7 +76,8 @@ bool surfel_texels(const gpu::Context& ctx, const SurfelMapConfig& c) {
   return c.texel_reads && gpu::texels_fit(ctx, kRows, std::size_t{std::max(1u, c.capacity)} * sizeof(Surfel));
 }
 
-// Words per frame pixel of the association: packed (id, distance) with 64-bit atomics, else the id.
+// Words per frame pixel of the association: packed (grid pixel, distance) with 64-bit atomics,
+// else the grid pixel.
 std::uint32_t association_stride(const gpu::Context& ctx, const SurfelMapConfig& c) { return one_pass(ctx, c) ? 2u : 1u; }
 
 // Whether slam/surfel_associate and slam/surfel_fuse read through texel views (their _texels
@@ -519,8 +520,8 @@ FuseReference surfel_fuse_cpu(std::span<const Surfel> surfels, std::span<const g
     for (int y = c.lo.y; y <= c.hi.y; ++y)
       for (int x = c.lo.x; x <= c.hi.x; ++x) {
         const std::size_t i = std::size_t(y) * size.width + std::size_t(x);
-        const float d2 = shader::fuse_claim_distance2(l, surfels[id].pos_conf.w, vertices[i], normals[i],
-                                                      ap.max_depth_diff, ap.depth_diff_rel, ap.min_normal_cos);
+        const float d2 = shader::fuse_claim_distance2(l, vertices[i], normals[i], ap.max_depth_diff, ap.depth_diff_rel,
+                                                      ap.min_normal_cos);
         if (d2 < 0.0f) continue;
         if (d2 < distance[i] || (d2 == distance[i] && grid(l) < at[i])) {
           distance[i] = d2;

@@ -94,13 +94,13 @@ SEMAP_FN FuseCandidates fuse_candidates(ivec2 q, int scale, int margin, uint wid
 // distance from the pixel's viewing ray where it is compatible (depth along the ray within
 // max_depth_diff + depth_diff_rel · depth, normals within min_normal_cos), −1 where it is not.
 // Everything in the camera's frame (the ray starts at the origin). Each pixel keeps the surfel
-// with the least distance, the lowest id on ties: with the margin a pixel also sees its
+// with the least distance, the lower grid pixel on ties: with the margin a pixel also sees its
 // neighbours' surfels, and the distance hands it the surfel it lies on rather than a neighbour's.
-SEMAP_FN float fuse_claim_distance2(FuseLanding l, float conf, vec4 v, vec4 n, float max_depth_diff,
-                                    float depth_diff_rel, float min_normal_cos) {
+SEMAP_FN float fuse_claim_distance2(FuseLanding l, vec4 v, vec4 n, float max_depth_diff, float depth_diff_rel,
+                                    float min_normal_cos) {
   if (v.w == 0.0f || n.w == 0.0f) return -1.0f;
-  Surfel c;
-  c.pos_conf = vec4(l.pc, conf);
+  Surfel c;  // the surfel's centre and normal in the camera's frame, all the two tests read
+  c.pos_conf = vec4(l.pc, 0.0f);
   c.normal_radius = vec4(l.nc, 0.0f);
   c.color_time = vec4(0.0f);
   c.label_created = uvec4(0u);

@@ -2,7 +2,7 @@
 // The surfel fusion's association (DESIGN.md "Surfel fusion"), from the map's side: each surfel in
 // view offers itself to the (up to 3×3) frame pixels whose window holds the index pixel it lands
 // on (common/surfel_fuse.glsl), and each pixel keeps the compatible surfel nearest its viewing
-// ray, the lowest id on ties. slam/surfel_fuse then claims and merges.
+// ray, the lower grid pixel on ties (below). slam/surfel_fuse then claims and merges.
 //
 // Why from the surfels: searched from the pixels, every pixel walked a 10×10 window of a 4×
 // index map for the few index pixels holding a surfel, loads scattered over 9.8 MB that missed
@@ -21,7 +21,9 @@
 // one pass (mode 0), the minimum of (distance bits << 32 | grid pixel) per pixel (non-negative
 // floats order as their bit patterns). Without: two, mode 0 the least distance, mode 1 the least
 // grid pixel at exactly that distance (the same arithmetic each time, so depths and distances
-// match bit for bit). slam/surfel_fuse reads the surfel's id from the grid's ids.
+// match bit for bit). slam/surfel_fuse reads the surfel's id from the grid's ids. Two surfels at
+// exactly the same depth on one grid pixel both pass the depth test and both write its id: the
+// pixels they offered to then merge into whichever wrote last (the index map took the lower id).
 //
 // The _texels variants read the surfels and the frame through uniform texel buffers.
 #ifdef PACKED64
@@ -73,7 +75,7 @@ void main() {
   for (int y = c.lo.y; y <= c.hi.y; ++y)
     for (int x = c.lo.x; x <= c.hi.x; ++x) {
       const uint i = uint(y) * p.width + uint(x);
-      const float d2 = fuse_claim_distance2(l, row0.w, LOAD4(frame_vertices, i), LOAD4(frame_normals, i),
+      const float d2 = fuse_claim_distance2(l, LOAD4(frame_vertices, i), LOAD4(frame_normals, i),
                                             p.max_depth_diff, p.depth_diff_rel, p.min_normal_cos);
       if (d2 < 0.0f) continue;
 #ifdef PACKED64
